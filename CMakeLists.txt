@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.13.4)
+
+find_package(deal.II 9.4 REQUIRED
+  HINTS ${DEAL_II_DIR} ../ ../../ $ENV{DEAL_II_DIR})
+
+if(NOT CMAKE_BUILD_TYPE AND NOT DEAL_II_BUILD_TYPE MATCHES "^Debug$")
+  # Release by default: the physics runs are long and the tests compare numbers,
+  # not assertions. Configure with -DCMAKE_BUILD_TYPE=Debug for assertion checks.
+  set(CMAKE_BUILD_TYPE "Release" CACHE STRING "Debug or Release" FORCE)
+endif()
+
+deal_ii_initialize_cached_variables()
+project(ferroslosh CXX)
+
+foreach(_feature P4EST TRILINOS MPI)
+  if(NOT DEAL_II_WITH_${_feature})
+    message(FATAL_ERROR
+      "ferroslosh needs deal.II configured with DEAL_II_WITH_${_feature}=ON "
+      "(Debian's libdeal.ii-dev is). Found deal.II at ${DEAL_II_PATH} without it.")
+  endif()
+endforeach()
+
+file(GLOB_RECURSE FERROSLOSH_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/source/*.cc)
+list(REMOVE_ITEM FERROSLOSH_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc)
+
+add_library(ferroslosh-lib STATIC ${FERROSLOSH_SOURCES})
+target_include_directories(ferroslosh-lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
+deal_ii_setup_target(ferroslosh-lib)
+
+add_executable(harvester ${CMAKE_SOURCE_DIR}/source/main.cc)
+target_link_libraries(harvester ferroslosh-lib)
+deal_ii_setup_target(harvester)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(benchmarks)

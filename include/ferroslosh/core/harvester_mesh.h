@@ -1,0 +1,128 @@
+#ifndef ferroslosh_core_harvester_mesh_h
+#define ferroslosh_core_harvester_mesh_h
+
+#include <deal.II/base/bounding_box.h>
+#include <deal.II/base/point.h>
+
+#include <deal.II/grid/tria.h>
+
+#include <ferroslosh/core/parameters.h>
+
+#include <vector>
+
+namespace ferroslosh
+{
+  /** Material ids of the harvester mesh (doc/mesh.md). */
+  namespace MaterialId
+  {
+    constexpr types::material_id air      = 0;
+    constexpr types::material_id tank     = 1;
+    constexpr types::material_id magnet   = 2;
+    constexpr types::material_id coil_gap = 3;
+  } // namespace MaterialId
+
+  /**
+   * The tank's structured, axis-aligned block of cells: `n_cells[d]` cells of
+   * size `cell_size[d]` from `lower_corner`. Cell (i, j[, k]) has the linear
+   * index i + n_x (j + n_y k). Tank-sized data (volume fractions, later the
+   * VOF fields) are stored in this order and replicated on every rank.
+   */
+  template <int dim>
+  class TankBlock
+  {
+  public:
+    TankBlock(const Point<dim>                &lower_corner,
+              const Point<dim>                &upper_corner,
+              const std::vector<unsigned int> &n_cells);
+
+    /** Total number of tank cells. */
+    unsigned int
+    n_cells() const;
+
+    /** Number of cells along direction d. */
+    unsigned int
+    n_cells(const unsigned int d) const;
+
+    /** Linear index of the tank cell containing p (p inside the tank). */
+    unsigned int
+    index_of(const Point<dim> &p) const;
+
+    /** True if p lies inside the tank (closed box, to round-off). */
+    bool
+    contains(const Point<dim> &p) const;
+
+    /** The box of tank cell `index`. */
+    BoundingBox<dim>
+    cell_box(const unsigned int index) const;
+
+    const BoundingBox<dim> &
+    box() const;
+
+    double
+    cell_size(const unsigned int d) const;
+
+    double
+    cell_volume() const;
+
+  private:
+    BoundingBox<dim>                 tank_box;
+    std::array<unsigned int, dim>    cells_per_direction;
+    std::array<double, dim>          spacing;
+  };
+
+  /**
+   * The boxes the mesh is built from: tank, coil region (tank grown by the
+   * coil gap), the box around tank, coil and magnets, and the domain (that box
+   * scaled by the domain factor about its centre).
+   */
+  template <int dim>
+  struct HarvesterLayout
+  {
+    HarvesterLayout(const GeometryParameters                     &geometry,
+                    const std::vector<MagnetParameters::Magnet>  &magnets);
+
+    BoundingBox<dim>              tank;
+    BoundingBox<dim>              coil_region;
+    BoundingBox<dim>              core;
+    BoundingBox<dim>              domain;
+    std::vector<BoundingBox<dim>> magnets;
+
+    /** Index of the magnet containing p, or -1. */
+    int
+    magnet_containing(const Point<dim> &p) const;
+  };
+
+  /**
+   * Build the graded tensor-product mesh of doc/mesh.md into `triangulation`
+   * (serial or parallel::distributed) and set the material ids: the tank a
+   * uniform block of `mesh.tank_cells`, the tank walls, coil edges and magnet
+   * faces on cell faces, cells of the tank's size inside the box around tank
+   * and magnets, growing by `mesh.growth_ratio` towards the outer boundary.
+   */
+  template <int dim>
+  void
+  create_harvester_mesh(Triangulation<dim>            &triangulation,
+                        const HarvesterLayout<dim>    &layout,
+                        const MeshParameters          &mesh);
+
+  /**
+   * Cell sizes along one direction (exposed for tests): the sorted `lines`
+   * are cell faces; between them cells of at most the tank's coarse cell
+   * size, (tank_upper - tank_lower) / tank_cells, with exactly `tank_cells`
+   * in the tank; outside [core_lower, core_upper] cells growing by
+   * `growth_ratio` up to `maximum_size` out to the domain's ends.
+   */
+  std::vector<double>
+  graded_step_sizes(std::vector<double> lines,
+                    const double        core_lower,
+                    const double        core_upper,
+                    const double        domain_lower,
+                    const double        domain_upper,
+                    const double        tank_lower,
+                    const double        tank_upper,
+                    const unsigned int  tank_cells,
+                    const double        growth_ratio,
+                    const double        maximum_size);
+} // namespace ferroslosh
+
+#endif

@@ -1,0 +1,93 @@
+#ifndef ferroslosh_core_output_writer_h
+#define ferroslosh_core_output_writer_h
+
+#include <deal.II/base/mpi.h>
+
+#include <deal.II/numerics/data_out.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace ferroslosh
+{
+  using namespace dealii;
+
+  /**
+   * An ordered JSON object for summary.json: values are formatted when set
+   * (doubles with 12 significant digits, non-finite numbers as null).
+   */
+  class JsonObject
+  {
+  public:
+    JsonObject &
+    set(const std::string &key, const double value);
+    JsonObject &
+    set(const std::string &key, const long long value);
+    JsonObject &
+    set(const std::string &key, const unsigned long long value);
+    JsonObject &
+    set(const std::string &key, const unsigned int value);
+    JsonObject &
+    set(const std::string &key, const int value);
+    JsonObject &
+    set(const std::string &key, const bool value);
+    JsonObject &
+    set(const std::string &key, const std::string &value);
+    JsonObject &
+    set(const std::string &key, const char *value);
+    JsonObject &
+    set(const std::string &key, const std::vector<double> &values);
+    JsonObject &
+    set(const std::string &key, const std::vector<std::string> &values);
+    JsonObject &
+    set(const std::string &key, const JsonObject &value);
+
+    /** Append the entries of `other` to this object. */
+    JsonObject &
+    append(const JsonObject &other);
+
+    std::string
+    str(const unsigned int indent = 0) const;
+
+  private:
+    std::vector<std::pair<std::string, std::string>> entries;
+  };
+
+  /**
+   * Writes the files of a run into its output directory: graphics (one
+   * .vtu per step in serial, .pvtu + one .vtu per rank in parallel, and
+   * solution.pvd listing them), and text files (CSV, JSON) written by rank 0
+   * into a temporary file and renamed, so that no reader ever sees a half
+   * written file.
+   */
+  class OutputWriter
+  {
+  public:
+    OutputWriter(const MPI_Comm mpi_communicator, const std::string &directory);
+
+    /** Create the directory (rank 0) and wait for it on all ranks. */
+    void
+    create_directory() const;
+
+    template <int dim>
+    void
+    write_solution(const DataOut<dim> &data_out,
+                   const unsigned int  step,
+                   const double        time);
+
+    /** Write `contents` to `directory/name` atomically (rank 0 only). */
+    void
+    write_text_file(const std::string &name, const std::string &contents) const;
+
+    const std::string &
+    directory() const;
+
+  private:
+    const MPI_Comm                             mpi_communicator;
+    const std::string                          output_directory;
+    std::vector<std::pair<double, std::string>> pvd_records;
+  };
+} // namespace ferroslosh
+
+#endif

@@ -1,0 +1,40 @@
+#ifndef ferroslosh_coupling_harvester_parameters_h
+#define ferroslosh_coupling_harvester_parameters_h
+
+#include <ferroslosh/core/parameters.h>
+#include <ferroslosh/magnetic/magnetic_parameters.h>
+
+#include <string>
+#include <vector>
+
+namespace ferroslosh
+{
+  /**
+   * Every section of a scene (DESIGN.md, "Inputs"). declare_parameters()
+   * calls each component's; parse_parameters() reads them and checks what
+   * no single section can: the magnets against the tank and each other, the
+   * physics this version provides, the field line inside the domain.
+   */
+  struct HarvesterParameters
+  {
+    SceneParameters                      scene;
+    GeometryParameters                   geometry;
+    MagnetParameters                     magnet_parameters;
+    MaterialParameters                   materials;
+    MeshParameters                       mesh;
+    MagneticParameters                   magnetics;
+    OutputParameters                     output;
+    std::vector<MagnetParameters::Magnet> magnets;
+
+    static void
+    declare_parameters(ParameterHandler &prm);
+    void
+    parse_parameters(ParameterHandler &prm);
+
+    /** Declare, read `filename` (with includes) and parse. */
+    static HarvesterParameters
+    read(const std::string &filename);
+  };
+} // namespace ferroslosh
+
+#endif

@@ -1,0 +1,236 @@
+#ifndef ferroslosh_magnetic_magnetic_problem_h
+#define ferroslosh_magnetic_magnetic_problem_h
+
+#include <deal.II/base/bounding_box.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature.h>
+#include <deal.II/base/tensor.h>
+
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <deal.II/dofs/dof_handler.h>
+
+#include <deal.II/fe/fe_q.h>
+
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/data_postprocessor.h>
+
+#include <ferroslosh/core/harvester_mesh.h>
+#include <ferroslosh/core/parameters.h>
+#include <ferroslosh/magnetic/magnetic_parameters.h>
+
+#include <memory>
+#include <vector>
+
+namespace ferroslosh
+{
+  /** The permeability of free space mu_0 (H/m). */
+  constexpr double vacuum_permeability = 4e-7 * numbers::PI;
+
+  /**
+   * The magnetostatic problem of Sec. 2.2.1.1 and 2.2.2.1: the magnetic
+   * scalar potential psi, H = -grad psi (2.4), of
+   * \f[
+   *   \nabla\cdot\left[(1+\bar\chi)\nabla\psi - \frac{1}{\mu_0}\mathbf B_0
+   *   \right] = 0 \qquad (2.9)
+   * \f]
+   * in weak form (2.26) with Q2 elements on the whole domain, the remanent
+   * flux density B0 in the magnets (2.7), the cell-wise susceptibility of
+   * the ferrofluid from its volume fraction f by the weighted harmonic mean
+   * \f$\bar\chi = f\chi_1/(1+(1-f)\chi_1)\f$ (2.29), a natural boundary
+   * condition on the outer boundary (zero flux (2.10), or the flux of a
+   * uniform applied field) and psi = 0 at the centre of the top boundary
+   * (2.11). Solved by CG with Trilinos' algebraic multigrid.
+   *
+   * From psi it gives H, B (2.5)-(2.7), the fluid's M1 and H1 in partly
+   * filled cells (2.33)-(2.34), the Kelvin force and the coil flux integrals
+   * (2.15), (2.17).
+   */
+  template <int dim>
+  class MagneticProblem
+  {
+  public:
+    /** What a solve did. */
+    struct SolverReport
+    {
+      unsigned int iterations;
+      double       initial_residual;
+      double       final_residual;
+    };
+
+    /** H (A/m) and B (T) at a point. */
+    struct FieldSample
+    {
+      Tensor<1, dim> magnetic_field;
+      Tensor<1, dim> flux_density;
+    };
+
+    /**
+     * Integrals over a region of the flux density, split as in Eq. (2.15)
+     * into the parts mu0 H and mu0 M (and B0 where a magnet lies inside).
+     */
+    struct FluxIntegrals
+    {
+      Tensor<1, dim> flux_density;
+      Tensor<1, dim> field_part;
+      Tensor<1, dim> magnetization_part;
+    };
+
+    MagneticProblem(const MPI_Comm                               mpi_communicator,
+                    const Triangulation<dim>                    &triangulation,
+                    const HarvesterLayout<dim>                  &layout,
+                    const TankBlock<dim>                        &tank,
+                    const std::vector<MagnetParameters::Magnet> &magnets,
+                    const double                                 susceptibility,
+                    const MagneticParameters                    &parameters);
+
+    /** Distribute the Q2 DoFs, pin psi at the top centre, size the matrix. */
+    void
+    setup_dofs();
+
+    /**
+     * Assemble matrix and right-hand side for the fluid volume fractions
+     * `volume_fraction` (one per tank cell, TankBlock order).
+     */
+    void
+    assemble_system(const std::vector<double> &volume_fraction);
+
+    /**
+     * Change the fluid to `volume_fraction`: only the cells whose
+     * susceptibility changes add the difference of their (identical) tank
+     * cell matrices, so a time step of the fluid costs O(interface cells).
+     * Returns the number of cells changed. The preconditioner is kept.
+     */
+    unsigned int
+    update_volume_fraction(const std::vector<double> &volume_fraction);
+
+    /** Set up the AMG preconditioner from the current matrix. */
+    void
+    build_preconditioner();
+
+    /**
+     * Solve with CG, starting from the current solution (a warm start after
+     * a fluid update) and using the current preconditioner (built if none).
+     * Throws if CG does not converge.
+     */
+    SolverReport
+    solve();
+
+    /** psi, H, B, M, chi and the material id for DataOut. */
+    void
+    attach_output(DataOut<dim> &data_out) const;
+
+    /**
+     * H and B at each point (the same answer on every rank). Where a point
+     * lies on faces between cells the values of all cells containing it are
+     * averaged, so the result does not depend on the partition.
+     */
+    std::vector<FieldSample>
+    field_at_points(const std::vector<Point<dim>> &points) const;
+
+    /** The integrals of B, mu0 H, mu0 M over the cells inside `region`. */
+    FluxIntegrals
+    flux_integrals(const BoundingBox<dim> &region) const;
+
+    /**
+     * The Kelvin force density on the fluid at the quadrature points of a
+     * tank cell: f mu0 (M1 . grad) H1 with M1, H1 of Eqs. (2.33)-(2.34),
+     * i.e. \f$\mu_0 \bar\chi^2/(f\chi_1)\,(\bar{\mathbf H}\cdot\nabla)
+     * \bar{\mathbf H}\f$, which is \f$\mu_0\chi_1(\mathbf H\cdot\nabla)
+     * \mathbf H\f$ in full cells and zero in empty ones (N/m^3).
+     */
+    void
+    kelvin_force(const typename Triangulation<dim>::active_cell_iterator &cell,
+                 const Quadrature<dim>                                   &quadrature,
+                 std::vector<Tensor<1, dim>> &force) const;
+
+    /** Integral of the Kelvin force over the tank (N/m in 2-D). */
+    Tensor<1, dim>
+    total_kelvin_force() const;
+
+    /** Averaged susceptibility of Eq. (2.29) (or 2.27) for fraction f. */
+    double
+    averaged_susceptibility(const double volume_fraction) const;
+
+    types::global_dof_index
+    n_dofs() const;
+
+    const DoFHandler<dim> &
+    get_dof_handler() const;
+
+    /** The potential with ghost values. */
+    const TrilinosWrappers::MPI::Vector &
+    get_solution() const;
+
+  private:
+    /** Evaluate H, B at reference point `unit_point` of a cell. */
+    FieldSample
+    sample_in_cell(const typename DoFHandler<dim>::active_cell_iterator &cell,
+                   const Point<dim> &unit_point) const;
+
+    /** chi of a cell (0 outside the tank). */
+    double
+    cell_susceptibility(
+      const typename Triangulation<dim>::active_cell_iterator &cell) const;
+
+    /** B0 of a cell (0 outside the magnets). */
+    Tensor<1, dim>
+    cell_remanence(
+      const typename Triangulation<dim>::active_cell_iterator &cell) const;
+
+    /** Computes H, B, M in DataOut from the gradient of psi. */
+    class Postprocessor : public DataPostprocessor<dim>
+    {
+    public:
+      explicit Postprocessor(const MagneticProblem<dim> &problem);
+      void
+      evaluate_scalar_field(
+        const DataPostprocessorInputs::Scalar<dim> &inputs,
+        std::vector<Vector<double>> &computed_quantities) const override;
+      std::vector<std::string>
+      get_names() const override;
+      std::vector<DataComponentInterpretation::DataComponentInterpretation>
+      get_data_component_interpretation() const override;
+      UpdateFlags
+      get_needed_update_flags() const override;
+
+    private:
+      const MagneticProblem<dim> &problem;
+    };
+
+    const MPI_Comm                               mpi_communicator;
+    const Triangulation<dim>                    &triangulation;
+    const HarvesterLayout<dim>                   layout;
+    const TankBlock<dim>                        &tank;
+    const std::vector<MagnetParameters::Magnet>  magnets;
+    const double                                 fluid_susceptibility;
+    const MagneticParameters                     parameters;
+
+    const FE_Q<dim>                              fe;
+    DoFHandler<dim>                              dof_handler;
+    IndexSet                                     locally_owned_dofs;
+    IndexSet                                     locally_relevant_dofs;
+    AffineConstraints<double>                    constraints;
+
+    TrilinosWrappers::SparseMatrix               system_matrix;
+    TrilinosWrappers::MPI::Vector                system_rhs;
+    TrilinosWrappers::MPI::Vector                solution;
+    TrilinosWrappers::MPI::Vector                locally_relevant_solution;
+    std::unique_ptr<TrilinosWrappers::PreconditionAMG> preconditioner;
+
+    /** Averaged susceptibility per tank cell, as last assembled. */
+    std::vector<double> tank_susceptibility;
+    /** Volume fraction per tank cell, as last assembled. */
+    std::vector<double> tank_volume_fraction;
+
+    mutable std::unique_ptr<Postprocessor> postprocessor;
+    mutable Vector<float>                  output_susceptibility;
+    mutable Vector<float>                  output_material_id;
+  };
+} // namespace ferroslosh
+
+#endif

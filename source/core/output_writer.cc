@@ -1,0 +1,286 @@
+#include <ferroslosh/core/output_writer.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace ferroslosh
+{
+  namespace
+  {
+    std::string
+    quoted(const std::string &text)
+    {
+      std::string result = "\"";
+      for (const char c : text)
+        {
+          if (c == '"' || c == '\\')
+            result += '\\';
+          if (c == '\n')
+            {
+              result += "\\n";
+              continue;
+            }
+          result += c;
+        }
+      return result + "\"";
+    }
+
+
+
+    std::string
+    number(const double value)
+    {
+      if (!std::isfinite(value))
+        return "null";
+      std::ostringstream s;
+      s << std::setprecision(12) << value;
+      return s.str();
+    }
+  } // namespace
+
+
+
+  JsonObject &
+  JsonObject::set(const std::string &key, const double value)
+  {
+    entries.emplace_back(key, number(value));
+    return *this;
+  }
+
+
+
+  JsonObject &
+  JsonObject::set(const std::string &key, const long long value)
+  {
+    entries.emplace_back(key, std::to_string(value));
+    return *this;
+  }
+
+
+
+  JsonObject &
+  JsonObject::set(const std::string &key, const unsigned long long value)
+  {
+    entries.emplace_back(key, std::to_string(value));
+    return *this;
+  }
+
+
+
+  JsonObject &
+  JsonObject::set(const std::string &key, const unsigned int value)
+  {
+    entries.emplace_back(key, std::to_string(value));
+    return *this;
+  }
+
+
+
+  JsonObject &
+  JsonObject::set(const std::string &key, const int value)
+  {
+    entries.emplace_back(key, std::to_string(value));
+    return *this;
+  }
+
+
+
+  JsonObject &
+  JsonObject::set(const std::string &key, const bool value)
+  {
+    entries.emplace_back(key, value ? "true" : "false");
+    return *this;
+  }
+
+
+
+  JsonObject &
+  JsonObject::set(const std::string &key, const std::string &value)
+  {
+    entries.emplace_back(key, quoted(value));
+    return *this;
+  }
+
+
+
+  JsonObject &
+  JsonObject::set(const std::string &key, const char *value)
+  {
+    return set(key, std::string(value));
+  }
+
+
+
+  JsonObject &
+  JsonObject::set(const std::string &key, const std::vector<double> &values)
+  {
+    std::string list = "[";
+    for (unsigned int i = 0; i < values.size(); ++i)
+      list += (i > 0 ? ", " : "") + number(values[i]);
+    entries.emplace_back(key, list + "]");
+    return *this;
+  }
+
+
+
+  JsonObject &
+  JsonObject::set(const std::string &key, const std::vector<std::string> &values)
+  {
+    std::string list = "[";
+    for (unsigned int i = 0; i < values.size(); ++i)
+      list += (i > 0 ? ", " : "") + quoted(values[i]);
+    entries.emplace_back(key, list + "]");
+    return *this;
+  }
+
+
+
+  JsonObject &
+  JsonObject::set(const std::string &key, const JsonObject &value)
+  {
+    entries.emplace_back(key, "\x01" + value.str(0)); // mark: nested
+    return *this;
+  }
+
+
+
+  JsonObject &
+  JsonObject::append(const JsonObject &other)
+  {
+    entries.insert(entries.end(), other.entries.begin(), other.entries.end());
+    return *this;
+  }
+
+
+
+  std::string
+  JsonObject::str(const unsigned int indent) const
+  {
+    const std::string pad(indent + 2, ' ');
+    std::string       result = "{\n";
+    for (unsigned int i = 0; i < entries.size(); ++i)
+      {
+        std::string value = entries[i].second;
+        if (!value.empty() && value[0] == '\x01')
+          {
+            // Re-indent a nested object.
+            value.erase(0, 1);
+            std::string shifted;
+            for (const char c : value)
+              {
+                shifted += c;
+                if (c == '\n')
+                  shifted += pad;
+              }
+            value = shifted;
+          }
+        result += pad + quoted(entries[i].first) + ": " + value +
+                  (i + 1 < entries.size() ? ",\n" : "\n");
+      }
+    return result + std::string(indent, ' ') + "}";
+  }
+
+
+
+  OutputWriter::OutputWriter(const MPI_Comm     mpi_communicator,
+                             const std::string &directory)
+    : mpi_communicator(mpi_communicator)
+    , output_directory(directory)
+  {}
+
+
+
+  void
+  OutputWriter::create_directory() const
+  {
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      std::filesystem::create_directories(output_directory);
+    MPI_Barrier(mpi_communicator);
+  }
+
+
+
+  const std::string &
+  OutputWriter::directory() const
+  {
+    return output_directory;
+  }
+
+
+
+  void
+  OutputWriter::write_text_file(const std::string &name,
+                                const std::string &contents) const
+  {
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
+      return;
+    const std::string path = output_directory + "/" + name;
+    const std::string temporary = path + ".partial";
+    {
+      std::ofstream out(temporary);
+      out << contents;
+      AssertThrow(out.good(),
+                  ExcMessage("Writing <" + temporary + "> failed."));
+    }
+    std::filesystem::rename(temporary, path);
+  }
+
+
+
+  template <int dim>
+  void
+  OutputWriter::write_solution(const DataOut<dim> &data_out,
+                               const unsigned int  step,
+                               const double        time)
+  {
+    const unsigned int n_ranks =
+      Utilities::MPI::n_mpi_processes(mpi_communicator);
+    const unsigned int rank = Utilities::MPI::this_mpi_process(mpi_communicator);
+    const std::string  base =
+      "solution-" + Utilities::int_to_string(step, 4);
+
+    std::string record;
+    if (n_ranks == 1)
+      {
+        record = base + ".vtu";
+        std::ofstream out(output_directory + "/" + record);
+        data_out.write_vtu(out);
+      }
+    else
+      {
+        const std::string piece =
+          base + "." + Utilities::int_to_string(rank, 4) + ".vtu";
+        std::ofstream out(output_directory + "/" + piece);
+        data_out.write_vtu(out);
+        record = base + ".pvtu";
+        if (rank == 0)
+          {
+            std::vector<std::string> pieces;
+            for (unsigned int r = 0; r < n_ranks; ++r)
+              pieces.push_back(base + "." + Utilities::int_to_string(r, 4) +
+                               ".vtu");
+            std::ofstream master(output_directory + "/" + record);
+            data_out.write_pvtu_record(master, pieces);
+          }
+      }
+
+    pvd_records.emplace_back(time, record);
+    if (rank == 0)
+      {
+        std::ostringstream pvd;
+        DataOutBase::write_pvd_record(pvd, pvd_records);
+        write_text_file("solution.pvd", pvd.str());
+      }
+  }
+
+
+
+  template void
+  OutputWriter::write_solution(const DataOut<2> &, unsigned int, double);
+  template void
+  OutputWriter::write_solution(const DataOut<3> &, unsigned int, double);
+} // namespace ferroslosh

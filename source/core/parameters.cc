@@ -1,0 +1,828 @@
+#include <ferroslosh/core/parameters.h>
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/patterns.h>
+#include <deal.II/base/utilities.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace ferroslosh
+{
+  InputError::InputError(const std::string &message)
+    : std::runtime_error(message)
+  {}
+
+
+
+  void
+  throw_out_of_range(const std::string &entry,
+                     const std::string &value,
+                     const std::string &range)
+  {
+    throw InputError("The entry <" + entry + "> has the value <" + value +
+                     ">, but the allowed range is " + range + ".");
+  }
+
+
+
+  namespace
+  {
+    std::string
+    to_string(const double value)
+    {
+      std::ostringstream s;
+      s.precision(12);
+      s << value;
+      return s.str();
+    }
+
+
+
+    /** Require lower < value (open) or lower <= value (closed). */
+    void
+    require_above(const std::string &entry,
+                  const double       value,
+                  const double       lower,
+                  const bool         open,
+                  const std::string &unit = "")
+    {
+      if ((open && !(value > lower)) || (!open && !(value >= lower)))
+        throw_out_of_range(entry,
+                           to_string(value),
+                           std::string(open ? "(" : "[") + to_string(lower) +
+                             ", inf)" + (unit.empty() ? "" : " " + unit));
+    }
+
+
+
+    std::string
+    trim(const std::string &s)
+    {
+      const auto begin = s.find_first_not_of(" \t\r");
+      if (begin == std::string::npos)
+        return "";
+      const auto end = s.find_last_not_of(" \t\r");
+      return s.substr(begin, end - begin + 1);
+    }
+
+
+
+    /** The message of a deal.II exception without the source-code banner. */
+    std::string
+    message_of(const ExceptionBase &e)
+    {
+      std::ostringstream s;
+      e.print_info(s);
+      std::string text = trim(s.str());
+      // deal.II wraps long lines and starts with "    ": normalise blanks.
+      std::string result;
+      bool        blank = false;
+      for (const char c : text)
+        {
+          if (c == '\n' || c == ' ' || c == '\t')
+            {
+              blank = true;
+              continue;
+            }
+          if (blank && !result.empty())
+            result += ' ';
+          blank = false;
+          result += c;
+        }
+      return result;
+    }
+
+
+
+    /**
+     * Parse `lines` (the lines first_line, first_line+1, ... of `filename`)
+     * with deal.II's parser; empty lines in front keep its line numbers true.
+     */
+    void
+    parse_chunk(ParameterHandler  &prm,
+                const std::string &text,
+                const unsigned int first_line,
+                const std::string &filename)
+    {
+      std::istringstream in(std::string(first_line - 1, '\n') + text);
+      try
+        {
+          prm.parse_input(in, filename);
+        }
+      catch (const ExceptionBase &e)
+        {
+          throw InputError(message_of(e));
+        }
+    }
+
+
+
+    void
+    read_file_recursively(ParameterHandler              &prm,
+                          const std::filesystem::path   &path,
+                          std::vector<std::string>      &include_stack)
+    {
+      std::ifstream in(path);
+      if (!in)
+        throw InputError("Cannot open the parameter file <" + path.string() +
+                         ">.");
+      include_stack.push_back(std::filesystem::weakly_canonical(path));
+
+      std::string  chunk;
+      unsigned int chunk_start = 1;
+      unsigned int line_number = 0;
+      int          depth       = 0;
+      std::string  line;
+      while (std::getline(in, line))
+        {
+          ++line_number;
+          const std::string content = trim(line.substr(0, line.find('#')));
+          const bool        is_include =
+            content.rfind("include", 0) == 0 &&
+            (content.size() == 7 || content[7] == ' ' || content[7] == '\t');
+          if (content.rfind("subsection", 0) == 0)
+            ++depth;
+          else if (content == "end")
+            --depth;
+
+          if (!is_include)
+            {
+              chunk += line + '\n';
+              continue;
+            }
+
+          const std::string where =
+            path.string() + ":" + std::to_string(line_number) + ": ";
+          if (depth != 0)
+            throw InputError(where +
+                             "<include> is only allowed outside subsections.");
+
+          parse_chunk(prm, chunk, chunk_start, path.string());
+          chunk.clear();
+          chunk_start = line_number + 1;
+
+          const std::string name = trim(content.substr(7));
+          if (name.empty())
+            throw InputError(where + "<include> needs a file name.");
+          std::filesystem::path included(name);
+          if (included.is_relative())
+            {
+              const auto beside = path.parent_path() / included;
+              included = std::filesystem::exists(beside) ? beside : included;
+            }
+          if (!std::filesystem::exists(included))
+            throw InputError(where + "the include file <" + name +
+                             "> was found neither beside <" + path.string() +
+                             "> nor in the working directory.");
+          const std::string canonical =
+            std::filesystem::weakly_canonical(included);
+          if (std::find(include_stack.begin(),
+                        include_stack.end(),
+                        canonical) != include_stack.end())
+            throw InputError(where + "<" + name + "> includes itself.");
+          read_file_recursively(prm, included, include_stack);
+        }
+      if (depth != 0)
+        throw InputError(path.string() +
+                         ": the numbers of <subsection> and <end> differ.");
+      parse_chunk(prm, chunk, chunk_start, path.string());
+      include_stack.pop_back();
+    }
+  } // namespace
+
+
+
+  void
+  read_parameter_file(ParameterHandler &prm, const std::string &filename)
+  {
+    std::vector<std::string> include_stack;
+    read_file_recursively(prm, filename, include_stack);
+  }
+
+
+
+  std::string
+  join(const std::vector<std::string> &strings, const std::string &separator)
+  {
+    std::string result;
+    for (unsigned int i = 0; i < strings.size(); ++i)
+      result += (i > 0 ? separator : "") + strings[i];
+    return result;
+  }
+
+
+
+  std::vector<std::array<double, 3>>
+  parse_point_list(const std::string &text, const std::string &entry)
+  {
+    std::vector<std::array<double, 3>> points;
+    if (trim(text).empty())
+      return points;
+    for (const auto &item : Utilities::split_string_list(text, ';'))
+      {
+        const auto numbers = Utilities::split_string_list(item, ',');
+        if (numbers.size() < 2 || numbers.size() > 3)
+          throw InputError("The entry <" + entry + "> has the item <" + item +
+                           ">, but each item must be 2 or 3 numbers "
+                           "separated by ',' (items separated by ';').");
+        std::array<double, 3> point = {{0., 0., 0.}};
+        for (unsigned int d = 0; d < numbers.size(); ++d)
+          {
+            try
+              {
+                point[d] = Utilities::string_to_double(numbers[d]);
+              }
+            catch (...)
+              {
+                throw InputError("The entry <" + entry + "> has <" +
+                                 numbers[d] + ">, which is not a number.");
+              }
+          }
+        points.push_back(point);
+      }
+    return points;
+  }
+
+
+
+  // ---------------------------------------------------------------- Scene
+
+  bool
+  SceneParameters::has(const std::string &physics_name) const
+  {
+    return std::find(physics.begin(), physics.end(), physics_name) !=
+           physics.end();
+  }
+
+
+
+  void
+  SceneParameters::declare_parameters(ParameterHandler &prm)
+  {
+    const SceneParameters defaults;
+    prm.enter_subsection("Scene");
+    prm.declare_entry("Name",
+                      defaults.name,
+                      Patterns::Anything(),
+                      "Name of the scene; the default output directory is "
+                      "results/<Name>.");
+    prm.declare_entry(
+      "Physics",
+      join(defaults.physics, ", "),
+      Patterns::MultipleSelection("magnetics|flow|interface|surface tension"),
+      "The physics this scene builds (nothing else is assembled or stored): "
+      "magnetics (the scalar potential of Eq. 2.9), flow (Navier-Stokes in the "
+      "tank), interface (VOF), surface tension.");
+    prm.declare_entry("Coupling",
+                      defaults.coupling,
+                      Patterns::Selection("two-way|one-way|none"),
+                      "two-way: the field is re-solved with the moving fluid; "
+                      "one-way: the field of the initial state is kept "
+                      "(Sec. 2.3.2.5); none.");
+    prm.declare_entry("Dimension",
+                      std::to_string(defaults.dimension),
+                      Patterns::Integer(2, 3),
+                      "Space dimension: 2 (the sloshing plane) or 3.");
+    prm.leave_subsection();
+  }
+
+
+
+  void
+  SceneParameters::parse_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Scene");
+    name = prm.get("Name");
+    if (name.empty() || name.find('/') != std::string::npos)
+      throw_out_of_range("Scene/Name",
+                         name,
+                         "a non-empty name without '/'");
+    physics   = Utilities::split_string_list(prm.get("Physics"), ',');
+    coupling  = prm.get("Coupling");
+    dimension = prm.get_integer("Dimension");
+    prm.leave_subsection();
+  }
+
+
+
+  // ---------------------------------------------------------------- Geometry
+
+  void
+  GeometryParameters::declare_parameters(ParameterHandler &prm)
+  {
+    const GeometryParameters defaults;
+    prm.enter_subsection("Geometry");
+    prm.declare_entry("Tank length",
+                      to_string(defaults.tank_length),
+                      Patterns::Double(),
+                      "Inner length L_t of the tank along x (m), > 0. The tank "
+                      "is centred at the origin.");
+    prm.declare_entry("Tank height",
+                      to_string(defaults.tank_height),
+                      Patterns::Double(),
+                      "Inner height H_t of the tank along y (m), > 0.");
+    prm.declare_entry("Tank width",
+                      to_string(defaults.tank_width),
+                      Patterns::Double(),
+                      "Inner width of the tank along z (m), > 0; 3-D only.");
+    prm.declare_entry("Initial fluid",
+                      defaults.initial_fluid,
+                      Patterns::Selection("flat|level set|none"),
+                      "flat: a layer of depth <Fill depth> on the tank floor; "
+                      "level set: the fluid is where <Level set> < 0; none.");
+    prm.declare_entry("Fill depth",
+                      to_string(defaults.fill_depth),
+                      Patterns::Double(),
+                      "Depth D of the flat layer (m), in (0, Tank height).");
+    prm.declare_entry("Level set",
+                      defaults.level_set,
+                      Patterns::Anything(),
+                      "muParser expression of x, y (and z) in m; the fluid "
+                      "occupies the tank where it is negative. Every cell gets "
+                      "the exact volume fraction by sub-cell integration.");
+    prm.declare_entry("Domain factor",
+                      to_string(defaults.domain_factor),
+                      Patterns::Double(),
+                      "Size of the computational domain as a multiple of the "
+                      "box around tank, coil and magnets, >= 2 (Sec. 2.2.1.1: "
+                      "10 is converged).");
+    prm.declare_entry("Coil gap",
+                      to_string(defaults.coil_gap),
+                      Patterns::Double(),
+                      "Gap between the tank's inner wall and the coil (m), "
+                      ">= 0; the coil region of Eqs. (2.13)-(2.17) is the tank "
+                      "grown by this gap on every side (Sec. 2.3.2).");
+    prm.declare_entry("Coil turns",
+                      to_string(defaults.coil_turns),
+                      Patterns::Double(),
+                      "Number of turns N_turns of each winding, > 0.");
+    prm.declare_entry("Coil depth",
+                      to_string(defaults.coil_depth),
+                      Patterns::Double(),
+                      "Extent W_t of the coil along z (m), > 0, multiplying the "
+                      "2-D flux integrals (Sec. 2.3.2: 0.134).");
+    prm.leave_subsection();
+  }
+
+
+
+  void
+  GeometryParameters::parse_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Geometry");
+    tank_length   = prm.get_double("Tank length");
+    tank_height   = prm.get_double("Tank height");
+    tank_width    = prm.get_double("Tank width");
+    initial_fluid = prm.get("Initial fluid");
+    fill_depth    = prm.get_double("Fill depth");
+    level_set     = prm.get("Level set");
+    domain_factor = prm.get_double("Domain factor");
+    coil_gap      = prm.get_double("Coil gap");
+    coil_turns    = prm.get_double("Coil turns");
+    coil_depth    = prm.get_double("Coil depth");
+    prm.leave_subsection();
+
+    require_above("Geometry/Tank length", tank_length, 0, true, "m");
+    require_above("Geometry/Tank height", tank_height, 0, true, "m");
+    require_above("Geometry/Tank width", tank_width, 0, true, "m");
+    if (initial_fluid == "flat" &&
+        !(fill_depth > 0 && fill_depth < tank_height))
+      throw_out_of_range("Geometry/Fill depth",
+                         to_string(fill_depth),
+                         "(0, " + to_string(tank_height) +
+                           ") m, i.e. (0, Tank height)");
+    require_above("Geometry/Domain factor", domain_factor, 2, false);
+    require_above("Geometry/Coil gap", coil_gap, 0, false, "m");
+    require_above("Geometry/Coil turns", coil_turns, 0, true);
+    require_above("Geometry/Coil depth", coil_depth, 0, true, "m");
+  }
+
+
+
+  // ---------------------------------------------------------------- Magnets
+
+  void
+  MagnetParameters::declare_parameters(ParameterHandler &prm)
+  {
+    const MagnetParameters defaults;
+    prm.enter_subsection("Magnets");
+    prm.declare_entry(
+      "Arrangement",
+      defaults.arrangement,
+      Patterns::Selection("none|explicit|beside tank|above and below tank"),
+      "beside tank: Configs. 1-2 of Fig. 2.1b (one magnet left, one right of "
+      "the tank); above and below tank: Configs. 3-4; explicit: the lists "
+      "<Centres>, <Sizes>, <Remanent flux densities>; none.");
+    prm.declare_entry("Distance to tank",
+                      to_string(defaults.distance_to_tank),
+                      Patterns::Double(),
+                      "Distance d_m from the tank's inner wall to the nearest "
+                      "magnet face (m), > 0 and larger than <Coil gap> "
+                      "(Sec. 2.1: 0.04).");
+    prm.declare_entry("Height above surface",
+                      to_string(defaults.height_above_surface),
+                      Patterns::Double(),
+                      "beside tank: height h_m of the magnet centres above the "
+                      "initial free surface (m) (Sec. 2.1: 0.025).");
+    prm.declare_entry("Size",
+                      "0.0127, 0.0245, 0.3048",
+                      Patterns::List(Patterns::Double(0), 3, 3, ","),
+                      "Extents of each magnet (m): normal to the face that "
+                      "looks at the tank, along that face in the sloshing "
+                      "plane, and along z (Sec. 2.1: 30.48 x 2.45 x 1.27 cm "
+                      "bars; doc/magnets.md explains the default).");
+    prm.declare_entry("Magnetization",
+                      defaults.magnetization,
+                      Patterns::Selection("normal to face|along face"),
+                      "Direction of the remanent flux density: normal to the "
+                      "tank-facing face (poles on the large faces) or along "
+                      "it.");
+    prm.declare_entry("Poles",
+                      defaults.poles,
+                      Patterns::Selection("aligned|facing|away"),
+                      "aligned: both magnetized the same way (Configs. 1, 3); "
+                      "facing: north poles towards each other (Configs. 2, 4; "
+                      "Sec. 2.3.1.1); away: south poles towards each other. "
+                      "With <Magnetization = along face>, facing means the "
+                      "first (left/bottom) magnet along +x/+y and the second "
+                      "opposite.");
+    prm.declare_entry("Remanence",
+                      to_string(defaults.remanence),
+                      Patterns::Double(),
+                      "Magnitude of the remanent flux density B0 (T), > 0 "
+                      "(ferrite: 0.38).");
+    prm.declare_entry("Centres",
+                      defaults.centres,
+                      Patterns::Anything(),
+                      "explicit: magnet centres (m), 'x, y[, z]; x, y[, z]; "
+                      "...'.");
+    prm.declare_entry("Sizes",
+                      defaults.sizes,
+                      Patterns::Anything(),
+                      "explicit: magnet extents along x, y[, z] (m), one item "
+                      "per magnet, each > 0.");
+    prm.declare_entry("Remanent flux densities",
+                      defaults.remanences,
+                      Patterns::Anything(),
+                      "explicit: remanent flux density vectors B0 (T), one item "
+                      "per magnet.");
+    prm.leave_subsection();
+  }
+
+
+
+  void
+  MagnetParameters::parse_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Magnets");
+    arrangement          = prm.get("Arrangement");
+    distance_to_tank     = prm.get_double("Distance to tank");
+    height_above_surface = prm.get_double("Height above surface");
+    const auto s =
+      Utilities::string_to_double(Utilities::split_string_list(prm.get("Size")));
+    for (unsigned int d = 0; d < 3; ++d)
+      size[d] = s[d];
+    magnetization = prm.get("Magnetization");
+    poles         = prm.get("Poles");
+    remanence     = prm.get_double("Remanence");
+    centres       = prm.get("Centres");
+    sizes         = prm.get("Sizes");
+    remanences    = prm.get("Remanent flux densities");
+    prm.leave_subsection();
+
+    if (arrangement == "beside tank" || arrangement == "above and below tank")
+      {
+        require_above("Magnets/Distance to tank", distance_to_tank, 0, true,
+                      "m");
+        for (unsigned int d = 0; d < 3; ++d)
+          require_above("Magnets/Size", size[d], 0, true, "m (each extent)");
+        require_above("Magnets/Remanence", remanence, 0, true, "T");
+      }
+  }
+
+
+
+  namespace
+  {
+    /** Open boxes overlap (touching faces do not count). */
+    bool
+    boxes_overlap(const std::array<double, 3> &c1,
+                  const std::array<double, 3> &s1,
+                  const std::array<double, 3> &c2,
+                  const std::array<double, 3> &s2,
+                  const unsigned int           n_dims)
+    {
+      const double tolerance = 1e-12;
+      for (unsigned int d = 0; d < n_dims; ++d)
+        if (std::abs(c1[d] - c2[d]) >= 0.5 * (s1[d] + s2[d]) - tolerance)
+          return false;
+      return true;
+    }
+  } // namespace
+
+
+
+  std::vector<MagnetParameters::Magnet>
+  MagnetParameters::make_magnets(const GeometryParameters &geometry) const
+  {
+    std::vector<Magnet> magnets;
+    const double        L = geometry.tank_length, H = geometry.tank_height;
+
+    if (arrangement == "explicit")
+      {
+        const auto c = parse_point_list(centres, "Magnets/Centres");
+        const auto s = parse_point_list(sizes, "Magnets/Sizes");
+        const auto b = parse_point_list(remanences,
+                                        "Magnets/Remanent flux densities");
+        if (c.size() != s.size() || c.size() != b.size())
+          throw InputError(
+            "The entries <Magnets/Centres>, <Magnets/Sizes> and "
+            "<Magnets/Remanent flux densities> must list the same number of "
+            "magnets, but list " +
+            std::to_string(c.size()) + ", " + std::to_string(s.size()) +
+            " and " + std::to_string(b.size()) + ".");
+        for (unsigned int m = 0; m < c.size(); ++m)
+          {
+            Magnet magnet{c[m], s[m], b[m]};
+            if (magnet.size[2] == 0)
+              magnet.size[2] = size[2];
+            for (unsigned int d = 0; d < 3; ++d)
+              if (!(magnet.size[d] > 0))
+                throw_out_of_range("Magnets/Sizes",
+                                   sizes,
+                                   "(0, inf) m for every extent");
+            magnets.push_back(magnet);
+          }
+      }
+    else if (arrangement == "beside tank" ||
+             arrangement == "above and below tank")
+      {
+        const bool         beside = (arrangement == "beside tank");
+        const unsigned int normal = beside ? 0 : 1; // axis towards the tank
+        const unsigned int along  = beside ? 1 : 0;
+        const unsigned int axis =
+          (magnetization == "normal to face") ? normal : along;
+
+        std::array<double, 3> extent;
+        extent[normal] = size[0];
+        extent[along]  = size[1];
+        extent[2]      = size[2];
+
+        const double half_tank = 0.5 * (beside ? L : H);
+        const double offset = half_tank + distance_to_tank + 0.5 * size[0];
+        const double along_position =
+          beside ? -0.5 * H + geometry.fill_depth + height_above_surface : 0.;
+
+        for (const int side : {-1, +1})
+          {
+            Magnet magnet;
+            magnet.centre         = {{0., 0., 0.}};
+            magnet.centre[normal] = side * offset;
+            magnet.centre[along]  = along_position;
+            magnet.size           = extent;
+            magnet.remanent_flux_density = {{0., 0., 0.}};
+            double sign = +1;
+            if (poles == "facing")
+              sign = (side < 0 ? +1 : -1);
+            else if (poles == "away")
+              sign = (side < 0 ? -1 : +1);
+            magnet.remanent_flux_density[axis] = sign * remanence;
+            magnets.push_back(magnet);
+          }
+      }
+
+    // The coil region: nothing magnetic may sit inside the winding.
+    const std::array<double, 3> coil_centre = {{0., 0., 0.}};
+    const std::array<double, 3> coil_size   = {
+      {L + 2 * geometry.coil_gap,
+       H + 2 * geometry.coil_gap,
+       geometry.tank_width + 2 * geometry.coil_gap}};
+    const unsigned int n_dims = 2; // overlap in the sloshing plane
+    for (unsigned int m = 0; m < magnets.size(); ++m)
+      {
+        const auto &a = magnets[m];
+        if (boxes_overlap(a.centre, a.size, coil_centre, coil_size, n_dims))
+          throw InputError(
+            "Magnet " + std::to_string(m + 1) +
+            " (centre " + to_string(a.centre[0]) + ", " +
+            to_string(a.centre[1]) + " m, size " + to_string(a.size[0]) +
+            " x " + to_string(a.size[1]) +
+            " m) overlaps the tank or the coil around it (the tank grown by "
+            "<Geometry/Coil gap>); move it out (<Magnets/Distance to tank> "
+            "must exceed <Geometry/Coil gap>, explicit centres must keep the "
+            "magnet outside |x| < " +
+            to_string(0.5 * coil_size[0]) + ", |y| < " +
+            to_string(0.5 * coil_size[1]) + " m).");
+        for (unsigned int n = 0; n < m; ++n)
+          if (boxes_overlap(
+                a.centre, a.size, magnets[n].centre, magnets[n].size, n_dims))
+            throw InputError("Magnets " + std::to_string(n + 1) + " and " +
+                             std::to_string(m + 1) +
+                             " overlap; the entries of <Magnets> must place "
+                             "them apart.");
+      }
+    return magnets;
+  }
+
+
+
+  // ---------------------------------------------------------------- Materials
+
+  void
+  MaterialParameters::declare_parameters(ParameterHandler &prm)
+  {
+    const MaterialParameters defaults;
+    prm.enter_subsection("Ferrofluid");
+    prm.declare_entry("Susceptibility",
+                      to_string(defaults.susceptibility),
+                      Patterns::Double(),
+                      "Initial magnetic susceptibility chi of the ferrofluid, "
+                      ">= 0 (EFH3: 3.52), M = chi H, Eq. (2.8).");
+    prm.declare_entry("Density",
+                      to_string(defaults.ferrofluid_density),
+                      Patterns::Double(),
+                      "Density of the ferrofluid (kg/m^3), > 0 (EFH3: 1420).");
+    prm.declare_entry("Viscosity",
+                      to_string(defaults.ferrofluid_viscosity),
+                      Patterns::Double(),
+                      "Dynamic viscosity of the ferrofluid (Pa s), >= 0 "
+                      "(EFH3: 0.012).");
+    prm.declare_entry("Surface tension",
+                      to_string(defaults.surface_tension),
+                      Patterns::Double(),
+                      "Surface tension coefficient (N/m), >= 0 (EFH3: "
+                      "0.02415).");
+    prm.leave_subsection();
+    prm.enter_subsection("Gas");
+    prm.declare_entry("Density",
+                      to_string(defaults.gas_density),
+                      Patterns::Double(),
+                      "Density of the gas above the fluid (kg/m^3), > 0.");
+    prm.declare_entry("Viscosity",
+                      to_string(defaults.gas_viscosity),
+                      Patterns::Double(),
+                      "Dynamic viscosity of the gas (Pa s), >= 0.");
+    prm.leave_subsection();
+  }
+
+
+
+  void
+  MaterialParameters::parse_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Ferrofluid");
+    susceptibility       = prm.get_double("Susceptibility");
+    ferrofluid_density   = prm.get_double("Density");
+    ferrofluid_viscosity = prm.get_double("Viscosity");
+    surface_tension      = prm.get_double("Surface tension");
+    prm.leave_subsection();
+    prm.enter_subsection("Gas");
+    gas_density   = prm.get_double("Density");
+    gas_viscosity = prm.get_double("Viscosity");
+    prm.leave_subsection();
+
+    require_above("Ferrofluid/Susceptibility", susceptibility, 0, false);
+    require_above("Ferrofluid/Density", ferrofluid_density, 0, true, "kg/m^3");
+    require_above("Ferrofluid/Viscosity", ferrofluid_viscosity, 0, false,
+                  "Pa s");
+    require_above("Ferrofluid/Surface tension", surface_tension, 0, false,
+                  "N/m");
+    require_above("Gas/Density", gas_density, 0, true, "kg/m^3");
+    require_above("Gas/Viscosity", gas_viscosity, 0, false, "Pa s");
+  }
+
+
+
+  // ---------------------------------------------------------------- Mesh
+
+  void
+  MeshParameters::declare_parameters(ParameterHandler &prm)
+  {
+    const MeshParameters defaults;
+    prm.enter_subsection("Mesh");
+    prm.declare_entry("Tank cells",
+                      "80, 80",
+                      Patterns::List(Patterns::Integer(1), 2, 3, ","),
+                      "Cells of the tank's structured block along x, y (and z "
+                      "in 3-D), each >= 1 (Sec. 2.3.2: 80 x 80). Their size "
+                      "also sets the cells around the tank and the magnets.");
+    prm.declare_entry("Far field growth ratio",
+                      to_string(defaults.growth_ratio),
+                      Patterns::Double(),
+                      "Ratio of neighbouring cell sizes from the box around "
+                      "tank and magnets out to the domain boundary, in [1, 2].");
+    prm.leave_subsection();
+  }
+
+
+
+  void
+  MeshParameters::parse_parameters(ParameterHandler &prm,
+                                   const unsigned int dimension)
+  {
+    prm.enter_subsection("Mesh");
+    const auto cells =
+      Utilities::string_to_int(Utilities::split_string_list(prm.get("Tank cells")));
+    growth_ratio = prm.get_double("Far field growth ratio");
+    prm.leave_subsection();
+
+    if (cells.size() < dimension)
+      throw InputError("The entry <Mesh/Tank cells> lists " +
+                       std::to_string(cells.size()) + " numbers, but a " +
+                       std::to_string(dimension) + "-D scene needs " +
+                       std::to_string(dimension) + ".");
+    tank_cells.assign(cells.begin(), cells.end());
+    tank_cells.resize(3, tank_cells.back());
+    if (!(growth_ratio >= 1 && growth_ratio <= 2))
+      throw_out_of_range("Mesh/Far field growth ratio",
+                         to_string(growth_ratio),
+                         "[1, 2]");
+  }
+
+
+
+  // ---------------------------------------------------------------- Output
+
+  void
+  OutputParameters::declare_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Output");
+    prm.declare_entry("Output directory",
+                      "",
+                      Patterns::Anything(),
+                      "Folder for every file the run writes; empty means "
+                      "results/<Scene/Name>. Never 'output' (deal.II's test "
+                      "runner reserves that name).");
+    prm.declare_entry("Write graphics",
+                      "true",
+                      Patterns::Bool(),
+                      "Write solution-NNNN.vtu (.pvtu in parallel) and "
+                      "solution.pvd for ParaView.");
+    prm.declare_entry("Subdivisions",
+                      "1",
+                      Patterns::Integer(1, 4),
+                      "Each cell is written as Subdivisions^dim patches, in "
+                      "[1, 4]; 2 shows the quadratic variation of psi within "
+                      "a cell at four times the file size.");
+    prm.declare_entry("Print timing",
+                      "true",
+                      Patterns::Bool(),
+                      "Print wall times on the screen (they are always in "
+                      "summary.json).");
+    prm.declare_entry("Field line start",
+                      "-0.09, 0",
+                      Patterns::List(Patterns::Double(), 2, 3, ","),
+                      "First point of the segment sampled into field_line.csv "
+                      "(m).");
+    prm.declare_entry("Field line end",
+                      "0.09, 0",
+                      Patterns::List(Patterns::Double(), 2, 3, ","),
+                      "Last point of the segment (m).");
+    prm.declare_entry("Field line points",
+                      "0",
+                      Patterns::Integer(0),
+                      "Number of equidistant samples in field_line.csv "
+                      "(x, y, Bx, By, Hx, Hy); 0 writes no field line, "
+                      "otherwise >= 2.");
+    prm.leave_subsection();
+  }
+
+
+
+  void
+  OutputParameters::parse_parameters(ParameterHandler      &prm,
+                                     const SceneParameters &scene)
+  {
+    prm.enter_subsection("Output");
+    directory      = prm.get("Output directory");
+    write_graphics = prm.get_bool("Write graphics");
+    print_timing   = prm.get_bool("Print timing");
+    subdivisions   = prm.get_integer("Subdivisions");
+    const auto start = Utilities::string_to_double(
+      Utilities::split_string_list(prm.get("Field line start")));
+    const auto end = Utilities::string_to_double(
+      Utilities::split_string_list(prm.get("Field line end")));
+    field_line_start = {{0., 0., 0.}};
+    field_line_end   = {{0., 0., 0.}};
+    for (unsigned int d = 0; d < start.size(); ++d)
+      field_line_start[d] = start[d];
+    for (unsigned int d = 0; d < end.size(); ++d)
+      field_line_end[d] = end[d];
+    field_line_points = prm.get_integer("Field line points");
+    prm.leave_subsection();
+
+    if (directory.empty())
+      directory = "results/" + scene.name;
+    if (std::filesystem::path(directory).filename() == "output")
+      throw_out_of_range("Output/Output directory",
+                         directory,
+                         "any folder not named 'output'");
+    if (field_line_points == 1)
+      throw_out_of_range("Output/Field line points", "1", "0 or >= 2");
+  }
+
+} // namespace ferroslosh

@@ -1,0 +1,302 @@
+#include <deal.II/base/utilities.h>
+
+#include <deal.II/numerics/data_out.h>
+
+#include <ferroslosh/core/initial_fluid.h>
+#include <ferroslosh/coupling/coupled_harvester.h>
+#include <ferroslosh/magnetic/magnetic_problem.h>
+
+#include <iomanip>
+#include <sstream>
+
+namespace ferroslosh
+{
+  namespace
+  {
+    template <int dim>
+    Point<dim>
+    to_point(const std::array<double, 3> &x)
+    {
+      Point<dim> p;
+      for (unsigned int d = 0; d < dim; ++d)
+        p[d] = x[d];
+      return p;
+    }
+
+    template <int dim>
+    std::vector<double>
+    to_vector(const Tensor<1, dim> &t)
+    {
+      std::vector<double> v(dim);
+      for (unsigned int d = 0; d < dim; ++d)
+        v[d] = t[d];
+      return v;
+    }
+  } // namespace
+
+
+
+  template <int dim>
+  CoupledHarvester<dim>::CoupledHarvester(const MPI_Comm mpi_communicator,
+                                          const HarvesterParameters &parameters)
+    : mpi_communicator(mpi_communicator)
+    , parameters(parameters)
+    , pcout(std::cout, Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+    , timer(mpi_communicator,
+            pcout,
+            TimerOutput::never,
+            TimerOutput::wall_times)
+    , triangulation(mpi_communicator,
+                    Triangulation<dim>::limit_level_difference_at_vertices)
+    , layout(parameters.geometry, parameters.magnets)
+    , tank(layout.tank.get_boundary_points().first,
+           layout.tank.get_boundary_points().second,
+           parameters.mesh.tank_cells)
+    , writer(mpi_communicator, parameters.output.directory)
+  {}
+
+
+
+  template <int dim>
+  CoupledHarvester<dim>::~CoupledHarvester() = default;
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::make_mesh()
+  {
+    TimerOutput::Scope scope(timer, "mesh");
+    create_harvester_mesh(triangulation, layout, parameters.mesh);
+
+    std::vector<unsigned int> count(4, 0);
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        ++count[cell->material_id()];
+    std::vector<unsigned int> total(4);
+    Utilities::MPI::sum(count, mpi_communicator, total);
+
+    pcout << "Mesh: " << triangulation.n_global_active_cells()
+          << " cells (tank " << total[MaterialId::tank] << ", magnets "
+          << total[MaterialId::magnet] << ", coil gap "
+          << total[MaterialId::coil_gap] << ", air " << total[MaterialId::air]
+          << ")" << std::endl;
+    std::ostringstream extent;
+    extent << std::setprecision(6);
+    for (unsigned int d = 0; d < dim; ++d)
+      extent << (d > 0 ? " x " : "") << layout.domain.side_length(d);
+    pcout << "Domain: " << extent.str() << " m (factor "
+          << parameters.geometry.domain_factor << " of the box around tank, "
+          << "coil and magnets)" << std::endl;
+
+    JsonObject mesh;
+    mesh.set("cells", static_cast<unsigned long long>(
+                        triangulation.n_global_active_cells()))
+      .set("tank_cells", total[MaterialId::tank])
+      .set("magnet_cells", total[MaterialId::magnet])
+      .set("domain_size_m", to_vector(Tensor<1, dim>(
+                              layout.domain.get_boundary_points().second -
+                              layout.domain.get_boundary_points().first)));
+    results.set("mesh", mesh);
+  }
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::solve_magnetics()
+  {
+    magnetics = std::make_unique<MagneticProblem<dim>>(
+      mpi_communicator,
+      triangulation,
+      layout,
+      tank,
+      parameters.magnets,
+      parameters.materials.susceptibility,
+      parameters.magnetics);
+    {
+      TimerOutput::Scope scope(timer, "magnetics: setup");
+      magnetics->setup_dofs();
+    }
+    pcout << "Magnetic problem: " << magnetics->n_dofs() << " DoFs (Q2)"
+          << std::endl;
+    {
+      TimerOutput::Scope scope(timer, "magnetics: assembly");
+      magnetics->assemble_system(volume_fraction);
+    }
+    {
+      TimerOutput::Scope scope(timer, "magnetics: preconditioner");
+      magnetics->build_preconditioner();
+    }
+    typename MagneticProblem<dim>::SolverReport report;
+    {
+      TimerOutput::Scope scope(timer, "magnetics: solve");
+      report = magnetics->solve();
+    }
+    pcout << "Magnetic solve: " << report.iterations << " CG iterations"
+          << std::endl;
+
+    // Eqs. (2.13)-(2.17): the flux integrals over the coil region and the
+    // flux linked by each winding, N W_t / H_t int B_y (horizontal) and
+    // N W_t / L_t int B_x (vertical), as the dissertation evaluates them.
+    const auto   flux = magnetics->flux_integrals(layout.coil_region);
+    const auto  &g    = parameters.geometry;
+    const double linkage_horizontal =
+      g.coil_turns * g.coil_depth / g.tank_height * flux.flux_density[1];
+    const double linkage_vertical =
+      g.coil_turns * g.coil_depth / g.tank_length * flux.flux_density[0];
+    const Tensor<1, dim> kelvin = magnetics->total_kelvin_force();
+
+    pcout << std::scientific << std::setprecision(6)
+          << "Flux integrals over the coil region: int Bx = "
+          << flux.flux_density[0] << " T m^2, int By = "
+          << flux.flux_density[1] << " T m^2" << std::endl
+          << "  of which mu0 int Mx = " << flux.magnetization_part[0]
+          << ", mu0 int My = " << flux.magnetization_part[1] << " T m^2"
+          << std::endl
+          << "Flux linkage: horizontal winding " << linkage_horizontal
+          << " Wb, vertical winding " << linkage_vertical << " Wb" << std::endl
+          << "Kelvin force on the fluid: " << kelvin[0] << ", " << kelvin[1]
+          << " N/m" << std::endl
+          << std::defaultfloat;
+
+    JsonObject magnetic;
+    magnetic.set("dofs", static_cast<unsigned long long>(magnetics->n_dofs()))
+      .set("cg_iterations", report.iterations)
+      .set("final_residual", report.final_residual)
+      .set("flux_integral_Bx_Tm2", flux.flux_density[0])
+      .set("flux_integral_By_Tm2", flux.flux_density[1])
+      .set("flux_integral_mu0Mx_Tm2", flux.magnetization_part[0])
+      .set("flux_integral_mu0My_Tm2", flux.magnetization_part[1])
+      .set("flux_linkage_horizontal_Wb", linkage_horizontal)
+      .set("flux_linkage_vertical_Wb", linkage_vertical)
+      .set("kelvin_force_N_per_m", to_vector(kelvin));
+    results.set("magnetics", magnetic);
+  }
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::write_field_line() const
+  {
+    const auto        &o = parameters.output;
+    const unsigned int n = o.field_line_points;
+    if (n == 0 || !magnetics)
+      return;
+    const Point<dim> a = to_point<dim>(o.field_line_start);
+    const Point<dim> b = to_point<dim>(o.field_line_end);
+    std::vector<Point<dim>> points(n);
+    for (unsigned int i = 0; i < n; ++i)
+      points[i] = a + (double(i) / (n - 1)) * (b - a);
+    const auto samples = magnetics->field_at_points(points);
+
+    std::ostringstream csv;
+    csv << "# field along the segment of <Output/Field line start/end>; "
+           "x, y in m, B in T, H in A/m\n"
+        << "x,y,Bx,By,Hx,Hy\n"
+        << std::scientific << std::setprecision(10);
+    for (unsigned int i = 0; i < n; ++i)
+      csv << points[i][0] << ',' << points[i][1] << ','
+          << samples[i].flux_density[0] << ',' << samples[i].flux_density[1]
+          << ',' << samples[i].magnetic_field[0] << ','
+          << samples[i].magnetic_field[1] << '\n';
+    writer.write_text_file("field_line.csv", csv.str());
+    pcout << "Wrote " << writer.directory() << "/field_line.csv (" << n
+          << " points)" << std::endl;
+  }
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::write_graphics()
+  {
+    if (!parameters.output.write_graphics)
+      return;
+    TimerOutput::Scope scope(timer, "output");
+    DataOut<dim>       data_out;
+    data_out.attach_triangulation(triangulation);
+    if (magnetics)
+      magnetics->attach_output(data_out);
+    Vector<float> subdomain(triangulation.n_active_cells());
+    subdomain = triangulation.locally_owned_subdomain();
+    data_out.add_data_vector(subdomain, "subdomain");
+    data_out.build_patches(parameters.output.subdivisions);
+    DataOutBase::VtkFlags flags;
+    flags.compression_level = DataOutBase::VtkFlags::best_speed;
+    data_out.set_flags(flags);
+    writer.write_solution(data_out, 0, 0.);
+    pcout << "Wrote " << writer.directory() << "/solution.pvd" << std::endl;
+  }
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::write_summary() const
+  {
+    JsonObject summary;
+    summary.set("scene", parameters.scene.name)
+      .set("physics", parameters.scene.physics)
+      .set("dimension", dim)
+      .set("mpi_ranks", Utilities::MPI::n_mpi_processes(mpi_communicator));
+
+    JsonObject timing;
+    for (const auto &[section, seconds] :
+         timer.get_summary_data(TimerOutput::total_wall_time))
+      timing.set(section, seconds);
+    timing.set("total", wall_clock.wall_time());
+    Utilities::System::MemoryStats memory;
+    Utilities::System::get_memory_stats(memory);
+
+    summary.append(results)
+      .set("wall_time_s", timing)
+      .set("peak_memory_MB_rank0", memory.VmHWM / 1024.);
+    writer.write_text_file("summary.json", summary.str() + "\n");
+  }
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::run()
+  {
+    wall_clock.restart();
+    pcout << "ferroslosh: scene <" << parameters.scene.name << ">, " << dim
+          << "-D, physics: "
+          << join(parameters.scene.physics, ", ")
+          << ", on " << Utilities::MPI::n_mpi_processes(mpi_communicator)
+          << " MPI rank(s)" << std::endl;
+    writer.create_directory();
+    make_mesh();
+
+    {
+      TimerOutput::Scope scope(timer, "initial fluid");
+      volume_fraction = initial_volume_fractions(tank, parameters.geometry);
+    }
+    double fluid_volume = 0;
+    for (const double f : volume_fraction)
+      fluid_volume += f * tank.cell_volume();
+    pcout << "Initial fluid: " << parameters.geometry.initial_fluid
+          << ", volume " << std::scientific << std::setprecision(8)
+          << fluid_volume << (dim == 2 ? " m^2" : " m^3") << std::defaultfloat
+          << std::endl;
+    results.set("fluid_volume", fluid_volume);
+
+    if (parameters.scene.has("magnetics"))
+      solve_magnetics();
+    write_field_line();
+    write_graphics();
+    write_summary();
+    pcout << "Wrote " << writer.directory() << "/summary.json" << std::endl;
+    if (parameters.output.print_timing)
+      pcout << "Wall time: " << std::fixed << std::setprecision(2)
+            << wall_clock.wall_time() << " s" << std::defaultfloat << std::endl;
+  }
+
+
+
+  template class CoupledHarvester<2>;
+  template class CoupledHarvester<3>;
+} // namespace ferroslosh

@@ -1,0 +1,88 @@
+#include <ferroslosh/core/harvester_mesh.h>
+#include <ferroslosh/coupling/harvester_parameters.h>
+
+namespace ferroslosh
+{
+  void
+  HarvesterParameters::declare_parameters(ParameterHandler &prm)
+  {
+    SceneParameters::declare_parameters(prm);
+    GeometryParameters::declare_parameters(prm);
+    MagnetParameters::declare_parameters(prm);
+    MaterialParameters::declare_parameters(prm);
+    MeshParameters::declare_parameters(prm);
+    MagneticParameters::declare_parameters(prm);
+    OutputParameters::declare_parameters(prm);
+  }
+
+
+
+  namespace
+  {
+    template <int dim>
+    void
+    check_field_line(const HarvesterParameters &p)
+    {
+      if (p.output.field_line_points == 0)
+        return;
+      const HarvesterLayout<dim> layout(p.geometry, p.magnets);
+      for (const auto &end : {p.output.field_line_start, p.output.field_line_end})
+        {
+          Point<dim> point;
+          for (unsigned int d = 0; d < dim; ++d)
+            point[d] = end[d];
+          if (!layout.domain.point_inside(point))
+            throw InputError(
+              "The entries <Output/Field line start> and <Output/Field line "
+              "end> must lie inside the computational domain, x in [" +
+              std::to_string(layout.domain.lower_bound(0)) + ", " +
+              std::to_string(layout.domain.upper_bound(0)) + "], y in [" +
+              std::to_string(layout.domain.lower_bound(1)) + ", " +
+              std::to_string(layout.domain.upper_bound(1)) + "] m.");
+        }
+    }
+  } // namespace
+
+
+
+  void
+  HarvesterParameters::parse_parameters(ParameterHandler &prm)
+  {
+    scene.parse_parameters(prm);
+    geometry.parse_parameters(prm);
+    magnet_parameters.parse_parameters(prm);
+    materials.parse_parameters(prm);
+    mesh.parse_parameters(prm, scene.dimension);
+    magnetics.parse_parameters(prm);
+    output.parse_parameters(prm, scene);
+
+    for (const auto &physics : scene.physics)
+      if (physics != "magnetics")
+        throw InputError(
+          "The entry <Scene/Physics> asks for <" + physics +
+          ">, which this version of ferroslosh does not provide yet; the "
+          "available physics is: magnetics.");
+    if (scene.physics.empty())
+      throw InputError("The entry <Scene/Physics> is empty; name at least "
+                       "one of: magnetics.");
+
+    magnets = magnet_parameters.make_magnets(geometry);
+    if (scene.dimension == 2)
+      check_field_line<2>(*this);
+    else
+      check_field_line<3>(*this);
+  }
+
+
+
+  HarvesterParameters
+  HarvesterParameters::read(const std::string &filename)
+  {
+    ParameterHandler prm;
+    declare_parameters(prm);
+    read_parameter_file(prm, filename);
+    HarvesterParameters parameters;
+    parameters.parse_parameters(prm);
+    return parameters;
+  }
+} // namespace ferroslosh

@@ -1,0 +1,656 @@
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/trilinos_solver.h>
+
+#include <deal.II/dofs/dof_tools.h>
+
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
+
+#include <ferroslosh/magnetic/magnetic_problem.h>
+
+#include <limits>
+
+namespace ferroslosh
+{
+  template <int dim>
+  MagneticProblem<dim>::MagneticProblem(
+    const MPI_Comm                               mpi_communicator,
+    const Triangulation<dim>                    &triangulation,
+    const HarvesterLayout<dim>                  &layout,
+    const TankBlock<dim>                        &tank,
+    const std::vector<MagnetParameters::Magnet> &magnets,
+    const double                                 susceptibility,
+    const MagneticParameters                    &parameters)
+    : mpi_communicator(mpi_communicator)
+    , triangulation(triangulation)
+    , layout(layout)
+    , tank(tank)
+    , magnets(magnets)
+    , fluid_susceptibility(susceptibility)
+    , parameters(parameters)
+    , fe(2)
+    , dof_handler(triangulation)
+    , tank_susceptibility(tank.n_cells(), 0.)
+    , tank_volume_fraction(tank.n_cells(), 0.)
+  {}
+
+
+
+  template <int dim>
+  double
+  MagneticProblem<dim>::averaged_susceptibility(
+    const double volume_fraction) const
+  {
+    const double f = volume_fraction, chi = fluid_susceptibility;
+    if (parameters.susceptibility_averaging == "arithmetic")
+      return f * chi;
+    return f * chi / (1. + (1. - f) * chi);
+  }
+
+
+
+  template <int dim>
+  double
+  MagneticProblem<dim>::cell_susceptibility(
+    const typename Triangulation<dim>::active_cell_iterator &cell) const
+  {
+    if (cell->material_id() != MaterialId::tank)
+      return 0.;
+    return tank_susceptibility[tank.index_of(cell->center())];
+  }
+
+
+
+  template <int dim>
+  Tensor<1, dim>
+  MagneticProblem<dim>::cell_remanence(
+    const typename Triangulation<dim>::active_cell_iterator &cell) const
+  {
+    Tensor<1, dim> b0;
+    if (cell->material_id() != MaterialId::magnet)
+      return b0;
+    const int m = layout.magnet_containing(cell->center());
+    Assert(m >= 0, ExcInternalError());
+    for (unsigned int d = 0; d < dim; ++d)
+      b0[d] = magnets[m].remanent_flux_density[d];
+    return b0;
+  }
+
+
+
+  template <int dim>
+  void
+  MagneticProblem<dim>::setup_dofs()
+  {
+    dof_handler.distribute_dofs(fe);
+    locally_owned_dofs = dof_handler.locally_owned_dofs();
+    DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant_dofs);
+
+    // Eq. (2.11): psi = 0 at the centre of the top boundary. The DoF chosen
+    // is the one on the top boundary nearest to that point (ties go to the
+    // smaller x), decided from coordinates so that every partition pins the
+    // same point.
+    std::map<types::global_dof_index, Point<dim>> support_points;
+    DoFTools::map_dofs_to_support_points(MappingQ1<dim>(),
+                                         dof_handler,
+                                         support_points);
+    const double top    = layout.domain.upper_bound(1);
+    const double height = layout.domain.side_length(1);
+    Point<dim>   target = layout.domain.center();
+    target[1]           = top;
+    std::array<double, 3> best = {{std::numeric_limits<double>::max(),
+                                   std::numeric_limits<double>::max(),
+                                   -1.}};
+    for (const auto &[index, point] : support_points)
+      if (locally_owned_dofs.is_element(index) &&
+          std::abs(point[1] - top) < 1e-12 * height)
+        {
+          const double distance = point.distance(target);
+          if (distance < best[0] ||
+              (distance == best[0] && point[0] < best[1]))
+            best = {{distance, point[0], double(index)}};
+        }
+    const auto candidates = Utilities::MPI::all_gather(mpi_communicator, best);
+    for (const auto &c : candidates)
+      if (c[0] < best[0] || (c[0] == best[0] && c[1] < best[1]))
+        best = c;
+    const auto pinned_dof = static_cast<types::global_dof_index>(best[2]);
+
+    constraints.clear();
+    constraints.reinit(locally_relevant_dofs);
+    DoFTools::make_hanging_node_constraints(dof_handler, constraints);
+    if (locally_relevant_dofs.is_element(pinned_dof))
+      constraints.add_line(pinned_dof);
+    constraints.close();
+
+    DynamicSparsityPattern dsp(locally_relevant_dofs);
+    DoFTools::make_sparsity_pattern(dof_handler, dsp, constraints, false);
+    SparsityTools::distribute_sparsity_pattern(dsp,
+                                               locally_owned_dofs,
+                                               mpi_communicator,
+                                               locally_relevant_dofs);
+    system_matrix.reinit(locally_owned_dofs,
+                         locally_owned_dofs,
+                         dsp,
+                         mpi_communicator);
+    system_rhs.reinit(locally_owned_dofs, mpi_communicator);
+    solution.reinit(locally_owned_dofs, mpi_communicator);
+    locally_relevant_solution.reinit(locally_owned_dofs,
+                                     locally_relevant_dofs,
+                                     mpi_communicator);
+    preconditioner.reset();
+  }
+
+
+
+  template <int dim>
+  void
+  MagneticProblem<dim>::assemble_system(
+    const std::vector<double> &volume_fraction)
+  {
+    AssertDimension(volume_fraction.size(), tank.n_cells());
+    tank_volume_fraction = volume_fraction;
+    for (unsigned int i = 0; i < volume_fraction.size(); ++i)
+      tank_susceptibility[i] = averaged_susceptibility(volume_fraction[i]);
+
+    system_matrix = 0;
+    system_rhs    = 0;
+
+    const QGauss<dim>     quadrature(fe.degree + 1);
+    const QGauss<dim - 1> face_quadrature(fe.degree + 1);
+    FEValues<dim>         fe_values(fe,
+                            quadrature,
+                            update_values | update_gradients |
+                              update_JxW_values);
+    FEFaceValues<dim>     fe_face_values(fe,
+                                     face_quadrature,
+                                     update_values | update_normal_vectors |
+                                       update_JxW_values);
+
+    Tensor<1, dim> applied_field;
+    for (unsigned int d = 0; d < dim; ++d)
+      applied_field[d] = parameters.applied_field[d];
+    const bool has_applied_field = applied_field.norm() > 0;
+
+    const unsigned int dofs_per_cell = fe.n_dofs_per_cell();
+    FullMatrix<double> cell_matrix(dofs_per_cell, dofs_per_cell);
+    Vector<double>     cell_rhs(dofs_per_cell);
+    std::vector<types::global_dof_index> local_dof_indices(dofs_per_cell);
+
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          cell_matrix = 0;
+          cell_rhs    = 0;
+          const double         coefficient = 1. + cell_susceptibility(cell);
+          const Tensor<1, dim> b0_over_mu0 =
+            cell_remanence(cell) / vacuum_permeability;
+          const bool in_magnet = b0_over_mu0.norm() > 0;
+
+          for (const unsigned int q : fe_values.quadrature_point_indices())
+            for (const unsigned int i : fe_values.dof_indices())
+              {
+                const Tensor<1, dim> grad_i = fe_values.shape_grad(i, q);
+                for (const unsigned int j : fe_values.dof_indices())
+                  cell_matrix(i, j) += coefficient * grad_i *
+                                       fe_values.shape_grad(j, q) *
+                                       fe_values.JxW(q);
+                if (in_magnet)
+                  cell_rhs(i) += grad_i * b0_over_mu0 * fe_values.JxW(q);
+              }
+
+          // The flux of a uniform applied field through the outer
+          // boundary: d(psi)/dn = -H_a . n.
+          if (has_applied_field)
+            for (const auto &face : cell->face_iterators())
+              if (face->at_boundary())
+                {
+                  fe_face_values.reinit(cell, face);
+                  for (const unsigned int q :
+                       fe_face_values.quadrature_point_indices())
+                    {
+                      const double flux =
+                        -applied_field * fe_face_values.normal_vector(q);
+                      for (const unsigned int i : fe_face_values.dof_indices())
+                        cell_rhs(i) += flux * fe_face_values.shape_value(i, q) *
+                                       fe_face_values.JxW(q);
+                    }
+                }
+
+          cell->get_dof_indices(local_dof_indices);
+          constraints.distribute_local_to_global(cell_matrix,
+                                                 cell_rhs,
+                                                 local_dof_indices,
+                                                 system_matrix,
+                                                 system_rhs);
+        }
+    system_matrix.compress(VectorOperation::add);
+    system_rhs.compress(VectorOperation::add);
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  MagneticProblem<dim>::update_volume_fraction(
+    const std::vector<double> &volume_fraction)
+  {
+    AssertDimension(volume_fraction.size(), tank.n_cells());
+
+    // All tank cells are the same rectangle: one Laplace matrix serves them.
+    const QGauss<dim>  quadrature(fe.degree + 1);
+    FEValues<dim>      fe_values(fe,
+                            quadrature,
+                            update_gradients | update_JxW_values);
+    const unsigned int dofs_per_cell = fe.n_dofs_per_cell();
+    FullMatrix<double> laplace_matrix(dofs_per_cell, dofs_per_cell);
+    FullMatrix<double> cell_matrix(dofs_per_cell, dofs_per_cell);
+    std::vector<types::global_dof_index> local_dof_indices(dofs_per_cell);
+    bool         have_laplace_matrix = false;
+    unsigned int n_changed           = 0;
+
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->material_id() == MaterialId::tank)
+        {
+          const unsigned int index = tank.index_of(cell->center());
+          const double       chi_new =
+            averaged_susceptibility(volume_fraction[index]);
+          const double change = chi_new - tank_susceptibility[index];
+          if (change == 0.)
+            continue;
+          if (!have_laplace_matrix)
+            {
+              fe_values.reinit(cell);
+              laplace_matrix = 0;
+              for (const unsigned int q : fe_values.quadrature_point_indices())
+                for (const unsigned int i : fe_values.dof_indices())
+                  for (const unsigned int j : fe_values.dof_indices())
+                    laplace_matrix(i, j) += fe_values.shape_grad(i, q) *
+                                            fe_values.shape_grad(j, q) *
+                                            fe_values.JxW(q);
+              have_laplace_matrix = true;
+            }
+          cell_matrix.equ(change, laplace_matrix);
+          cell->get_dof_indices(local_dof_indices);
+          constraints.distribute_local_to_global(cell_matrix,
+                                                 local_dof_indices,
+                                                 system_matrix);
+          ++n_changed;
+        }
+    system_matrix.compress(VectorOperation::add);
+
+    tank_volume_fraction = volume_fraction;
+    for (unsigned int i = 0; i < volume_fraction.size(); ++i)
+      tank_susceptibility[i] = averaged_susceptibility(volume_fraction[i]);
+    return Utilities::MPI::sum(n_changed, mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  void
+  MagneticProblem<dim>::build_preconditioner()
+  {
+    TrilinosWrappers::PreconditionAMG::AdditionalData data;
+    data.elliptic              = true;
+    data.higher_order_elements = true;
+    // Three Chebyshev sweeps: 44 instead of 56 CG iterations on the harvester
+    // mesh for 10% more work per cycle (measured, doc/magnetics.md).
+    data.smoother_sweeps       = 3;
+    data.aggregation_threshold = 0.02;
+    preconditioner = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+    preconditioner->initialize(system_matrix, data);
+  }
+
+
+
+  template <int dim>
+  typename MagneticProblem<dim>::SolverReport
+  MagneticProblem<dim>::solve()
+  {
+    if (!preconditioner)
+      build_preconditioner();
+
+    const double  rhs_norm = system_rhs.l2_norm();
+    SolverControl control(parameters.max_iterations,
+                          parameters.solver_tolerance *
+                            std::max(rhs_norm, 1e-300),
+                          false,
+                          false);
+    control.enable_history_data();
+    TrilinosWrappers::SolverCG cg(control);
+    constraints.set_zero(solution);
+    try
+      {
+        cg.solve(system_matrix, solution, system_rhs, *preconditioner);
+      }
+    catch (const SolverControl::NoConvergence &e)
+      {
+        AssertThrow(false,
+                    ExcMessage("The magnetic CG solve did not converge: after " +
+                               std::to_string(e.last_step) +
+                               " iterations the residual is " +
+                               std::to_string(e.last_residual) +
+                               " (target " +
+                               std::to_string(control.tolerance()) +
+                               "). Raise <Magnetics/Maximum iterations> or "
+                               "check the mesh."));
+      }
+    constraints.distribute(solution);
+    locally_relevant_solution = solution;
+
+    const auto &history = control.get_history_data();
+    return {control.last_step(),
+            history.empty() ? 0. : history.front(),
+            control.last_value()};
+  }
+
+
+
+  template <int dim>
+  typename MagneticProblem<dim>::FieldSample
+  MagneticProblem<dim>::sample_in_cell(
+    const typename DoFHandler<dim>::active_cell_iterator &cell,
+    const Point<dim>                                     &unit_point) const
+  {
+    const Quadrature<dim> quadrature(unit_point);
+    FEValues<dim>         fe_values(fe, quadrature, update_gradients);
+    fe_values.reinit(cell);
+    std::vector<Tensor<1, dim>> gradient(1);
+    fe_values.get_function_gradients(locally_relevant_solution, gradient);
+
+    FieldSample sample;
+    sample.magnetic_field = -gradient[0];
+    sample.flux_density =
+      vacuum_permeability * (1. + cell_susceptibility(cell)) *
+        sample.magnetic_field +
+      cell_remanence(cell);
+    return sample;
+  }
+
+
+
+  template <int dim>
+  std::vector<typename MagneticProblem<dim>::FieldSample>
+  MagneticProblem<dim>::field_at_points(
+    const std::vector<Point<dim>> &points) const
+  {
+    const MappingQ1<dim> mapping;
+    // Per point: H (dim), B (dim) and the number of cells that contain it.
+    std::vector<double> sums(points.size() * (2 * dim + 1), 0.);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const BoundingBox<dim> box = cell->bounding_box();
+          for (unsigned int p = 0; p < points.size(); ++p)
+            {
+              bool inside = true;
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  const double tolerance = 1e-10 * box.side_length(d);
+                  inside = inside &&
+                           points[p][d] >= box.lower_bound(d) - tolerance &&
+                           points[p][d] <= box.upper_bound(d) + tolerance;
+                }
+              if (!inside)
+                continue;
+              Point<dim> unit = mapping.transform_real_to_unit_cell(cell,
+                                                                    points[p]);
+              for (unsigned int d = 0; d < dim; ++d)
+                unit[d] = std::clamp(unit[d], 0., 1.);
+              const FieldSample s = sample_in_cell(cell, unit);
+              double *entry = &sums[p * (2 * dim + 1)];
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  entry[d] += s.magnetic_field[d];
+                  entry[dim + d] += s.flux_density[d];
+                }
+              entry[2 * dim] += 1;
+            }
+        }
+    Utilities::MPI::sum(sums, mpi_communicator, sums);
+
+    std::vector<FieldSample> samples(points.size());
+    for (unsigned int p = 0; p < points.size(); ++p)
+      {
+        const double *entry = &sums[p * (2 * dim + 1)];
+        AssertThrow(entry[2 * dim] > 0,
+                    ExcMessage("A field sample point lies outside the "
+                               "computational domain."));
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            samples[p].magnetic_field[d] = entry[d] / entry[2 * dim];
+            samples[p].flux_density[d]   = entry[dim + d] / entry[2 * dim];
+          }
+      }
+    return samples;
+  }
+
+
+
+  template <int dim>
+  typename MagneticProblem<dim>::FluxIntegrals
+  MagneticProblem<dim>::flux_integrals(const BoundingBox<dim> &region) const
+  {
+    const QGauss<dim> quadrature(fe.degree + 1);
+    FEValues<dim>     fe_values(fe,
+                            quadrature,
+                            update_gradients | update_JxW_values);
+    std::vector<Tensor<1, dim>> gradients(quadrature.size());
+
+    Tensor<1, dim> field_part, magnetization_part, remanence_part;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && region.point_inside(cell->center()))
+        {
+          fe_values.reinit(cell);
+          fe_values.get_function_gradients(locally_relevant_solution,
+                                           gradients);
+          const double chi = cell_susceptibility(cell);
+          for (const unsigned int q : fe_values.quadrature_point_indices())
+            {
+              const Tensor<1, dim> H = -gradients[q];
+              field_part += vacuum_permeability * H * fe_values.JxW(q);
+              magnetization_part +=
+                vacuum_permeability * chi * H * fe_values.JxW(q);
+            }
+          remanence_part += cell_remanence(cell) * cell->measure();
+        }
+    FluxIntegrals result;
+    result.field_part = Utilities::MPI::sum(field_part, mpi_communicator);
+    result.magnetization_part =
+      Utilities::MPI::sum(magnetization_part, mpi_communicator);
+    result.flux_density = result.field_part + result.magnetization_part +
+                          Utilities::MPI::sum(remanence_part, mpi_communicator);
+    return result;
+  }
+
+
+
+  template <int dim>
+  void
+  MagneticProblem<dim>::kelvin_force(
+    const typename Triangulation<dim>::active_cell_iterator &tria_cell,
+    const Quadrature<dim>                                   &quadrature,
+    std::vector<Tensor<1, dim>>                             &force) const
+  {
+    force.assign(quadrature.size(), Tensor<1, dim>());
+    if (tria_cell->material_id() != MaterialId::tank)
+      return;
+    const unsigned int index = tank.index_of(tria_cell->center());
+    const double       f     = tank_volume_fraction[index];
+    if (f <= 0 || fluid_susceptibility == 0)
+      return;
+    const double chi_bar = tank_susceptibility[index];
+    // f mu0 (M1.grad)H1 with M1 = (chi_bar/f) H_bar, H1 = M1/chi1.
+    const double factor =
+      vacuum_permeability * chi_bar * chi_bar / (f * fluid_susceptibility);
+
+    const typename DoFHandler<dim>::active_cell_iterator cell(&triangulation,
+                                                              tria_cell->level(),
+                                                              tria_cell->index(),
+                                                              &dof_handler);
+    FEValues<dim> fe_values(fe, quadrature, update_gradients | update_hessians);
+    fe_values.reinit(cell);
+    std::vector<Tensor<1, dim>> gradients(quadrature.size());
+    std::vector<Tensor<2, dim>> hessians(quadrature.size());
+    fe_values.get_function_gradients(locally_relevant_solution, gradients);
+    fe_values.get_function_hessians(locally_relevant_solution, hessians);
+    // H = -grad psi: (H.grad)H = (grad grad psi) grad psi.
+    for (unsigned int q = 0; q < quadrature.size(); ++q)
+      force[q] = factor * (hessians[q] * gradients[q]);
+  }
+
+
+
+  template <int dim>
+  Tensor<1, dim>
+  MagneticProblem<dim>::total_kelvin_force() const
+  {
+    const QGauss<dim>           quadrature(fe.degree + 1);
+    std::vector<Tensor<1, dim>> force;
+    Tensor<1, dim>              total;
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->material_id() == MaterialId::tank)
+        {
+          kelvin_force(cell, quadrature, force);
+          const double weight_scale = cell->measure();
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            total += force[q] * quadrature.weight(q) * weight_scale;
+        }
+    return Utilities::MPI::sum(total, mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  types::global_dof_index
+  MagneticProblem<dim>::n_dofs() const
+  {
+    return dof_handler.n_dofs();
+  }
+
+
+
+  template <int dim>
+  const DoFHandler<dim> &
+  MagneticProblem<dim>::get_dof_handler() const
+  {
+    return dof_handler;
+  }
+
+
+
+  template <int dim>
+  const TrilinosWrappers::MPI::Vector &
+  MagneticProblem<dim>::get_solution() const
+  {
+    return locally_relevant_solution;
+  }
+
+
+
+  // ------------------------------------------------------------- output
+
+  template <int dim>
+  MagneticProblem<dim>::Postprocessor::Postprocessor(
+    const MagneticProblem<dim> &problem)
+    : problem(problem)
+  {}
+
+
+
+  template <int dim>
+  void
+  MagneticProblem<dim>::Postprocessor::evaluate_scalar_field(
+    const DataPostprocessorInputs::Scalar<dim> &inputs,
+    std::vector<Vector<double>>                &computed_quantities) const
+  {
+    const auto cell = inputs.template get_cell<dim>();
+    const double         chi = problem.cell_susceptibility(cell);
+    const Tensor<1, dim> b0  = problem.cell_remanence(cell);
+    for (unsigned int q = 0; q < computed_quantities.size(); ++q)
+      {
+        const Tensor<1, dim> H = -inputs.solution_gradients[q];
+        const Tensor<1, dim> M = chi * H;
+        const Tensor<1, dim> B = vacuum_permeability * (H + M) + b0;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            computed_quantities[q](d)           = H[d];
+            computed_quantities[q](dim + d)     = B[d];
+            computed_quantities[q](2 * dim + d) = M[d];
+          }
+        computed_quantities[q](3 * dim) = B.norm();
+      }
+  }
+
+
+
+  template <int dim>
+  std::vector<std::string>
+  MagneticProblem<dim>::Postprocessor::get_names() const
+  {
+    std::vector<std::string> names;
+    for (const std::string name : {"H", "B", "M"})
+      for (unsigned int d = 0; d < dim; ++d)
+        names.push_back(name);
+    names.push_back("B_magnitude");
+    return names;
+  }
+
+
+
+  template <int dim>
+  std::vector<DataComponentInterpretation::DataComponentInterpretation>
+  MagneticProblem<dim>::Postprocessor::get_data_component_interpretation() const
+  {
+    std::vector<DataComponentInterpretation::DataComponentInterpretation>
+      interpretation(3 * dim,
+                     DataComponentInterpretation::component_is_part_of_vector);
+    interpretation.push_back(DataComponentInterpretation::component_is_scalar);
+    return interpretation;
+  }
+
+
+
+  template <int dim>
+  UpdateFlags
+  MagneticProblem<dim>::Postprocessor::get_needed_update_flags() const
+  {
+    return update_gradients;
+  }
+
+
+
+  template <int dim>
+  void
+  MagneticProblem<dim>::attach_output(DataOut<dim> &data_out) const
+  {
+    output_susceptibility.reinit(triangulation.n_active_cells());
+    output_material_id.reinit(triangulation.n_active_cells());
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          output_susceptibility(cell->active_cell_index()) =
+            cell_susceptibility(cell);
+          output_material_id(cell->active_cell_index()) = cell->material_id();
+        }
+    postprocessor = std::make_unique<Postprocessor>(*this);
+    data_out.add_data_vector(dof_handler, locally_relevant_solution, "psi");
+    data_out.add_data_vector(dof_handler,
+                             locally_relevant_solution,
+                             *postprocessor);
+    // Vectors of n_active_cells entries are written as cell data.
+    data_out.add_data_vector(dof_handler, output_susceptibility, "chi");
+    data_out.add_data_vector(dof_handler, output_material_id, "material_id");
+  }
+
+
+
+  template class MagneticProblem<2>;
+  template class MagneticProblem<3>;
+} // namespace ferroslosh

@@ -1,1 +1,33 @@
+# The test suite, in the style of deal.II's user test suite (DESIGN.md):
+#   harvester/NAME.prm  + NAME.output   a scene run by the harvester executable
+#   <area>/NAME.cc      + NAME.output   a small program linked to ferroslosh-lib
+#   NAME.mpirun=N.output                the same, run on N MPI ranks
+# Each run's screen output is compared with the stored .output by numdiff
+# (deal.II's run_test.sh: absolute 1e-6, relative 1e-8); outputs print the
+# compared figures in units that make them O(1e-3 ... 1e3).
+# Regenerate a stored output with contrib/regenerate_test_output and check it
+# against the analytical value before committing.
 
+set(TEST_LIBRARIES ferroslosh-lib)
+set(TEST_TARGET harvester)
+include_directories(${CMAKE_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
+
+foreach(_area harvester core magnetic)
+  add_subdirectory(${_area})
+endforeach()
+
+# Tests that need a script around the executable.
+find_program(PYTHON_WITH_VTK /usr/bin/python3)
+set(_scripts ${CMAKE_CURRENT_SOURCE_DIR}/scripts)
+add_test(NAME scripts/bad_input_exit_status
+  COMMAND bash ${_scripts}/bad_input_exit_status.sh $<TARGET_FILE:harvester>
+          ${CMAKE_CURRENT_SOURCE_DIR}/inputs)
+add_test(NAME scripts/vtu_readback
+  COMMAND ${PYTHON_WITH_VTK} ${_scripts}/vtu_readback.py $<TARGET_FILE:harvester>
+          ${CMAKE_CURRENT_SOURCE_DIR}/inputs/vtu_readback.prm)
+add_test(NAME scripts/magnet_pair_serial_vs_mpi
+  COMMAND bash ${_scripts}/serial_vs_mpi.sh $<TARGET_FILE:harvester>
+          ${CMAKE_SOURCE_DIR}/prm/magnet_pair.prm ${DEAL_II_MPIEXEC})
+set_tests_properties(scripts/bad_input_exit_status scripts/vtu_readback
+  scripts/magnet_pair_serial_vs_mpi PROPERTIES
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

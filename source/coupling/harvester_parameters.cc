@@ -1,6 +1,8 @@
 #include <ferroslosh/core/harvester_mesh.h>
 #include <ferroslosh/coupling/harvester_parameters.h>
 
+#include <sstream>
+
 namespace ferroslosh
 {
   void
@@ -81,6 +83,27 @@ namespace ferroslosh
     ParameterHandler prm;
     declare_parameters(prm);
     read_parameter_file(prm, filename);
+    HarvesterParameters parameters;
+    parameters.parse_parameters(prm);
+    return parameters;
+  }
+
+
+  HarvesterParameters
+  HarvesterParameters::from_string(const std::string &prm_text)
+  {
+    ParameterHandler prm;
+    declare_parameters(prm);
+    try
+      {
+        prm.parse_input_from_string(prm_text);
+      }
+    catch (const ExceptionBase &e)
+      {
+        std::ostringstream message;
+        e.print_info(message);
+        throw InputError(message.str());
+      }
     HarvesterParameters parameters;
     parameters.parse_parameters(prm);
     return parameters;

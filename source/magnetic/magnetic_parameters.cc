@@ -24,7 +24,7 @@ namespace ferroslosh
                       "(2.29), as the dissertation uses; arithmetic, Eq. "
                       "(2.27).");
     prm.declare_entry("Solver tolerance",
-                      "1e-12",
+                      "1e-10",
                       Patterns::Double(),
                       "CG stops when the residual falls below this times the "
                       "norm of the right-hand side; in (0, 1).");

@@ -359,12 +359,17 @@ namespace ferroslosh
     const Point<dim>                                     &unit_point) const
   {
     const Quadrature<dim> quadrature(unit_point);
-    FEValues<dim>         fe_values(fe, quadrature, update_gradients);
+    FEValues<dim>         fe_values(fe,
+                            quadrature,
+                            update_values | update_gradients);
     fe_values.reinit(cell);
     std::vector<Tensor<1, dim>> gradient(1);
+    std::vector<double>         value(1);
     fe_values.get_function_gradients(locally_relevant_solution, gradient);
+    fe_values.get_function_values(locally_relevant_solution, value);
 
     FieldSample sample;
+    sample.potential      = value[0];
     sample.magnetic_field = -gradient[0];
     sample.flux_density =
       vacuum_permeability * (1. + cell_susceptibility(cell)) *
@@ -381,8 +386,9 @@ namespace ferroslosh
     const std::vector<Point<dim>> &points) const
   {
     const MappingQ1<dim> mapping;
-    // Per point: H (dim), B (dim) and the number of cells that contain it.
-    std::vector<double> sums(points.size() * (2 * dim + 1), 0.);
+    // Per point: H (dim), B (dim), psi and the number of cells containing it.
+    constexpr unsigned int n = 2 * dim + 2;
+    std::vector<double>    sums(points.size() * n, 0.);
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -404,13 +410,14 @@ namespace ferroslosh
               for (unsigned int d = 0; d < dim; ++d)
                 unit[d] = std::clamp(unit[d], 0., 1.);
               const FieldSample s = sample_in_cell(cell, unit);
-              double *entry = &sums[p * (2 * dim + 1)];
+              double *entry = &sums[p * n];
               for (unsigned int d = 0; d < dim; ++d)
                 {
                   entry[d] += s.magnetic_field[d];
                   entry[dim + d] += s.flux_density[d];
                 }
-              entry[2 * dim] += 1;
+              entry[2 * dim] += s.potential;
+              entry[2 * dim + 1] += 1;
             }
         }
     Utilities::MPI::sum(sums, mpi_communicator, sums);
@@ -418,15 +425,17 @@ namespace ferroslosh
     std::vector<FieldSample> samples(points.size());
     for (unsigned int p = 0; p < points.size(); ++p)
       {
-        const double *entry = &sums[p * (2 * dim + 1)];
-        AssertThrow(entry[2 * dim] > 0,
+        const double *entry = &sums[p * n];
+        const double  count = entry[2 * dim + 1];
+        AssertThrow(count > 0,
                     ExcMessage("A field sample point lies outside the "
                                "computational domain."));
         for (unsigned int d = 0; d < dim; ++d)
           {
-            samples[p].magnetic_field[d] = entry[d] / entry[2 * dim];
-            samples[p].flux_density[d]   = entry[dim + d] / entry[2 * dim];
+            samples[p].magnetic_field[d] = entry[d] / count;
+            samples[p].flux_density[d]   = entry[dim + d] / count;
           }
+        samples[p].potential = entry[2 * dim] / count;
       }
     return samples;
   }

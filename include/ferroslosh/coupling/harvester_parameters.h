@@ -34,6 +34,10 @@ namespace ferroslosh
     /** Declare, read `filename` (with includes) and parse. */
     static HarvesterParameters
     read(const std::string &filename);
+
+    /** Declare and parse the parameter text `prm_text` (tests, studies). */
+    static HarvesterParameters
+    from_string(const std::string &prm_text);
   };
 } // namespace ferroslosh
 

@@ -18,7 +18,7 @@ namespace ferroslosh
     std::array<double, 3> applied_field = {{0., 0., 0.}};
     /** harmonic (Eq. 2.29) | arithmetic (Eq. 2.27). */
     std::string  susceptibility_averaging = "harmonic";
-    double       solver_tolerance         = 1e-12;
+    double       solver_tolerance         = 1e-10;
     unsigned int max_iterations           = 2000;
 
     static void

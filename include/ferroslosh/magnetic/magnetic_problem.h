@@ -62,9 +62,10 @@ namespace ferroslosh
       double       final_residual;
     };
 
-    /** H (A/m) and B (T) at a point. */
+    /** psi (A), H (A/m) and B (T) at a point. */
     struct FieldSample
     {
+      double         potential;
       Tensor<1, dim> magnetic_field;
       Tensor<1, dim> flux_density;
     };

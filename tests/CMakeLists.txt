@@ -9,6 +9,8 @@
 # against the analytical value before committing.
 
 set(TEST_LIBRARIES ferroslosh-lib)
+# CI machines run as root; Open MPI refuses that unless told.
+set(DEAL_II_MPIEXEC_PREFLAGS --allow-run-as-root --oversubscribe)
 set(TEST_TARGET harvester)
 include_directories(${CMAKE_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -1,6 +1,7 @@
 #include <ferroslosh/core/parameters.h>
 
 #include <deal.II/base/exceptions.h>
+#include <deal.II/base/function_parser.h>
 #include <deal.II/base/patterns.h>
 #include <deal.II/base/utilities.h>
 
@@ -395,6 +396,24 @@ namespace ferroslosh
                          to_string(fill_depth),
                          "(0, " + to_string(tank_height) +
                            ") m, i.e. (0, Tank height)");
+    if (initial_fluid == "level set")
+      {
+        try
+          {
+            FunctionParser<3> parser(1);
+            parser.initialize("x,y,z",
+                              level_set,
+                              std::map<std::string, double>{{"pi",
+                                                             numbers::PI}});
+            parser.value(Point<3>());
+          }
+        catch (const ExceptionBase &)
+          {
+            throw InputError("The entry <Geometry/Level set> = <" + level_set +
+                             "> is not a valid muParser expression of x, y "
+                             "(and z in 3-D).");
+          }
+      }
     require_above("Geometry/Domain factor", domain_factor, 2, false);
     require_above("Geometry/Coil gap", coil_gap, 0, false, "m");
     require_above("Geometry/Coil turns", coil_turns, 0, true);

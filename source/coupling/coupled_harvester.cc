@@ -147,18 +147,21 @@ namespace ferroslosh
       g.coil_turns * g.coil_depth / g.tank_length * flux.flux_density[0];
     const Tensor<1, dim> kelvin = magnetics->total_kelvin_force();
 
-    pcout << std::scientific << std::setprecision(6)
+    // Printed in units that make them O(1) (the test suite compares them
+    // with an absolute tolerance of 1e-6): uWb/m = 1e-6 T m^2 for the 2-D
+    // flux integrals, mWb for the linkage.
+    pcout << std::setprecision(6)
           << "Flux integrals over the coil region: int Bx = "
-          << flux.flux_density[0] << " T m^2, int By = "
-          << flux.flux_density[1] << " T m^2" << std::endl
-          << "  of which mu0 int Mx = " << flux.magnetization_part[0]
-          << ", mu0 int My = " << flux.magnetization_part[1] << " T m^2"
+          << 1e6 * flux.flux_density[0] << ", int By = "
+          << 1e6 * flux.flux_density[1] << " uWb/m" << std::endl
+          << "  of which mu0 int Mx = " << 1e6 * flux.magnetization_part[0]
+          << ", mu0 int My = " << 1e6 * flux.magnetization_part[1]
+          << " uWb/m" << std::endl
+          << "Flux linkage: horizontal winding " << 1e3 * linkage_horizontal
+          << " mWb, vertical winding " << 1e3 * linkage_vertical << " mWb"
           << std::endl
-          << "Flux linkage: horizontal winding " << linkage_horizontal
-          << " Wb, vertical winding " << linkage_vertical << " Wb" << std::endl
           << "Kelvin force on the fluid: " << kelvin[0] << ", " << kelvin[1]
-          << " N/m" << std::endl
-          << std::defaultfloat;
+          << " N/m" << std::endl;
 
     JsonObject magnetic;
     magnetic.set("dofs", static_cast<unsigned long long>(magnetics->n_dofs()))

@@ -405,8 +405,11 @@ namespace ferroslosh
                         const MeshParameters       &mesh)
   {
     // The tank is a block of coarse cells 2^k times the tank cell, refined k
-    // times; k is as large as every direction's cell count allows (<= 4).
-    unsigned int levels = 4;
+    // times; k is as large as every direction's cell count allows, at most 3
+    // (with 4, the coarse cells of narrow gaps such as the coil gap turn into
+    // long thin children: 40% more cells for 5% fewer CG iterations, measured
+    // on Config. 1; doc/mesh.md).
+    unsigned int levels = 3;
     for (unsigned int d = 0; d < dim; ++d)
       {
         unsigned int v = 0;

@@ -28,6 +28,14 @@ namespace ferroslosh
                       Patterns::Double(),
                       "CG stops when the residual falls below this times the "
                       "norm of the right-hand side; in (0, 1).");
+    prm.declare_entry("Correction tolerance",
+                      "1e-8",
+                      Patterns::Double(),
+                      "A re-solve after the fluid moved starts from the last "
+                      "solution and also stops when its residual has fallen by "
+                      "this factor, in (0, 1): the change of the field per "
+                      "step (what the EMF is made of) is then accurate to "
+                      "about this fraction (benchmarks/magnetics).");
     prm.declare_entry("Maximum iterations",
                       std::to_string(defaults.max_iterations),
                       Patterns::Integer(1),
@@ -49,11 +57,16 @@ namespace ferroslosh
       applied_field[d] = field[d];
     susceptibility_averaging = prm.get("Susceptibility averaging");
     solver_tolerance         = prm.get_double("Solver tolerance");
+    correction_tolerance     = prm.get_double("Correction tolerance");
     max_iterations           = prm.get_integer("Maximum iterations");
     prm.leave_subsection();
     if (!(solver_tolerance > 0 && solver_tolerance < 1))
       throw_out_of_range("Magnetics/Solver tolerance",
                          std::to_string(solver_tolerance),
+                         "(0, 1)");
+    if (!(correction_tolerance > 0 && correction_tolerance < 1))
+      throw_out_of_range("Magnetics/Correction tolerance",
+                         std::to_string(correction_tolerance),
                          "(0, 1)");
   }
 } // namespace ferroslosh

@@ -12,6 +12,7 @@
 
 #include <ferroslosh/magnetic/magnetic_problem.h>
 
+#include <cmath>
 #include <limits>
 
 namespace ferroslosh
@@ -143,6 +144,7 @@ namespace ferroslosh
                                      locally_relevant_dofs,
                                      mpi_communicator);
     preconditioner.reset();
+    have_solution = false;
   }
 
 
@@ -303,8 +305,14 @@ namespace ferroslosh
     // mesh for 10% more work per cycle (measured, doc/magnetics.md).
     data.smoother_sweeps       = 3;
     data.aggregation_threshold = 0.02;
+    // ML keeps a pointer to the matrix it was built from and its Chebyshev
+    // smoother the spectrum bounds of that matrix: it must see a snapshot,
+    // not the system matrix that update_volume_fraction() changes (else the
+    // V-cycle stops being SPD for the changed matrix and CG breaks down).
+    preconditioner_matrix.copy_from(system_matrix);
     preconditioner = std::make_unique<TrilinosWrappers::PreconditionAMG>();
-    preconditioner->initialize(system_matrix, data);
+    preconditioner->initialize(preconditioner_matrix, data);
+    convergence_rate_after_build = std::numeric_limits<double>::quiet_NaN();
   }
 
 
@@ -313,13 +321,28 @@ namespace ferroslosh
   typename MagneticProblem<dim>::SolverReport
   MagneticProblem<dim>::solve()
   {
-    if (!preconditioner)
+    const bool rebuild = !preconditioner || preconditioner_is_stale;
+    if (rebuild)
       build_preconditioner();
+    preconditioner_is_stale = false;
 
-    const double  rhs_norm = system_rhs.l2_norm();
+    // A cold solve (no previous solution) stops at Solver tolerance * |b|; a
+    // re-solve from the previous solution also stops once its residual has
+    // fallen by Correction tolerance: the change of the solution, which is
+    // what the EMF sees, is then accurate to about that factor
+    // (doc/magnetics.md).
+    const double rhs_norm  = system_rhs.l2_norm();
+    double       tolerance = parameters.solver_tolerance * rhs_norm;
+    if (have_solution)
+      {
+        TrilinosWrappers::MPI::Vector residual(system_rhs);
+        const double initial = system_matrix.residual(residual, solution,
+                                                      system_rhs);
+        tolerance = std::max(tolerance,
+                             parameters.correction_tolerance * initial);
+      }
     SolverControl control(parameters.max_iterations,
-                          parameters.solver_tolerance *
-                            std::max(rhs_norm, 1e-300),
+                          std::max(tolerance, 1e-300),
                           false,
                           false);
     control.enable_history_data();
@@ -343,11 +366,30 @@ namespace ferroslosh
       }
     constraints.distribute(solution);
     locally_relevant_solution = solution;
+    have_solution             = true;
+
+    // Rebuild the AMG before the next solve once CG converges at less than
+    // half the rate (residual reduction per iteration, in log) it had in the
+    // first solve after the last build: the matrix has drifted too far from
+    // the snapshot the AMG was built from.
+    const auto &residuals = control.get_history_data();
+    if (control.last_step() >= 3 && residuals.size() > 1 &&
+        residuals.front() > 0 && control.last_value() > 0)
+      {
+        const double rate =
+          std::log(control.last_value() / residuals.front()) /
+          control.last_step();
+        if (!std::isfinite(convergence_rate_after_build))
+          convergence_rate_after_build = rate;
+        else if (rate > 0.5 * convergence_rate_after_build)
+          preconditioner_is_stale = true;
+      }
 
     const auto &history = control.get_history_data();
     return {control.last_step(),
             history.empty() ? 0. : history.front(),
-            control.last_value()};
+            control.last_value(),
+            rebuild};
   }
 
 

@@ -19,6 +19,8 @@ namespace ferroslosh
     /** harmonic (Eq. 2.29) | arithmetic (Eq. 2.27). */
     std::string  susceptibility_averaging = "harmonic";
     double       solver_tolerance         = 1e-10;
+    /** A re-solve stops when its residual has fallen by this factor. */
+    double       correction_tolerance     = 1e-8;
     unsigned int max_iterations           = 2000;
 
     static void

@@ -23,6 +23,7 @@
 #include <ferroslosh/core/parameters.h>
 #include <ferroslosh/magnetic/magnetic_parameters.h>
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -60,6 +61,8 @@ namespace ferroslosh
       unsigned int iterations;
       double       initial_residual;
       double       final_residual;
+      /** Whether the AMG was (re)built before this solve. */
+      bool         rebuilt_preconditioner;
     };
 
     /** psi (A), H (A/m) and B (T) at a point. */
@@ -115,8 +118,11 @@ namespace ferroslosh
 
     /**
      * Solve with CG, starting from the current solution (a warm start after
-     * a fluid update) and using the current preconditioner (built if none).
-     * Throws if CG does not converge.
+     * a fluid update) and using the current preconditioner (built if none,
+     * rebuilt once CG converges at less than half the rate it had in the
+     * first solve after the last build). A cold solve stops at <Solver tolerance>
+     * times |b|; a re-solve also once its residual has fallen by <Correction
+     * tolerance>. Throws if CG does not converge.
      */
     SolverReport
     solve();
@@ -221,7 +227,14 @@ namespace ferroslosh
     TrilinosWrappers::MPI::Vector                system_rhs;
     TrilinosWrappers::MPI::Vector                solution;
     TrilinosWrappers::MPI::Vector                locally_relevant_solution;
+    /** The matrix the AMG was built from (a snapshot, see solve()). */
+    TrilinosWrappers::SparseMatrix                     preconditioner_matrix;
     std::unique_ptr<TrilinosWrappers::PreconditionAMG> preconditioner;
+    bool         preconditioner_is_stale = false;
+    /** log(residual reduction) per CG iteration in the first solve after
+     * the last AMG build (NaN until known). */
+    double convergence_rate_after_build = std::numeric_limits<double>::quiet_NaN();
+    bool         have_solution           = false;
 
     /** Averaged susceptibility per tank cell, as last assembled. */
     std::vector<double> tank_susceptibility;

@@ -16,16 +16,16 @@ namespace ferroslosh
     {
       std::string result = "\"";
       for (const char c : text)
+      {
+        if (c == '"' || c == '\\')
+          result += '\\';
+        if (c == '\n')
         {
-          if (c == '"' || c == '\\')
-            result += '\\';
-          if (c == '\n')
-            {
-              result += "\\n";
-              continue;
-            }
-          result += c;
+          result += "\\n";
+          continue;
         }
+        result += c;
+      }
       return result + "\"";
     }
 
@@ -128,7 +128,8 @@ namespace ferroslosh
 
 
   JsonObject &
-  JsonObject::set(const std::string &key, const std::vector<std::string> &values)
+  JsonObject::set(const std::string              &key,
+                  const std::vector<std::string> &values)
   {
     std::string list = "[";
     for (unsigned int i = 0; i < values.size(); ++i)
@@ -163,24 +164,24 @@ namespace ferroslosh
     const std::string pad(indent + 2, ' ');
     std::string       result = "{\n";
     for (unsigned int i = 0; i < entries.size(); ++i)
+    {
+      std::string value = entries[i].second;
+      if (!value.empty() && value[0] == '\x01')
       {
-        std::string value = entries[i].second;
-        if (!value.empty() && value[0] == '\x01')
-          {
-            // Re-indent a nested object.
-            value.erase(0, 1);
-            std::string shifted;
-            for (const char c : value)
-              {
-                shifted += c;
-                if (c == '\n')
-                  shifted += pad;
-              }
-            value = shifted;
-          }
-        result += pad + quoted(entries[i].first) + ": " + value +
-                  (i + 1 < entries.size() ? ",\n" : "\n");
+        // Re-indent a nested object.
+        value.erase(0, 1);
+        std::string shifted;
+        for (const char c : value)
+        {
+          shifted += c;
+          if (c == '\n')
+            shifted += pad;
+        }
+        value = shifted;
       }
+      result += pad + quoted(entries[i].first) + ": " + value +
+                (i + 1 < entries.size() ? ",\n" : "\n");
+    }
     return result + std::string(indent, ' ') + "}";
   }
 
@@ -190,7 +191,8 @@ namespace ferroslosh
                              const std::string &directory)
     : mpi_communicator(mpi_communicator)
     , output_directory(directory)
-  {}
+  {
+  }
 
 
 
@@ -218,7 +220,7 @@ namespace ferroslosh
   {
     if (Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
       return;
-    const std::string path = output_directory + "/" + name;
+    const std::string path      = output_directory + "/" + name;
     const std::string temporary = path + ".partial";
     {
       std::ofstream out(temporary);
@@ -239,42 +241,42 @@ namespace ferroslosh
   {
     const unsigned int n_ranks =
       Utilities::MPI::n_mpi_processes(mpi_communicator);
-    const unsigned int rank = Utilities::MPI::this_mpi_process(mpi_communicator);
-    const std::string  base =
-      "solution-" + Utilities::int_to_string(step, 4);
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
+    const std::string base = "solution-" + Utilities::int_to_string(step, 4);
 
     std::string record;
     if (n_ranks == 1)
-      {
-        record = base + ".vtu";
-        std::ofstream out(output_directory + "/" + record);
-        data_out.write_vtu(out);
-      }
+    {
+      record = base + ".vtu";
+      std::ofstream out(output_directory + "/" + record);
+      data_out.write_vtu(out);
+    }
     else
+    {
+      const std::string piece =
+        base + "." + Utilities::int_to_string(rank, 4) + ".vtu";
+      std::ofstream out(output_directory + "/" + piece);
+      data_out.write_vtu(out);
+      record = base + ".pvtu";
+      if (rank == 0)
       {
-        const std::string piece =
-          base + "." + Utilities::int_to_string(rank, 4) + ".vtu";
-        std::ofstream out(output_directory + "/" + piece);
-        data_out.write_vtu(out);
-        record = base + ".pvtu";
-        if (rank == 0)
-          {
-            std::vector<std::string> pieces;
-            for (unsigned int r = 0; r < n_ranks; ++r)
-              pieces.push_back(base + "." + Utilities::int_to_string(r, 4) +
-                               ".vtu");
-            std::ofstream master(output_directory + "/" + record);
-            data_out.write_pvtu_record(master, pieces);
-          }
+        std::vector<std::string> pieces;
+        for (unsigned int r = 0; r < n_ranks; ++r)
+          pieces.push_back(base + "." + Utilities::int_to_string(r, 4) +
+                           ".vtu");
+        std::ofstream master(output_directory + "/" + record);
+        data_out.write_pvtu_record(master, pieces);
       }
+    }
 
     pvd_records.emplace_back(time, record);
     if (rank == 0)
-      {
-        std::ostringstream pvd;
-        DataOutBase::write_pvd_record(pvd, pvd_records);
-        write_text_file("solution.pvd", pvd.str());
-      }
+    {
+      std::ostringstream pvd;
+      DataOutBase::write_pvd_record(pvd, pvd_records);
+      write_text_file("solution.pvd", pvd.str());
+    }
   }
 
 

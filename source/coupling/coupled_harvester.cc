@@ -1,10 +1,10 @@
-#include <deal.II/base/utilities.h>
-
-#include <deal.II/numerics/data_out.h>
-
 #include <ferroslosh/core/initial_fluid.h>
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/magnetic/magnetic_problem.h>
+
+#include <deal.II/base/utilities.h>
+
+#include <deal.II/numerics/data_out.h>
 
 #include <iomanip>
 #include <sstream>
@@ -53,7 +53,8 @@ namespace ferroslosh
            layout.tank.get_boundary_points().second,
            parameters.mesh.tank_cells)
     , writer(mpi_communicator, parameters.output.directory)
-  {}
+  {
+  }
 
 
 
@@ -90,13 +91,16 @@ namespace ferroslosh
           << "coil and magnets)" << std::endl;
 
     JsonObject mesh;
-    mesh.set("cells", static_cast<unsigned long long>(
-                        triangulation.n_global_active_cells()))
+    mesh
+      .set("cells",
+           static_cast<unsigned long long>(
+             triangulation.n_global_active_cells()))
       .set("tank_cells", total[MaterialId::tank])
       .set("magnet_cells", total[MaterialId::magnet])
-      .set("domain_size_m", to_vector(Tensor<1, dim>(
-                              layout.domain.get_boundary_points().second -
-                              layout.domain.get_boundary_points().first)));
+      .set("domain_size_m",
+           to_vector(
+             Tensor<1, dim>(layout.domain.get_boundary_points().second -
+                            layout.domain.get_boundary_points().first)));
     results.set("mesh", mesh);
   }
 
@@ -152,11 +156,12 @@ namespace ferroslosh
     // flux integrals, mWb for the linkage.
     pcout << std::setprecision(6)
           << "Flux integrals over the coil region: int Bx = "
-          << 1e6 * flux.flux_density[0] << ", int By = "
-          << 1e6 * flux.flux_density[1] << " uWb/m" << std::endl
+          << 1e6 * flux.flux_density[0]
+          << ", int By = " << 1e6 * flux.flux_density[1] << " uWb/m"
+          << std::endl
           << "  of which mu0 int Mx = " << 1e6 * flux.magnetization_part[0]
-          << ", mu0 int My = " << 1e6 * flux.magnetization_part[1]
-          << " uWb/m" << std::endl
+          << ", mu0 int My = " << 1e6 * flux.magnetization_part[1] << " uWb/m"
+          << std::endl
           << "Flux linkage: horizontal winding " << 1e3 * linkage_horizontal
           << " mWb, vertical winding " << 1e3 * linkage_vertical << " mWb"
           << std::endl
@@ -187,8 +192,8 @@ namespace ferroslosh
     const unsigned int n = o.field_line_points;
     if (n == 0 || !magnetics)
       return;
-    const Point<dim> a = to_point<dim>(o.field_line_start);
-    const Point<dim> b = to_point<dim>(o.field_line_end);
+    const Point<dim>        a = to_point<dim>(o.field_line_start);
+    const Point<dim>        b = to_point<dim>(o.field_line_end);
     std::vector<Point<dim>> points(n);
     for (unsigned int i = 0; i < n; ++i)
       points[i] = a + (double(i) / (n - 1)) * (b - a);
@@ -267,10 +272,9 @@ namespace ferroslosh
   {
     wall_clock.restart();
     pcout << "ferroslosh: scene <" << parameters.scene.name << ">, " << dim
-          << "-D, physics: "
-          << join(parameters.scene.physics, ", ")
-          << ", on " << Utilities::MPI::n_mpi_processes(mpi_communicator)
-          << " MPI rank(s)" << std::endl;
+          << "-D, physics: " << join(parameters.scene.physics, ", ") << ", on "
+          << Utilities::MPI::n_mpi_processes(mpi_communicator) << " MPI rank(s)"
+          << std::endl;
     writer.create_directory();
     make_mesh();
 

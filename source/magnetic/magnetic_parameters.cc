@@ -1,7 +1,7 @@
-#include <deal.II/base/utilities.h>
-
 #include <ferroslosh/core/parameters.h>
 #include <ferroslosh/magnetic/magnetic_parameters.h>
+
+#include <deal.II/base/utilities.h>
 
 namespace ferroslosh
 {
@@ -29,7 +29,7 @@ namespace ferroslosh
                       "CG stops when the residual falls below this times the "
                       "norm of the right-hand side; in (0, 1).");
     prm.declare_entry("Correction tolerance",
-                      "1e-8",
+                      "1e-6",
                       Patterns::Double(),
                       "A re-solve after the fluid moved starts from the last "
                       "solution and also stops when its residual has fallen by "
@@ -62,11 +62,11 @@ namespace ferroslosh
     prm.leave_subsection();
     if (!(solver_tolerance > 0 && solver_tolerance < 1))
       throw_out_of_range("Magnetics/Solver tolerance",
-                         std::to_string(solver_tolerance),
+                         number_to_string(solver_tolerance),
                          "(0, 1)");
     if (!(correction_tolerance > 0 && correction_tolerance < 1))
       throw_out_of_range("Magnetics/Correction tolerance",
-                         std::to_string(correction_tolerance),
+                         number_to_string(correction_tolerance),
                          "(0, 1)");
   }
 } // namespace ferroslosh

@@ -1,7 +1,8 @@
-#include <deal.II/base/timer.h>
-
 #include <ferroslosh/core/initial_fluid.h>
 #include <ferroslosh/magnetic/verification.h>
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/timer.h>
 
 #include <cmath>
 
@@ -17,21 +18,20 @@ namespace ferroslosh
        * `sigma`.
        */
       Tensor<1, 2>
-      segment_field(const double   sigma,
-                    const Point<2> &a,
-                    const Point<2> &b,
+      segment_field(const double       sigma,
+                    const Point<2>    &a,
+                    const Point<2>    &b,
                     const unsigned int along,
-                    const Point<2> &p)
+                    const Point<2>    &p)
       {
         const unsigned int across = 1 - along;
         const double       n      = p[across] - a[across]; // normal offset
         const double       s1 = a[along] - p[along], s2 = b[along] - p[along];
         Tensor<1, 2>       H;
-        H[across] = (n == 0.) ?
-                      0. :
-                      sigma / (2 * numbers::PI) *
-                        (std::atan(s2 / n) - std::atan(s1 / n));
-        H[along] = sigma / (4 * numbers::PI) *
+        H[across] = (n == 0.) ? 0. :
+                                sigma / (2 * numbers::PI) *
+                                  (std::atan(s2 / n) - std::atan(s1 / n));
+        H[along]  = sigma / (4 * numbers::PI) *
                    (std::log(n * n + s1 * s1) - std::log(n * n + s2 * s2));
         return H;
       }
@@ -134,16 +134,16 @@ namespace ferroslosh
       const Tensor<1, 2> b0({0.38, 0.});
       const auto         parameters = HarvesterParameters::from_string(
         scene_text("subsection Geometry\n"
-                   "  set Initial fluid = none\n"
-                   "  set Domain factor = " +
-                   std::to_string(domain_factor) +
+                           "  set Initial fluid = none\n"
+                           "  set Domain factor = " +
+                   number_to_string(domain_factor) +
                    "\nend\n"
-                   "subsection Magnets\n"
-                   "  set Arrangement = explicit\n"
-                   "  set Centres = 0.11, 0\n"
-                   "  set Sizes = 0.0127, 0.0245\n"
-                   "  set Remanent flux densities = 0.38, 0\n"
-                   "end\n" +
+                           "subsection Magnets\n"
+                           "  set Arrangement = explicit\n"
+                           "  set Centres = 0.11, 0\n"
+                           "  set Sizes = 0.0127, 0.0245\n"
+                           "  set Remanent flux densities = 0.38, 0\n"
+                           "end\n" +
                    tank_cells_text(tank_cells)));
       const StaticMagneticSolve<2> solve(mpi_communicator, parameters);
 
@@ -158,16 +158,16 @@ namespace ferroslosh
 
       double error2 = 0, norm2 = 0, max_error = 0, max_norm = 0;
       for (unsigned int i = 0; i < points.size(); ++i)
-        {
-          const Tensor<1, 2> exact =
-            vacuum_permeability *
-            rectangle_magnet_field(centre, size, b0, points[i]);
-          const double e = (samples[i].flux_density - exact).norm();
-          error2 += e * e;
-          norm2 += exact.norm_square();
-          max_error = std::max(max_error, e);
-          max_norm  = std::max(max_norm, exact.norm());
-        }
+      {
+        const Tensor<1, 2> exact =
+          vacuum_permeability *
+          rectangle_magnet_field(centre, size, b0, points[i]);
+        const double e = (samples[i].flux_density - exact).norm();
+        error2 += e * e;
+        norm2 += exact.norm_square();
+        max_error = std::max(max_error, e);
+        max_norm  = std::max(max_norm, exact.norm());
+      }
       return {tank_cells,
               solve.problem->n_dofs(),
               solve.report.iterations,
@@ -188,45 +188,45 @@ namespace ferroslosh
       const double chi = 3.52, H0 = 1000.;
       const auto   parameters = HarvesterParameters::from_string(
         scene_text("subsection Geometry\n"
-                   "  set Initial fluid = level set\n"
-                   "  set Level set = sqrt(x^2 + y^2) - " +
-                   std::to_string(radius) +
+                     "  set Initial fluid = level set\n"
+                     "  set Level set = sqrt(x^2 + y^2) - " +
+                   number_to_string(radius) +
                    "\n"
-                   "end\n"
-                   "subsection Magnets\n"
-                   "  set Arrangement = none\n"
-                   "end\n"
-                   "subsection Ferrofluid\n"
-                   "  set Susceptibility = 3.52\n"
-                   "end\n"
-                   "subsection Magnetics\n"
-                   "  set Applied field = 1000, 0\n"
-                   "  set Susceptibility averaging = " +
+                     "end\n"
+                     "subsection Magnets\n"
+                     "  set Arrangement = none\n"
+                     "end\n"
+                     "subsection Ferrofluid\n"
+                     "  set Susceptibility = 3.52\n"
+                     "end\n"
+                     "subsection Magnetics\n"
+                     "  set Applied field = 1000, 0\n"
+                     "  set Susceptibility averaging = " +
                    averaging +
                    "\n"
-                   "end\n" +
+                     "end\n" +
                    tank_cells_text(tank_cells)));
       const StaticMagneticSolve<2> solve(mpi_communicator, parameters);
 
       std::vector<Point<2>> points;
       for (int i = -4; i <= 4; ++i)
         for (int j = -4; j <= 4; ++j)
-          {
-            const Point<2> p(0.5 * radius * i / 4., 0.5 * radius * j / 4.);
-            if (p.norm() <= 0.5 * radius + 1e-12)
-              points.push_back(p);
-          }
+        {
+          const Point<2> p(0.5 * radius * i / 4., 0.5 * radius * j / 4.);
+          if (p.norm() <= 0.5 * radius + 1e-12)
+            points.push_back(p);
+        }
       const auto   samples = solve.problem->field_at_points(points);
       const double exact   = 2. / (2. + chi) * H0;
       double       mean = 0, max_error = 0;
       for (const auto &s : samples)
-        {
-          mean += s.magnetic_field[0] / samples.size();
-          max_error = std::max(max_error,
-                               (s.magnetic_field - Tensor<1, 2>({exact, 0.}))
-                                   .norm() /
-                                 exact);
-        }
+      {
+        mean += s.magnetic_field[0] / samples.size();
+        max_error =
+          std::max(max_error,
+                   (s.magnetic_field - Tensor<1, 2>({exact, 0.})).norm() /
+                     exact);
+      }
       return {tank_cells,
               solve.problem->n_dofs(),
               solve.report.iterations,
@@ -239,46 +239,110 @@ namespace ferroslosh
 
 
     CaseResult
-    flat_layer_case(const MPI_Comm mpi_communicator, const unsigned int tank_cells)
+    flat_layer_case(const MPI_Comm     mpi_communicator,
+                    const unsigned int tank_cells)
     {
       const double chi = 3.52, depth = 0.0254; // 16 cells of the 80 x 80 tank
       const auto   parameters = HarvesterParameters::from_string(
         scene_text("subsection Geometry\n"
-                   "  set Initial fluid = flat\n"
-                   "  set Fill depth = 0.0254\n"
-                   "end\n"
-                   "subsection Magnets\n"
-                   "  set Arrangement = none\n"
-                   "end\n"
-                   "subsection Magnetics\n"
-                   "  set Applied field = 500, 866.0254037844\n"
-                   "end\n" +
+                     "  set Initial fluid = flat\n"
+                     "  set Fill depth = 0.0254\n"
+                     "end\n"
+                     "subsection Magnets\n"
+                     "  set Arrangement = none\n"
+                     "end\n"
+                     "subsection Magnetics\n"
+                     "  set Applied field = 500, 866.0254037844\n"
+                     "end\n" +
                    tank_cells_text(tank_cells)));
       const StaticMagneticSolve<2> solve(mpi_communicator, parameters);
 
-      const double surface = -0.5 * 0.127 + depth, offset = 1e-9;
+      const double          surface = -0.5 * 0.127 + depth, offset = 1e-9;
       std::vector<Point<2>> points;
       for (const double x : {-0.02, 0., 0.02})
-        {
-          points.emplace_back(x, surface - offset);
-          points.emplace_back(x, surface + offset);
-        }
-      const auto samples = solve.problem->field_at_points(points);
+      {
+        points.emplace_back(x, surface - offset);
+        points.emplace_back(x, surface + offset);
+      }
+      const auto samples      = solve.problem->field_at_points(points);
       double     normal_error = 0, tangential_error = 0;
       for (unsigned int i = 0; i < points.size(); i += 2)
-        {
-          const auto &below = samples[i].magnetic_field;
-          const auto &above = samples[i + 1].magnetic_field;
-          normal_error =
-            std::max(normal_error, std::abs((1 + chi) * below[1] / above[1] - 1));
-          tangential_error =
-            std::max(tangential_error, std::abs(below[0] / above[0] - 1));
-        }
+      {
+        const auto &below = samples[i].magnetic_field;
+        const auto &above = samples[i + 1].magnetic_field;
+        normal_error =
+          std::max(normal_error, std::abs((1 + chi) * below[1] / above[1] - 1));
+        tangential_error =
+          std::max(tangential_error, std::abs(below[0] / above[0] - 1));
+      }
       return {tank_cells,
               solve.problem->n_dofs(),
               solve.report.iterations,
               normal_error,
               tangential_error,
+              solve.mesh_time + solve.setup_time + solve.preconditioner_time +
+                solve.solve_time};
+    }
+
+
+
+    CaseResult
+    kelvin_force_case(const MPI_Comm     mpi_communicator,
+                      const unsigned int tank_cells)
+    {
+      const double       chi = 1e-3, depth = 0.0254;
+      const Point<2>     centre(0.11, 0.);
+      const Tensor<1, 2> size({0.0127, 0.0245});
+      const Tensor<1, 2> b0({0.38, 0.});
+      const auto         parameters = HarvesterParameters::from_string(
+        scene_text("subsection Geometry\n"
+                           "  set Initial fluid = flat\n"
+                           "  set Fill depth = 0.0254\n"
+                           "end\n"
+                           "subsection Ferrofluid\n"
+                           "  set Susceptibility = 0.001\n"
+                           "end\n"
+                           "subsection Magnets\n"
+                           "  set Arrangement = explicit\n"
+                           "  set Centres = 0.11, 0\n"
+                           "  set Sizes = 0.0127, 0.0245\n"
+                           "  set Remanent flux densities = 0.38, 0\n"
+                           "end\n" +
+                   tank_cells_text(tank_cells)));
+      const StaticMagneticSolve<2> solve(mpi_communicator, parameters);
+      const Tensor<1, 2> computed = solve.problem->total_kelvin_force();
+
+      // mu0 chi / 2 oint |H|^2 n ds around the layer, by Gauss quadrature on
+      // 64 panels per side.
+      const double    x0 = -0.0635, x1 = 0.0635, y0 = -0.0635, y1 = y0 + depth;
+      const QGauss<1> gauss(8);
+      Tensor<1, 2>    exact;
+      const std::array<std::array<double, 6>, 4> sides = {{
+        // start x, start y, end x, end y, normal x, normal y
+        {{x0, y0, x1, y0, 0., -1.}},
+        {{x1, y0, x1, y1, 1., 0.}},
+        {{x1, y1, x0, y1, 0., 1.}},
+        {{x0, y1, x0, y0, -1., 0.}},
+      }};
+      for (const auto &side : sides)
+      {
+        const Point<2>     a(side[0], side[1]), b(side[2], side[3]);
+        const Tensor<1, 2> normal({side[4], side[5]});
+        for (unsigned int panel = 0; panel < 64; ++panel)
+          for (unsigned int q = 0; q < gauss.size(); ++q)
+          {
+            const double       t = (panel + gauss.point(q)[0]) / 64.;
+            const Point<2>     p = a + t * (b - a);
+            const Tensor<1, 2> H = rectangle_magnet_field(centre, size, b0, p);
+            exact += 0.5 * vacuum_permeability * chi * H.norm_square() *
+                     normal * gauss.weight(q) * (b - a).norm() / 64.;
+          }
+      }
+      return {tank_cells,
+              solve.problem->n_dofs(),
+              solve.report.iterations,
+              (computed - exact).norm() / exact.norm(),
+              std::abs(computed[0] - exact[0]) / std::abs(exact[0]),
               solve.mesh_time + solve.setup_time + solve.preconditioner_time +
                 solve.solve_time};
     }

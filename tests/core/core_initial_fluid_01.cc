@@ -3,10 +3,10 @@
 // the fluid volume from the sub-cell integration against the exact area, and
 // the range of f (0 <= f <= 1).
 
-#include <deal.II/base/mpi.h>
-
 #include <ferroslosh/core/harvester_mesh.h>
 #include <ferroslosh/core/initial_fluid.h>
+
+#include <deal.II/base/mpi.h>
 
 #include <algorithm>
 #include <cmath>
@@ -29,7 +29,7 @@ main(int argc, char *argv[])
     std::string name, fluid, level_set;
     double      exact_area;
   };
-  const double D = 0.025, R = 0.03, slope = 0.2, a = 0.004;
+  const double            D = 0.025, R = 0.03, slope = 0.2, a = 0.004;
   const std::vector<Case> cases = {
     {"flat layer D = 2.5 cm", "flat", "", L * D},
     {"disk R = 3 cm", "level set", "sqrt(x^2+y^2) - 0.03", numbers::PI * R * R},
@@ -43,20 +43,20 @@ main(int argc, char *argv[])
      L * D + a * 0.127 / numbers::PI * (std::sin(numbers::PI) - std::sin(0.))}};
   (void)slope;
   for (const auto &c : cases)
-    {
-      GeometryParameters geometry;
-      geometry.initial_fluid = c.fluid;
-      geometry.fill_depth    = D;
-      geometry.level_set     = c.level_set;
-      const auto f           = initial_volume_fractions(tank, geometry);
-      double     area        = 0;
-      for (const double v : f)
-        area += v * tank.cell_volume();
-      const auto [min, max] = std::minmax_element(f.begin(), f.end());
-      deallog << c.name << ": relative area error "
-              << (std::abs(area - c.exact_area) / c.exact_area < 1e-7 ?
-                    "below 1e-7" :
-                    "ABOVE 1e-7: " + std::to_string(area / c.exact_area - 1))
-              << ", f in [" << *min << ", " << *max << "]" << std::endl;
-    }
+  {
+    GeometryParameters geometry;
+    geometry.initial_fluid = c.fluid;
+    geometry.fill_depth    = D;
+    geometry.level_set     = c.level_set;
+    const auto f           = initial_volume_fractions(tank, geometry);
+    double     area        = 0;
+    for (const double v : f)
+      area += v * tank.cell_volume();
+    const auto [min, max] = std::minmax_element(f.begin(), f.end());
+    deallog << c.name << ": relative area error "
+            << (std::abs(area - c.exact_area) / c.exact_area < 1e-7 ?
+                  "below 1e-7" :
+                  "ABOVE 1e-7: " + std::to_string(area / c.exact_area - 1))
+            << ", f in [" << *min << ", " << *max << "]" << std::endl;
+  }
 }

@@ -1,12 +1,12 @@
 #ifndef ferroslosh_core_harvester_mesh_h
 #define ferroslosh_core_harvester_mesh_h
 
+#include <ferroslosh/core/parameters.h>
+
 #include <deal.II/base/bounding_box.h>
 #include <deal.II/base/point.h>
 
 #include <deal.II/grid/tria.h>
-
-#include <ferroslosh/core/parameters.h>
 
 #include <vector>
 
@@ -65,9 +65,9 @@ namespace ferroslosh
     cell_volume() const;
 
   private:
-    BoundingBox<dim>                 tank_box;
-    std::array<unsigned int, dim>    cells_per_direction;
-    std::array<double, dim>          spacing;
+    BoundingBox<dim>              tank_box;
+    std::array<unsigned int, dim> cells_per_direction;
+    std::array<double, dim>       spacing;
   };
 
   /**
@@ -78,8 +78,8 @@ namespace ferroslosh
   template <int dim>
   struct HarvesterLayout
   {
-    HarvesterLayout(const GeometryParameters                     &geometry,
-                    const std::vector<MagnetParameters::Magnet>  &magnets);
+    HarvesterLayout(const GeometryParameters                    &geometry,
+                    const std::vector<MagnetParameters::Magnet> &magnets);
 
     BoundingBox<dim>              tank;
     BoundingBox<dim>              coil_region;
@@ -101,9 +101,9 @@ namespace ferroslosh
    */
   template <int dim>
   void
-  create_harvester_mesh(Triangulation<dim>            &triangulation,
-                        const HarvesterLayout<dim>    &layout,
-                        const MeshParameters          &mesh);
+  create_harvester_mesh(Triangulation<dim>         &triangulation,
+                        const HarvesterLayout<dim> &layout,
+                        const MeshParameters       &mesh);
 
   /**
    * Cell sizes along one direction (exposed for tests): the sorted `lines`

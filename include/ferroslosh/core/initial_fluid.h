@@ -1,10 +1,10 @@
 #ifndef ferroslosh_core_initial_fluid_h
 #define ferroslosh_core_initial_fluid_h
 
-#include <deal.II/base/function.h>
-
 #include <ferroslosh/core/harvester_mesh.h>
 #include <ferroslosh/core/parameters.h>
+
+#include <deal.II/base/function.h>
 
 #include <vector>
 
@@ -17,8 +17,8 @@ namespace ferroslosh
    */
   template <int dim>
   std::vector<double>
-  initial_volume_fractions(const TankBlock<dim>      &tank,
-                           const GeometryParameters  &geometry);
+  initial_volume_fractions(const TankBlock<dim>     &tank,
+                           const GeometryParameters &geometry);
 
   /**
    * The fraction of `box` where `level_set` < 0, by adaptive sub-cell

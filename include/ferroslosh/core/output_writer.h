@@ -84,8 +84,8 @@ namespace ferroslosh
     directory() const;
 
   private:
-    const MPI_Comm                             mpi_communicator;
-    const std::string                          output_directory;
+    const MPI_Comm                              mpi_communicator;
+    const std::string                           output_directory;
     std::vector<std::pair<double, std::string>> pvd_records;
   };
 } // namespace ferroslosh

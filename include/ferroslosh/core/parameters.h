@@ -134,12 +134,12 @@ namespace ferroslosh
   /** Sections `Ferrofluid` and `Gas`: material data. */
   struct MaterialParameters
   {
-    double susceptibility           = 3.52;
-    double ferrofluid_density       = 1420.0;
-    double ferrofluid_viscosity     = 0.012;
-    double surface_tension          = 0.02415;
-    double gas_density              = 1.2;
-    double gas_viscosity            = 1.8e-5;
+    double susceptibility       = 3.52;
+    double ferrofluid_density   = 1420.0;
+    double ferrofluid_viscosity = 0.012;
+    double surface_tension      = 0.02415;
+    double gas_density          = 1.2;
+    double gas_viscosity        = 1.8e-5;
 
     static void
     declare_parameters(ParameterHandler &prm);
@@ -155,7 +155,7 @@ namespace ferroslosh
    */
   struct MeshParameters
   {
-    std::vector<unsigned int> tank_cells = {80, 80, 80};
+    std::vector<unsigned int> tank_cells   = {80, 80, 80};
     double                    growth_ratio = 1.2;
 
     static void
@@ -168,14 +168,14 @@ namespace ferroslosh
   struct OutputParameters
   {
     /** Empty means results/<scene name>. */
-    std::string directory = "";
+    std::string directory      = "";
     bool        write_graphics = true;
     /** Patches per cell and direction in the graphics (2 shows Q2). */
     unsigned int subdivisions = 1;
     /** Print wall times on the screen (tests switch this off). */
-    bool                  print_timing = true;
-    std::array<double, 3> field_line_start = {{-0.09, 0.0, 0.0}};
-    std::array<double, 3> field_line_end   = {{0.09, 0.0, 0.0}};
+    bool                  print_timing      = true;
+    std::array<double, 3> field_line_start  = {{-0.09, 0.0, 0.0}};
+    std::array<double, 3> field_line_end    = {{0.09, 0.0, 0.0}};
     unsigned int          field_line_points = 0;
 
     static void
@@ -194,6 +194,11 @@ namespace ferroslosh
    */
   void
   read_parameter_file(ParameterHandler &prm, const std::string &filename);
+
+  /** A number as text with 12 significant digits (std::to_string rounds
+   * 1e-8 to "0.000000"). */
+  std::string
+  number_to_string(const double value);
 
   /** The strings joined by `separator`. */
   std::string

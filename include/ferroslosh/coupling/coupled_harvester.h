@@ -1,15 +1,15 @@
 #ifndef ferroslosh_coupling_coupled_harvester_h
 #define ferroslosh_coupling_coupled_harvester_h
 
+#include <ferroslosh/core/harvester_mesh.h>
+#include <ferroslosh/core/output_writer.h>
+#include <ferroslosh/coupling/harvester_parameters.h>
+
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
 
 #include <deal.II/distributed/tria.h>
-
-#include <ferroslosh/core/harvester_mesh.h>
-#include <ferroslosh/core/output_writer.h>
-#include <ferroslosh/coupling/harvester_parameters.h>
 
 #include <memory>
 #include <vector>
@@ -31,7 +31,7 @@ namespace ferroslosh
   class CoupledHarvester
   {
   public:
-    CoupledHarvester(const MPI_Comm mpi_communicator,
+    CoupledHarvester(const MPI_Comm             mpi_communicator,
                      const HarvesterParameters &parameters);
     ~CoupledHarvester();
 

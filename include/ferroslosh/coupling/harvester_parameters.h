@@ -17,13 +17,13 @@ namespace ferroslosh
    */
   struct HarvesterParameters
   {
-    SceneParameters                      scene;
-    GeometryParameters                   geometry;
-    MagnetParameters                     magnet_parameters;
-    MaterialParameters                   materials;
-    MeshParameters                       mesh;
-    MagneticParameters                   magnetics;
-    OutputParameters                     output;
+    SceneParameters                       scene;
+    GeometryParameters                    geometry;
+    MagnetParameters                      magnet_parameters;
+    MaterialParameters                    materials;
+    MeshParameters                        mesh;
+    MagneticParameters                    magnetics;
+    OutputParameters                      output;
     std::vector<MagnetParameters::Magnet> magnets;
 
     static void

@@ -17,11 +17,11 @@ namespace ferroslosh
      * the outer boundary (a Helmholtz pair far away). */
     std::array<double, 3> applied_field = {{0., 0., 0.}};
     /** harmonic (Eq. 2.29) | arithmetic (Eq. 2.27). */
-    std::string  susceptibility_averaging = "harmonic";
-    double       solver_tolerance         = 1e-10;
+    std::string susceptibility_averaging = "harmonic";
+    double      solver_tolerance         = 1e-10;
     /** A re-solve stops when its residual has fallen by this factor. */
-    double       correction_tolerance     = 1e-8;
-    unsigned int max_iterations           = 2000;
+    double       correction_tolerance = 1e-6;
+    unsigned int max_iterations       = 2000;
 
     static void
     declare_parameters(ParameterHandler &prm);

@@ -1,6 +1,10 @@
 #ifndef ferroslosh_magnetic_magnetic_problem_h
 #define ferroslosh_magnetic_magnetic_problem_h
 
+#include <ferroslosh/core/harvester_mesh.h>
+#include <ferroslosh/core/parameters.h>
+#include <ferroslosh/magnetic/magnetic_parameters.h>
+
 #include <deal.II/base/bounding_box.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/mpi.h>
@@ -18,10 +22,6 @@
 
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
-
-#include <ferroslosh/core/harvester_mesh.h>
-#include <ferroslosh/core/parameters.h>
-#include <ferroslosh/magnetic/magnetic_parameters.h>
 
 #include <limits>
 #include <memory>
@@ -62,7 +62,7 @@ namespace ferroslosh
       double       initial_residual;
       double       final_residual;
       /** Whether the AMG was (re)built before this solve. */
-      bool         rebuilt_preconditioner;
+      bool rebuilt_preconditioner;
     };
 
     /** psi (A), H (A/m) and B (T) at a point. */
@@ -84,10 +84,10 @@ namespace ferroslosh
       Tensor<1, dim> magnetization_part;
     };
 
-    MagneticProblem(const MPI_Comm                               mpi_communicator,
-                    const Triangulation<dim>                    &triangulation,
-                    const HarvesterLayout<dim>                  &layout,
-                    const TankBlock<dim>                        &tank,
+    MagneticProblem(const MPI_Comm              mpi_communicator,
+                    const Triangulation<dim>   &triangulation,
+                    const HarvesterLayout<dim> &layout,
+                    const TankBlock<dim>       &tank,
                     const std::vector<MagnetParameters::Magnet> &magnets,
                     const double                                 susceptibility,
                     const MagneticParameters                    &parameters);
@@ -120,9 +120,9 @@ namespace ferroslosh
      * Solve with CG, starting from the current solution (a warm start after
      * a fluid update) and using the current preconditioner (built if none,
      * rebuilt once CG converges at less than half the rate it had in the
-     * first solve after the last build). A cold solve stops at <Solver tolerance>
-     * times |b|; a re-solve also once its residual has fallen by <Correction
-     * tolerance>. Throws if CG does not converge.
+     * first solve after the last build). A cold solve stops at <Solver
+     * tolerance> times |b|; a re-solve also once its residual has fallen by
+     * <Correction tolerance>. Throws if CG does not converge.
      */
     SolverReport
     solve();
@@ -144,6 +144,25 @@ namespace ferroslosh
     flux_integrals(const BoundingBox<dim> &region) const;
 
     /**
+     * Solve the adjoint problems of the flux integrals over `region`: for
+     * each component d the functional J_d(psi) = int_region mu0 (1 + chi)
+     * (-d psi/dx_d) is l_d . psi, and A z_d = l_d. With them,
+     * corrected_flux_integrals() recovers J_d of the exact discrete solution
+     * from an inexact one. Call again after the fluid has moved far (the
+     * correction is then second order in the staleness of z).
+     */
+    void
+    compute_flux_adjoints(const BoundingBox<dim> &region);
+
+    /**
+     * int_region B dA of the current solution corrected by the adjoints:
+     * J_d(psi_k) + z_d . (b - A psi_k), exact up to (z_d - z_d*) . r_k, i.e.
+     * the product of the adjoint's staleness and the residual.
+     */
+    Tensor<1, dim>
+    corrected_flux_integrals(const BoundingBox<dim> &region) const;
+
+    /**
      * The Kelvin force density on the fluid at the quadrature points of a
      * tank cell: f mu0 (M1 . grad) H1 with M1, H1 of Eqs. (2.33)-(2.34),
      * i.e. \f$\mu_0 \bar\chi^2/(f\chi_1)\,(\bar{\mathbf H}\cdot\nabla)
@@ -152,7 +171,7 @@ namespace ferroslosh
      */
     void
     kelvin_force(const typename Triangulation<dim>::active_cell_iterator &cell,
-                 const Quadrature<dim>                                   &quadrature,
+                 const Quadrature<dim>       &quadrature,
                  std::vector<Tensor<1, dim>> &force) const;
 
     /** Integral of the Kelvin force over the tank (N/m in 2-D). */
@@ -209,32 +228,36 @@ namespace ferroslosh
       const MagneticProblem<dim> &problem;
     };
 
-    const MPI_Comm                               mpi_communicator;
-    const Triangulation<dim>                    &triangulation;
-    const HarvesterLayout<dim>                   layout;
-    const TankBlock<dim>                        &tank;
-    const std::vector<MagnetParameters::Magnet>  magnets;
-    const double                                 fluid_susceptibility;
-    const MagneticParameters                     parameters;
+    const MPI_Comm                              mpi_communicator;
+    const Triangulation<dim>                   &triangulation;
+    const HarvesterLayout<dim>                  layout;
+    const TankBlock<dim>                       &tank;
+    const std::vector<MagnetParameters::Magnet> magnets;
+    const double                                fluid_susceptibility;
+    const MagneticParameters                    parameters;
 
-    const FE_Q<dim>                              fe;
-    DoFHandler<dim>                              dof_handler;
-    IndexSet                                     locally_owned_dofs;
-    IndexSet                                     locally_relevant_dofs;
-    AffineConstraints<double>                    constraints;
+    const FE_Q<dim>           fe;
+    DoFHandler<dim>           dof_handler;
+    IndexSet                  locally_owned_dofs;
+    IndexSet                  locally_relevant_dofs;
+    AffineConstraints<double> constraints;
 
-    TrilinosWrappers::SparseMatrix               system_matrix;
-    TrilinosWrappers::MPI::Vector                system_rhs;
-    TrilinosWrappers::MPI::Vector                solution;
-    TrilinosWrappers::MPI::Vector                locally_relevant_solution;
+    TrilinosWrappers::SparseMatrix system_matrix;
+    TrilinosWrappers::MPI::Vector  system_rhs;
+    TrilinosWrappers::MPI::Vector  solution;
+    TrilinosWrappers::MPI::Vector  locally_relevant_solution;
     /** The matrix the AMG was built from (a snapshot, see solve()). */
     TrilinosWrappers::SparseMatrix                     preconditioner_matrix;
     std::unique_ptr<TrilinosWrappers::PreconditionAMG> preconditioner;
-    bool         preconditioner_is_stale = false;
+    bool preconditioner_is_stale = false;
     /** log(residual reduction) per CG iteration in the first solve after
      * the last AMG build (NaN until known). */
-    double convergence_rate_after_build = std::numeric_limits<double>::quiet_NaN();
-    bool         have_solution           = false;
+    double convergence_rate_after_build =
+      std::numeric_limits<double>::quiet_NaN();
+    bool have_solution = false;
+
+    /** Adjoint solutions of the flux functionals (compute_flux_adjoints). */
+    std::vector<TrilinosWrappers::MPI::Vector> flux_adjoints;
 
     /** Averaged susceptibility per tank cell, as last assembled. */
     std::vector<double> tank_susceptibility;

@@ -1,15 +1,15 @@
 #ifndef ferroslosh_magnetic_verification_h
 #define ferroslosh_magnetic_verification_h
 
+#include <ferroslosh/core/harvester_mesh.h>
+#include <ferroslosh/coupling/harvester_parameters.h>
+#include <ferroslosh/magnetic/magnetic_problem.h>
+
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
 #include <deal.II/distributed/tria.h>
-
-#include <ferroslosh/core/harvester_mesh.h>
-#include <ferroslosh/coupling/harvester_parameters.h>
-#include <ferroslosh/magnetic/magnetic_problem.h>
 
 #include <memory>
 #include <string>
@@ -50,12 +50,12 @@ namespace ferroslosh
       StaticMagneticSolve(const MPI_Comm             mpi_communicator,
                           const HarvesterParameters &parameters);
 
-      parallel::distributed::Triangulation<dim>        triangulation;
-      const HarvesterLayout<dim>                       layout;
-      const TankBlock<dim>                             tank;
-      std::vector<double>                              volume_fraction;
-      std::unique_ptr<MagneticProblem<dim>>            problem;
-      typename MagneticProblem<dim>::SolverReport      report;
+      parallel::distributed::Triangulation<dim>   triangulation;
+      const HarvesterLayout<dim>                  layout;
+      const TankBlock<dim>                        tank;
+      std::vector<double>                         volume_fraction;
+      std::unique_ptr<MagneticProblem<dim>>       problem;
+      typename MagneticProblem<dim>::SolverReport report;
       /** Wall times (s): mesh, DoFs + assembly, AMG set-up, CG solve. */
       double mesh_time, setup_time, preconditioner_time, solve_time;
     };
@@ -67,11 +67,11 @@ namespace ferroslosh
       types::global_dof_index n_dofs;
       unsigned int            iterations;
       /** Relative error (definition per case, doc/verification.md). */
-      double                  error;
+      double error;
       /** A second error measure where the case has one, else 0. */
-      double                  second_error;
+      double second_error;
       /** Wall time of mesh + set-up + assembly + AMG + solve (s). */
-      double                  wall_time;
+      double wall_time;
     };
 
     /**
@@ -105,7 +105,21 @@ namespace ferroslosh
      * surface.
      */
     CaseResult
-    flat_layer_case(const MPI_Comm mpi_communicator, const unsigned int tank_cells);
+    flat_layer_case(const MPI_Comm     mpi_communicator,
+                    const unsigned int tank_cells);
+
+    /**
+     * The Kelvin force on a weakly magnetizable layer (chi = 1e-3, so that it
+     * hardly changes the field) filling the bottom 2.54 cm of the tank, with
+     * the bar magnet of bar_magnet_case() beside it. Since curl H = 0,
+     * int mu0 chi (H.grad)H dA = mu0 chi / 2 oint |H|^2 n ds over the layer's
+     * boundary, evaluated with the closed-form field. `error`: relative
+     * error of the computed total force vector; `second_error`: of its x
+     * component alone.
+     */
+    CaseResult
+    kelvin_force_case(const MPI_Comm     mpi_communicator,
+                      const unsigned int tank_cells);
 
     /** The prm text of a scene with `lines` appended (set overrides). */
     std::string

@@ -36,70 +36,71 @@ main(int argc, char *argv[])
 {
   using namespace ferroslosh;
   try
-  {
-    Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-    const bool root = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+    {
+      Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+      const bool root = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
 
-    const std::string argument = (argc > 1) ? argv[1] : "";
-    if (argc != 2 || argument == "--help" || argument == "-h")
-    {
-      if (root)
-        print_usage(argc == 2 ? std::cout : std::cerr);
-      return (argc == 2) ? 0 : 1;
-    }
-    if (argument == "--print-parameters")
-    {
-      ParameterHandler prm;
-      HarvesterParameters::declare_parameters(prm);
-      if (root)
-        prm.print_parameters(std::cout, ParameterHandler::PRM);
-      return 0;
-    }
+      const std::string argument = (argc > 1) ? argv[1] : "";
+      if (argc != 2 || argument == "--help" || argument == "-h")
+        {
+          if (root)
+            print_usage(argc == 2 ? std::cout : std::cerr);
+          return (argc == 2) ? 0 : 1;
+        }
+      if (argument == "--print-parameters")
+        {
+          ParameterHandler prm;
+          HarvesterParameters::declare_parameters(prm);
+          if (root)
+            prm.print_parameters(std::cout, ParameterHandler::PRM);
+          return 0;
+        }
 
-    HarvesterParameters parameters;
-    try
-    {
-      parameters = HarvesterParameters::read(argument);
+      HarvesterParameters parameters;
+      try
+        {
+          parameters = HarvesterParameters::read(argument);
+        }
+      catch (const InputError &e)
+        {
+          if (root)
+            std::cerr << "harvester: error in the input: " << e.what()
+                      << std::endl;
+          return 1;
+        }
+
+      if (parameters.scene.dimension == 2)
+        CoupledHarvester<2>(MPI_COMM_WORLD, parameters).run();
+      else
+        CoupledHarvester<3>(MPI_COMM_WORLD, parameters).run();
     }
-    catch (const InputError &e)
+  catch (const ferroslosh::InputError &e)
     {
-      if (root)
-        std::cerr << "harvester: error in the input: " << e.what() << std::endl;
+      std::cerr << "harvester: error in the input: " << e.what() << std::endl;
       return 1;
     }
-
-    if (parameters.scene.dimension == 2)
-      CoupledHarvester<2>(MPI_COMM_WORLD, parameters).run();
-    else
-      CoupledHarvester<3>(MPI_COMM_WORLD, parameters).run();
-  }
-  catch (const ferroslosh::InputError &e)
-  {
-    std::cerr << "harvester: error in the input: " << e.what() << std::endl;
-    return 1;
-  }
   catch (std::exception &exc)
-  {
-    std::cerr << std::endl
-              << "----------------------------------------------------"
-              << std::endl
-              << "Exception on processing: " << std::endl
-              << exc.what() << std::endl
-              << "Aborting!" << std::endl
-              << "----------------------------------------------------"
-              << std::endl;
-    return 1;
-  }
+    {
+      std::cerr << std::endl
+                << "----------------------------------------------------"
+                << std::endl
+                << "Exception on processing: " << std::endl
+                << exc.what() << std::endl
+                << "Aborting!" << std::endl
+                << "----------------------------------------------------"
+                << std::endl;
+      return 1;
+    }
   catch (...)
-  {
-    std::cerr << std::endl
-              << "----------------------------------------------------"
-              << std::endl
-              << "Unknown exception!" << std::endl
-              << "Aborting!" << std::endl
-              << "----------------------------------------------------"
-              << std::endl;
-    return 1;
-  }
+    {
+      std::cerr << std::endl
+                << "----------------------------------------------------"
+                << std::endl
+                << "Unknown exception!" << std::endl
+                << "Aborting!" << std::endl
+                << "----------------------------------------------------"
+                << std::endl;
+      return 1;
+    }
   return 0;
 }

@@ -45,22 +45,23 @@ namespace
               << "tank cells |    DoFs | CG its | error %    | order | "
               << std::setw(10) << second_name << " | wall s | RSS MB\n";
     for (unsigned int i = 0; i < results.size(); ++i)
-    {
-      const auto &r = results[i];
-      std::cout << std::setw(6) << r.tank_cells << "^2   | " << std::setw(7)
-                << r.n_dofs << " | " << std::setw(6) << r.iterations << " | "
-                << std::scientific << std::setprecision(3) << std::setw(10)
-                << 100 * r.error << " | " << std::fixed << std::setprecision(2)
-                << std::setw(5);
-      if (i > 0)
-        std::cout << std::log2(results[i - 1].error / r.error);
-      else
-        std::cout << "-";
-      std::cout << " | " << std::scientific << std::setprecision(3)
-                << std::setw(10) << 100 * r.second_error << " | " << std::fixed
-                << std::setprecision(2) << std::setw(6) << r.wall_time << " | "
-                << std::setprecision(0) << memory_MB() << "\n";
-    }
+      {
+        const auto &r = results[i];
+        std::cout << std::setw(6) << r.tank_cells << "^2   | " << std::setw(7)
+                  << r.n_dofs << " | " << std::setw(6) << r.iterations << " | "
+                  << std::scientific << std::setprecision(3) << std::setw(10)
+                  << 100 * r.error << " | " << std::fixed
+                  << std::setprecision(2) << std::setw(5);
+        if (i > 0)
+          std::cout << std::log2(results[i - 1].error / r.error);
+        else
+          std::cout << "-";
+        std::cout << " | " << std::scientific << std::setprecision(3)
+                  << std::setw(10) << 100 * r.second_error << " | "
+                  << std::fixed << std::setprecision(2) << std::setw(6)
+                  << r.wall_time << " | " << std::setprecision(0) << memory_MB()
+                  << "\n";
+      }
     std::cout << std::defaultfloat;
   }
 
@@ -85,8 +86,7 @@ namespace
   void
   warm_resolve_study(const unsigned int tank_cells)
   {
-    const auto scene = [&](const double correction_tolerance)
-    {
+    const auto scene = [&](const double correction_tolerance) {
       std::ostringstream text;
       text << "subsection Mesh\n  set Tank cells = " << tank_cells << ", "
            << tank_cells << "\nend\n"
@@ -108,30 +108,31 @@ namespace
     unsigned int cold_iterations   = 0;
     types::global_dof_index n_dofs = 0;
     for (unsigned int step = 0; step <= n_steps; ++step)
-    {
-      // Correction tolerance tiny: only Solver tolerance * |b| counts.
-      const auto                           parameters = scene(1e-14);
-      Timer                                timer;
-      verification::StaticMagneticSolve<2> cold(MPI_COMM_WORLD, parameters);
-      const double                         mesh_time = cold.mesh_time;
-      timer.restart();
-      cold.problem->assemble_system(sloshing_fractions(cold.tank, step * dt));
-      cold.problem->build_preconditioner();
-      cold.problem->solve();
-      if (step == 0)
       {
-        // The cold cost: DoFs + assembly + AMG + CG, without the mesh.
-        cold_setup      = cold.setup_time;
-        cold_amg        = cold.preconditioner_time;
-        cold_cg         = cold.solve_time;
-        cold_time       = cold_setup + cold_amg + cold_cg;
-        cold_iterations = cold.report.iterations;
-        n_dofs          = cold.problem->n_dofs();
+        // Correction tolerance tiny: only Solver tolerance * |b| counts.
+        const auto                           parameters = scene(1e-14);
+        Timer                                timer;
+        verification::StaticMagneticSolve<2> cold(MPI_COMM_WORLD, parameters);
+        const double                         mesh_time = cold.mesh_time;
+        timer.restart();
+        cold.problem->assemble_system(sloshing_fractions(cold.tank, step * dt));
+        cold.problem->build_preconditioner();
+        cold.problem->solve();
+        if (step == 0)
+          {
+            // The cold cost: DoFs + assembly + AMG + CG, without the mesh.
+            cold_setup      = cold.setup_time;
+            cold_amg        = cold.preconditioner_time;
+            cold_cg         = cold.solve_time;
+            cold_time       = cold_setup + cold_amg + cold_cg;
+            cold_iterations = cold.report.iterations;
+            n_dofs          = cold.problem->n_dofs();
+          }
+        (void)mesh_time;
+        reference_flux.push_back(
+          cold.problem->flux_integrals(cold.layout.coil_region)
+            .flux_density[0]);
       }
-      (void)mesh_time;
-      reference_flux.push_back(
-        cold.problem->flux_integrals(cold.layout.coil_region).flux_density[0]);
-    }
 
     std::cout << "\n(c) Re-solve after one fluid time step (Config. 1, "
               << tank_cells << "^2 tank cells, " << n_dofs << " DoFs, "
@@ -145,52 +146,54 @@ namespace
 
     for (const bool adjoint : {false, true})
       for (const double correction_tolerance : {1e-4, 1e-5, 1e-6, 1e-8})
-      {
-        verification::StaticMagneticSolve<2> warm(MPI_COMM_WORLD,
-                                                  scene(correction_tolerance));
-        warm.problem->assemble_system(sloshing_fractions(warm.tank, 0.));
-        warm.problem->build_preconditioner();
-        warm.problem->solve();
-        if (adjoint)
-          warm.problem->compute_flux_adjoints(warm.layout.coil_region);
-        const auto flux_of = [&]()
         {
-          return adjoint ? warm.problem->corrected_flux_integrals(
-                             warm.layout.coil_region)[0] :
-                           warm.problem->flux_integrals(warm.layout.coil_region)
-                             .flux_density[0];
-        };
-        double       previous   = flux_of();
-        double       total_time = 0, worst = 0;
-        unsigned int total_iterations = 0, rebuilds = 0;
-        for (unsigned int step = 1; step <= n_steps; ++step)
-        {
-          const auto fractions = sloshing_fractions(warm.tank, step * dt);
-          Timer      timer;
-          warm.problem->update_volume_fraction(fractions);
-          const auto report = warm.problem->solve();
-          total_time += timer.wall_time();
-          total_iterations += report.iterations;
-          rebuilds += report.rebuilt_preconditioner;
-          const double flux = flux_of();
-          const double exact_change =
-            reference_flux[step] - reference_flux[step - 1];
-          worst    = std::max(worst,
-                           std::abs((flux - previous) - exact_change) /
-                             std::abs(exact_change));
-          previous = flux;
+          verification::StaticMagneticSolve<2> warm(MPI_COMM_WORLD,
+                                                    scene(
+                                                      correction_tolerance));
+          warm.problem->assemble_system(sloshing_fractions(warm.tank, 0.));
+          warm.problem->build_preconditioner();
+          warm.problem->solve();
+          if (adjoint)
+            warm.problem->compute_flux_adjoints(warm.layout.coil_region);
+          const auto flux_of = [&]() {
+            return adjoint ?
+                     warm.problem->corrected_flux_integrals(
+                       warm.layout.coil_region)[0] :
+                     warm.problem->flux_integrals(warm.layout.coil_region)
+                       .flux_density[0];
+          };
+          double       previous   = flux_of();
+          double       total_time = 0, worst = 0;
+          unsigned int total_iterations = 0, rebuilds = 0;
+          for (unsigned int step = 1; step <= n_steps; ++step)
+            {
+              const auto fractions = sloshing_fractions(warm.tank, step * dt);
+              Timer      timer;
+              warm.problem->update_volume_fraction(fractions);
+              const auto report = warm.problem->solve();
+              total_time += timer.wall_time();
+              total_iterations += report.iterations;
+              rebuilds += report.rebuilt_preconditioner;
+              const double flux = flux_of();
+              const double exact_change =
+                reference_flux[step] - reference_flux[step - 1];
+              worst    = std::max(worst,
+                               std::abs((flux - previous) - exact_change) /
+                                 std::abs(exact_change));
+              previous = flux;
+            }
+          std::cout << (adjoint ? "adjoint " : "plain   ") << std::scientific
+                    << std::setprecision(0) << std::setw(6)
+                    << correction_tolerance << " | " << std::fixed
+                    << std::setprecision(1) << std::setw(11)
+                    << double(total_iterations) / n_steps << " | "
+                    << std::setprecision(4) << std::setw(11)
+                    << total_time / n_steps << " | " << std::setw(9)
+                    << total_time / n_steps / cold_time << " | "
+                    << std::setw(12) << rebuilds << " | " << std::scientific
+                    << std::setprecision(2) << worst << std::defaultfloat
+                    << "\n";
         }
-        std::cout << (adjoint ? "adjoint " : "plain   ") << std::scientific
-                  << std::setprecision(0) << std::setw(6)
-                  << correction_tolerance << " | " << std::fixed
-                  << std::setprecision(1) << std::setw(11)
-                  << double(total_iterations) / n_steps << " | "
-                  << std::setprecision(4) << std::setw(11)
-                  << total_time / n_steps << " | " << std::setw(9)
-                  << total_time / n_steps / cold_time << " | " << std::setw(12)
-                  << rebuilds << " | " << std::scientific
-                  << std::setprecision(2) << worst << std::defaultfloat << "\n";
-      }
   }
 } // namespace
 
@@ -211,39 +214,39 @@ main(int argc, char *argv[])
 
   if (parts.find('a') != std::string::npos)
     for (const double factor : {10., 20.})
-    {
-      std::vector<verification::CaseResult> results;
-      for (const unsigned int n : {10u, 20u, 40u, 80u, 160u})
-        results.push_back(
-          verification::bar_magnet_case(MPI_COMM_WORLD, n, factor));
-      print_ladder("(a) Bar magnet, B on two lines outside it, relative L2 "
-                   "error; domain factor " +
-                     std::to_string(int(factor)),
-                   results,
-                   "max err %");
-    }
-
-  if (parts.find('b') != std::string::npos)
-    for (const double radius : {0.04, 0.02})
-      for (const std::string averaging : {"harmonic", "arithmetic"})
       {
         std::vector<verification::CaseResult> results;
-        for (const unsigned int n : {20u, 40u, 80u, 160u})
+        for (const unsigned int n : {10u, 20u, 40u, 80u, 160u})
           results.push_back(
-            verification::disk_in_uniform_field_case(MPI_COMM_WORLD,
-                                                     n,
-                                                     radius,
-                                                     averaging));
-        print_ladder("(b) Disk R = " + number_to_string(radius) +
-                       " m in a uniform field, error of the mean H inside, " +
-                       averaging + " averaging",
+            verification::bar_magnet_case(MPI_COMM_WORLD, n, factor));
+        print_ladder("(a) Bar magnet, B on two lines outside it, relative L2 "
+                     "error; domain factor " +
+                       std::to_string(int(factor)),
                      results,
                      "max err %");
       }
 
+  if (parts.find('b') != std::string::npos)
+    for (const double radius : {0.04, 0.02})
+      for (const std::string averaging : {"harmonic", "arithmetic"})
+        {
+          std::vector<verification::CaseResult> results;
+          for (const unsigned int n : {20u, 40u, 80u, 160u})
+            results.push_back(
+              verification::disk_in_uniform_field_case(MPI_COMM_WORLD,
+                                                       n,
+                                                       radius,
+                                                       averaging));
+          print_ladder("(b) Disk R = " + number_to_string(radius) +
+                         " m in a uniform field, error of the mean H inside, " +
+                         averaging + " averaging",
+                       results,
+                       "max err %");
+        }
+
   if (parts.find('c') != std::string::npos)
-  {
-    warm_resolve_study(80);
-    warm_resolve_study(160);
-  }
+    {
+      warm_resolve_study(80);
+      warm_resolve_study(160);
+    }
 }

@@ -17,10 +17,10 @@ namespace ferroslosh
   {
     AssertThrow(n_cells.size() >= dim, ExcInternalError());
     for (unsigned int d = 0; d < dim; ++d)
-    {
-      cells_per_direction[d] = n_cells[d];
-      spacing[d]             = (upper_corner[d] - lower_corner[d]) / n_cells[d];
-    }
+      {
+        cells_per_direction[d] = n_cells[d];
+        spacing[d] = (upper_corner[d] - lower_corner[d]) / n_cells[d];
+      }
   }
 
 
@@ -53,13 +53,13 @@ namespace ferroslosh
     unsigned int index  = 0;
     unsigned int stride = 1;
     for (unsigned int d = 0; d < dim; ++d)
-    {
-      const double s = (p[d] - tank_box.lower_bound(d)) / spacing[d];
-      const int    i = std::min<int>(std::max<int>(int(std::floor(s)), 0),
-                                  cells_per_direction[d] - 1);
-      index += i * stride;
-      stride *= cells_per_direction[d];
-    }
+      {
+        const double s = (p[d] - tank_box.lower_bound(d)) / spacing[d];
+        const int    i = std::min<int>(std::max<int>(int(std::floor(s)), 0),
+                                    cells_per_direction[d] - 1);
+        index += i * stride;
+        stride *= cells_per_direction[d];
+      }
     return index;
   }
 
@@ -70,12 +70,12 @@ namespace ferroslosh
   TankBlock<dim>::contains(const Point<dim> &p) const
   {
     for (unsigned int d = 0; d < dim; ++d)
-    {
-      const double tolerance = 1e-10 * spacing[d];
-      if (p[d] < tank_box.lower_bound(d) - tolerance ||
-          p[d] > tank_box.upper_bound(d) + tolerance)
-        return false;
-    }
+      {
+        const double tolerance = 1e-10 * spacing[d];
+        if (p[d] < tank_box.lower_bound(d) - tolerance ||
+            p[d] > tank_box.upper_bound(d) + tolerance)
+          return false;
+      }
     return true;
   }
 
@@ -88,14 +88,14 @@ namespace ferroslosh
     Point<dim>   lower, upper;
     unsigned int rest = index;
     for (unsigned int d = 0; d < dim; ++d)
-    {
-      const unsigned int i = rest % cells_per_direction[d];
-      rest /= cells_per_direction[d];
-      lower[d] = tank_box.lower_bound(d) + i * spacing[d];
-      upper[d] = (i + 1 == cells_per_direction[d]) ?
-                   tank_box.upper_bound(d) :
-                   tank_box.lower_bound(d) + (i + 1) * spacing[d];
-    }
+      {
+        const unsigned int i = rest % cells_per_direction[d];
+        rest /= cells_per_direction[d];
+        lower[d] = tank_box.lower_bound(d) + i * spacing[d];
+        upper[d] = (i + 1 == cells_per_direction[d]) ?
+                     tank_box.upper_bound(d) :
+                     tank_box.lower_bound(d) + (i + 1) * spacing[d];
+      }
     return BoundingBox<dim>(std::make_pair(lower, upper));
   }
 
@@ -140,10 +140,10 @@ namespace ferroslosh
     {
       Point<dim> lower, upper;
       for (unsigned int d = 0; d < dim; ++d)
-      {
-        lower[d] = centre[d] - 0.5 * size[d];
-        upper[d] = centre[d] + 0.5 * size[d];
-      }
+        {
+          lower[d] = centre[d] - 0.5 * size[d];
+          upper[d] = centre[d] + 0.5 * size[d];
+        }
       return BoundingBox<dim>(std::make_pair(lower, upper));
     }
   } // namespace
@@ -165,18 +165,18 @@ namespace ferroslosh
     coil_region = box_from<dim>(origin, coil_size);
     core        = coil_region;
     for (const auto &m : magnet_list)
-    {
-      magnets.push_back(box_from<dim>(m.centre, m.size));
-      core.merge_with(magnets.back());
-    }
+      {
+        magnets.push_back(box_from<dim>(m.centre, m.size));
+        core.merge_with(magnets.back());
+      }
     const Point<dim> centre = core.center();
     Point<dim>       lower, upper;
     for (unsigned int d = 0; d < dim; ++d)
-    {
-      const double half = 0.5 * geometry.domain_factor * core.side_length(d);
-      lower[d]          = centre[d] - half;
-      upper[d]          = centre[d] + half;
-    }
+      {
+        const double half = 0.5 * geometry.domain_factor * core.side_length(d);
+        lower[d]          = centre[d] - half;
+        upper[d]          = centre[d] + half;
+      }
     domain = BoundingBox<dim>(std::make_pair(lower, upper));
   }
 
@@ -222,22 +222,21 @@ namespace ferroslosh
     // Cells growing geometrically away from the core over `length`, the
     // first of size h * growth_ratio, at most maximum_size, scaled to fill
     // the length exactly.
-    const auto graded = [&](const double length)
-    {
+    const auto graded = [&](const double length) {
       std::vector<double> sizes;
       double              total = 0, size = h;
       while (total < length * (1 - 1e-12))
-      {
-        size = std::min(size * growth_ratio, maximum_size);
-        sizes.push_back(size);
-        total += size;
-      }
+        {
+          size = std::min(size * growth_ratio, maximum_size);
+          sizes.push_back(size);
+          total += size;
+        }
       // Drop a last cell that would be much smaller than its neighbour.
       if (sizes.size() > 1 && total - length > 0.5 * sizes.back())
-      {
-        total -= sizes.back();
-        sizes.pop_back();
-      }
+        {
+          total -= sizes.back();
+          sizes.pop_back();
+        }
       for (auto &s : sizes)
         s *= length / total;
       return sizes;
@@ -245,26 +244,27 @@ namespace ferroslosh
 
     std::vector<double> steps;
     if (core_lower - domain_lower > merge)
-    {
-      auto outer = graded(core_lower - domain_lower);
-      steps.insert(steps.end(), outer.rbegin(), outer.rend());
-    }
+      {
+        auto outer = graded(core_lower - domain_lower);
+        steps.insert(steps.end(), outer.rbegin(), outer.rend());
+      }
     for (unsigned int i = 0; i + 1 < unique_lines.size(); ++i)
-    {
-      const double       a = unique_lines[i], b = unique_lines[i + 1];
-      const unsigned int n =
-        (std::abs(a - tank_lower) < merge && std::abs(b - tank_upper) < merge) ?
-          tank_cells :
-          std::max(1u,
-                   static_cast<unsigned int>(std::ceil((b - a) / h - 1e-6)));
-      for (unsigned int k = 0; k < n; ++k)
-        steps.push_back((b - a) / n);
-    }
+      {
+        const double       a = unique_lines[i], b = unique_lines[i + 1];
+        const unsigned int n =
+          (std::abs(a - tank_lower) < merge &&
+           std::abs(b - tank_upper) < merge) ?
+            tank_cells :
+            std::max(1u,
+                     static_cast<unsigned int>(std::ceil((b - a) / h - 1e-6)));
+        for (unsigned int k = 0; k < n; ++k)
+          steps.push_back((b - a) / n);
+      }
     if (domain_upper - core_upper > merge)
-    {
-      const auto outer = graded(domain_upper - core_upper);
-      steps.insert(steps.end(), outer.begin(), outer.end());
-    }
+      {
+        const auto outer = graded(domain_upper - core_upper);
+        steps.insert(steps.end(), outer.begin(), outer.end());
+      }
     return steps;
   }
 
@@ -328,71 +328,72 @@ namespace ferroslosh
       for (unsigned int moved = 0; moved < std::min(dim, 2); ++moved)
         for (unsigned int across = 0; across < std::min(dim, 2); ++across)
           for (const int side : {-1, +1})
-          {
-            if (across == moved)
-              continue;
-            FaceSnap snap;
-            snap.moved               = moved;
-            snap.across              = across;
-            snap.side                = side;
-            const double       lower = layout.tank.lower_bound(moved);
-            const double       upper = layout.tank.upper_bound(moved);
-            const unsigned int n     = mesh.tank_cells[moved];
-            const double       h     = (upper - lower) / n;
-            const double gap = layout.coil_region.upper_bound(moved) - upper;
-            const double end = (gap > 0.5 * h) ? gap : h;
-            snap.knots.push_back(lower - end);
-            for (unsigned int j = 0; j <= n; ++j)
-              snap.knots.push_back(lower + j * h);
-            snap.knots.push_back(upper + end);
-            snap.displacement.assign(snap.knots.size(), 0.);
-            snap.ramp_start = side > 0 ?
-                                layout.coil_region.upper_bound(across) :
-                                -layout.coil_region.lower_bound(across);
-            snap.ramp_end   = side > 0 ? fine_box.upper_bound(across) :
-                                         -fine_box.lower_bound(across);
-            snap.near_face  = std::numeric_limits<double>::max();
-            snap.far_face   = 0;
-
-            bool any = false;
-            for (unsigned int m = 0; m < layout.magnets.size(); ++m)
             {
-              const auto  &box = layout.magnets[m];
-              const double near =
-                side > 0 ? box.lower_bound(across) : -box.upper_bound(across);
-              const double far =
-                side > 0 ? box.upper_bound(across) : -box.lower_bound(across);
-              if (near < snap.ramp_start - 1e-12)
-                continue; // not on this side
-              for (const double face :
-                   {box.lower_bound(moved), box.upper_bound(moved)})
-              {
-                if (face <= lower + 1e-9 * h || face >= upper - 1e-9 * h)
-                  continue; // a regular mesh line: nothing to bend
-                const unsigned int j =
-                  1 + static_cast<unsigned int>(std::round((face - lower) / h));
-                const double shift = face - snap.knots[j];
-                if (snap.displacement[j] != 0. &&
-                    std::abs(snap.displacement[j] - shift) > 1e-12 * h)
-                  throw InputError(
-                    "Two magnet faces lie within one tank cell of each "
-                    "other along " +
-                    std::string(moved == 0 ? "x" : "y") +
-                    "; the mesh cannot put both on cell faces. Use "
-                    "more <Mesh/Tank cells> or move the magnets.");
-                snap.displacement[j] = shift;
-                any                  = true;
-              }
-              snap.near_face = std::min(snap.near_face, near);
-              snap.far_face  = std::max(snap.far_face, far);
+              if (across == moved)
+                continue;
+              FaceSnap snap;
+              snap.moved               = moved;
+              snap.across              = across;
+              snap.side                = side;
+              const double       lower = layout.tank.lower_bound(moved);
+              const double       upper = layout.tank.upper_bound(moved);
+              const unsigned int n     = mesh.tank_cells[moved];
+              const double       h     = (upper - lower) / n;
+              const double gap = layout.coil_region.upper_bound(moved) - upper;
+              const double end = (gap > 0.5 * h) ? gap : h;
+              snap.knots.push_back(lower - end);
+              for (unsigned int j = 0; j <= n; ++j)
+                snap.knots.push_back(lower + j * h);
+              snap.knots.push_back(upper + end);
+              snap.displacement.assign(snap.knots.size(), 0.);
+              snap.ramp_start = side > 0 ?
+                                  layout.coil_region.upper_bound(across) :
+                                  -layout.coil_region.lower_bound(across);
+              snap.ramp_end   = side > 0 ? fine_box.upper_bound(across) :
+                                           -fine_box.lower_bound(across);
+              snap.near_face  = std::numeric_limits<double>::max();
+              snap.far_face   = 0;
+
+              bool any = false;
+              for (unsigned int m = 0; m < layout.magnets.size(); ++m)
+                {
+                  const auto  &box  = layout.magnets[m];
+                  const double near = side > 0 ? box.lower_bound(across) :
+                                                 -box.upper_bound(across);
+                  const double far  = side > 0 ? box.upper_bound(across) :
+                                                 -box.lower_bound(across);
+                  if (near < snap.ramp_start - 1e-12)
+                    continue; // not on this side
+                  for (const double face :
+                       {box.lower_bound(moved), box.upper_bound(moved)})
+                    {
+                      if (face <= lower + 1e-9 * h || face >= upper - 1e-9 * h)
+                        continue; // a regular mesh line: nothing to bend
+                      const unsigned int j =
+                        1 + static_cast<unsigned int>(
+                              std::round((face - lower) / h));
+                      const double shift = face - snap.knots[j];
+                      if (snap.displacement[j] != 0. &&
+                          std::abs(snap.displacement[j] - shift) > 1e-12 * h)
+                        throw InputError(
+                          "Two magnet faces lie within one tank cell of each "
+                          "other along " +
+                          std::string(moved == 0 ? "x" : "y") +
+                          "; the mesh cannot put both on cell faces. Use "
+                          "more <Mesh/Tank cells> or move the magnets.");
+                      snap.displacement[j] = shift;
+                      any                  = true;
+                    }
+                  snap.near_face = std::min(snap.near_face, near);
+                  snap.far_face  = std::max(snap.far_face, far);
+                }
+              if (!any)
+                continue;
+              AssertThrow(snap.near_face > snap.ramp_start &&
+                            snap.ramp_end > snap.far_face,
+                          ExcInternalError());
+              snaps.push_back(snap);
             }
-            if (!any)
-              continue;
-            AssertThrow(snap.near_face > snap.ramp_start &&
-                          snap.ramp_end > snap.far_face,
-                        ExcInternalError());
-            snaps.push_back(snap);
-          }
       return snaps;
     }
   } // namespace
@@ -412,12 +413,12 @@ namespace ferroslosh
     // on Config. 1; doc/mesh.md).
     unsigned int levels = 3;
     for (unsigned int d = 0; d < dim; ++d)
-    {
-      unsigned int v = 0;
-      while (v < levels && mesh.tank_cells[d] % (1u << (v + 1)) == 0)
-        ++v;
-      levels = std::min(levels, v);
-    }
+      {
+        unsigned int v = 0;
+        while (v < levels && mesh.tank_cells[d] % (1u << (v + 1)) == 0)
+          ++v;
+        levels = std::min(levels, v);
+      }
     const unsigned int factor = 1u << levels;
 
     // The uniformly fine box: the box around tank, coil and magnets grown by
@@ -426,51 +427,51 @@ namespace ferroslosh
     Point<dim>              fine_lower, fine_upper;
     std::array<double, dim> h, coarse_size;
     for (unsigned int d = 0; d < dim; ++d)
-    {
-      h[d]           = layout.tank.side_length(d) / mesh.tank_cells[d];
-      coarse_size[d] = factor * h[d];
-      fine_lower[d]  = std::max(layout.core.lower_bound(d) - coarse_size[d],
-                               layout.domain.lower_bound(d));
-      fine_upper[d]  = std::min(layout.core.upper_bound(d) + coarse_size[d],
-                               layout.domain.upper_bound(d));
-    }
+      {
+        h[d]           = layout.tank.side_length(d) / mesh.tank_cells[d];
+        coarse_size[d] = factor * h[d];
+        fine_lower[d]  = std::max(layout.core.lower_bound(d) - coarse_size[d],
+                                 layout.domain.lower_bound(d));
+        fine_upper[d]  = std::min(layout.core.upper_bound(d) + coarse_size[d],
+                                 layout.domain.upper_bound(d));
+      }
     const BoundingBox<dim> fine_box(std::make_pair(fine_lower, fine_upper));
 
     std::vector<std::vector<double>> step_sizes(dim);
     for (unsigned int d = 0; d < dim; ++d)
-    {
-      const double        lower = layout.tank.lower_bound(d);
-      const double        upper = layout.tank.upper_bound(d);
-      std::vector<double> lines = {lower,
-                                   upper,
-                                   layout.coil_region.lower_bound(d),
-                                   layout.coil_region.upper_bound(d),
-                                   fine_lower[d],
-                                   fine_upper[d]};
-      for (const auto &m : layout.magnets)
-        for (const double face : {m.lower_bound(d), m.upper_bound(d)})
-          if (face <= lower + 1e-9 * h[d] || face >= upper - 1e-9 * h[d])
-            lines.push_back(face); // faces inside the tank's range: snapped
-      const double maximum_size =
-        std::max(2 * coarse_size[d], layout.domain.side_length(d) / 48);
-      step_sizes[d] = graded_step_sizes(lines,
-                                        fine_lower[d],
-                                        fine_upper[d],
-                                        layout.domain.lower_bound(d),
-                                        layout.domain.upper_bound(d),
-                                        lower,
-                                        upper,
-                                        mesh.tank_cells[d] / factor,
-                                        mesh.growth_ratio,
-                                        maximum_size);
-      // graded_step_sizes subdivides by the tank's coarse cell size.
-    }
+      {
+        const double        lower = layout.tank.lower_bound(d);
+        const double        upper = layout.tank.upper_bound(d);
+        std::vector<double> lines = {lower,
+                                     upper,
+                                     layout.coil_region.lower_bound(d),
+                                     layout.coil_region.upper_bound(d),
+                                     fine_lower[d],
+                                     fine_upper[d]};
+        for (const auto &m : layout.magnets)
+          for (const double face : {m.lower_bound(d), m.upper_bound(d)})
+            if (face <= lower + 1e-9 * h[d] || face >= upper - 1e-9 * h[d])
+              lines.push_back(face); // faces inside the tank's range: snapped
+        const double maximum_size =
+          std::max(2 * coarse_size[d], layout.domain.side_length(d) / 48);
+        step_sizes[d] = graded_step_sizes(lines,
+                                          fine_lower[d],
+                                          fine_upper[d],
+                                          layout.domain.lower_bound(d),
+                                          layout.domain.upper_bound(d),
+                                          lower,
+                                          upper,
+                                          mesh.tank_cells[d] / factor,
+                                          mesh.growth_ratio,
+                                          maximum_size);
+        // graded_step_sizes subdivides by the tank's coarse cell size.
+      }
     Point<dim> lower, upper;
     for (unsigned int d = 0; d < dim; ++d)
-    {
-      lower[d] = layout.domain.lower_bound(d);
-      upper[d] = layout.domain.upper_bound(d);
-    }
+      {
+        lower[d] = layout.domain.lower_bound(d);
+        upper[d] = layout.domain.upper_bound(d);
+      }
     GridGenerator::subdivided_hyper_rectangle(triangulation,
                                               step_sizes,
                                               lower,
@@ -479,38 +480,38 @@ namespace ferroslosh
     // Refine to the tank's cell size inside the fine box, and outside it to
     // a size growing by `growth_ratio` per cell: h + (ratio - 1) * distance.
     for (unsigned int level = 0; level < levels; ++level)
-    {
-      for (const auto &cell : triangulation.active_cell_iterators())
-        if (cell->is_locally_owned())
-        {
-          const BoundingBox<dim> box       = cell->bounding_box();
-          double                 distance2 = 0;
-          for (unsigned int d = 0; d < dim; ++d)
-          {
-            const double gap = std::max({fine_lower[d] - box.upper_bound(d),
-                                         box.lower_bound(d) - fine_upper[d],
-                                         0.});
-            distance2 += gap * gap;
-          }
-          const double distance = std::sqrt(distance2);
-          for (unsigned int d = 0; d < dim; ++d)
-            if (box.side_length(d) >
-                (h[d] + (mesh.growth_ratio - 1) * distance) * (1 + 1e-6))
+      {
+        for (const auto &cell : triangulation.active_cell_iterators())
+          if (cell->is_locally_owned())
             {
-              cell->set_refine_flag();
-              break;
+              const BoundingBox<dim> box       = cell->bounding_box();
+              double                 distance2 = 0;
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  const double gap =
+                    std::max({fine_lower[d] - box.upper_bound(d),
+                              box.lower_bound(d) - fine_upper[d],
+                              0.});
+                  distance2 += gap * gap;
+                }
+              const double distance = std::sqrt(distance2);
+              for (unsigned int d = 0; d < dim; ++d)
+                if (box.side_length(d) >
+                    (h[d] + (mesh.growth_ratio - 1) * distance) * (1 + 1e-6))
+                  {
+                    cell->set_refine_flag();
+                    break;
+                  }
             }
-        }
-      triangulation.execute_coarsening_and_refinement();
-    }
+        triangulation.execute_coarsening_and_refinement();
+      }
 
     // Bend the lines nearest to magnet faces inside the tank's range onto
     // them, outside the coil region only (the tank's block stays uniform).
     const auto snaps = make_face_snaps(layout, mesh, fine_box);
     if (!snaps.empty())
       GridTools::transform(
-        [&snaps](const Point<dim> &p)
-        {
+        [&snaps](const Point<dim> &p) {
           Point<dim> q = p;
           for (const auto &snap : snaps)
             q[snap.moved] +=
@@ -520,17 +521,17 @@ namespace ferroslosh
         triangulation);
 
     for (const auto &cell : triangulation.active_cell_iterators())
-    {
-      const Point<dim> c = cell->center();
-      if (layout.tank.point_inside(c))
-        cell->set_material_id(MaterialId::tank);
-      else if (layout.magnet_containing(c) >= 0)
-        cell->set_material_id(MaterialId::magnet);
-      else if (layout.coil_region.point_inside(c))
-        cell->set_material_id(MaterialId::coil_gap);
-      else
-        cell->set_material_id(MaterialId::air);
-    }
+      {
+        const Point<dim> c = cell->center();
+        if (layout.tank.point_inside(c))
+          cell->set_material_id(MaterialId::tank);
+        else if (layout.magnet_containing(c) >= 0)
+          cell->set_material_id(MaterialId::magnet);
+        else if (layout.coil_region.point_inside(c))
+          cell->set_material_id(MaterialId::coil_gap);
+        else
+          cell->set_material_id(MaterialId::air);
+      }
   }
 
 

@@ -16,16 +16,16 @@ namespace ferroslosh
     {
       std::string result = "\"";
       for (const char c : text)
-      {
-        if (c == '"' || c == '\\')
-          result += '\\';
-        if (c == '\n')
         {
-          result += "\\n";
-          continue;
+          if (c == '"' || c == '\\')
+            result += '\\';
+          if (c == '\n')
+            {
+              result += "\\n";
+              continue;
+            }
+          result += c;
         }
-        result += c;
-      }
       return result + "\"";
     }
 
@@ -164,24 +164,24 @@ namespace ferroslosh
     const std::string pad(indent + 2, ' ');
     std::string       result = "{\n";
     for (unsigned int i = 0; i < entries.size(); ++i)
-    {
-      std::string value = entries[i].second;
-      if (!value.empty() && value[0] == '\x01')
       {
-        // Re-indent a nested object.
-        value.erase(0, 1);
-        std::string shifted;
-        for (const char c : value)
-        {
-          shifted += c;
-          if (c == '\n')
-            shifted += pad;
-        }
-        value = shifted;
+        std::string value = entries[i].second;
+        if (!value.empty() && value[0] == '\x01')
+          {
+            // Re-indent a nested object.
+            value.erase(0, 1);
+            std::string shifted;
+            for (const char c : value)
+              {
+                shifted += c;
+                if (c == '\n')
+                  shifted += pad;
+              }
+            value = shifted;
+          }
+        result += pad + quoted(entries[i].first) + ": " + value +
+                  (i + 1 < entries.size() ? ",\n" : "\n");
       }
-      result += pad + quoted(entries[i].first) + ": " + value +
-                (i + 1 < entries.size() ? ",\n" : "\n");
-    }
     return result + std::string(indent, ' ') + "}";
   }
 
@@ -247,36 +247,36 @@ namespace ferroslosh
 
     std::string record;
     if (n_ranks == 1)
-    {
-      record = base + ".vtu";
-      std::ofstream out(output_directory + "/" + record);
-      data_out.write_vtu(out);
-    }
-    else
-    {
-      const std::string piece =
-        base + "." + Utilities::int_to_string(rank, 4) + ".vtu";
-      std::ofstream out(output_directory + "/" + piece);
-      data_out.write_vtu(out);
-      record = base + ".pvtu";
-      if (rank == 0)
       {
-        std::vector<std::string> pieces;
-        for (unsigned int r = 0; r < n_ranks; ++r)
-          pieces.push_back(base + "." + Utilities::int_to_string(r, 4) +
-                           ".vtu");
-        std::ofstream master(output_directory + "/" + record);
-        data_out.write_pvtu_record(master, pieces);
+        record = base + ".vtu";
+        std::ofstream out(output_directory + "/" + record);
+        data_out.write_vtu(out);
       }
-    }
+    else
+      {
+        const std::string piece =
+          base + "." + Utilities::int_to_string(rank, 4) + ".vtu";
+        std::ofstream out(output_directory + "/" + piece);
+        data_out.write_vtu(out);
+        record = base + ".pvtu";
+        if (rank == 0)
+          {
+            std::vector<std::string> pieces;
+            for (unsigned int r = 0; r < n_ranks; ++r)
+              pieces.push_back(base + "." + Utilities::int_to_string(r, 4) +
+                               ".vtu");
+            std::ofstream master(output_directory + "/" + record);
+            data_out.write_pvtu_record(master, pieces);
+          }
+      }
 
     pvd_records.emplace_back(time, record);
     if (rank == 0)
-    {
-      std::ostringstream pvd;
-      DataOutBase::write_pvd_record(pvd, pvd_records);
-      write_text_file("solution.pvd", pvd.str());
-    }
+      {
+        std::ostringstream pvd;
+        DataOutBase::write_pvd_record(pvd, pvd_records);
+        write_text_file("solution.pvd", pvd.str());
+      }
   }
 
 

@@ -92,17 +92,17 @@ namespace ferroslosh
       std::string result;
       bool        blank = false;
       for (const char c : text)
-      {
-        if (c == '\n' || c == ' ' || c == '\t')
         {
-          blank = true;
-          continue;
+          if (c == '\n' || c == ' ' || c == '\t')
+            {
+              blank = true;
+              continue;
+            }
+          if (blank && !result.empty())
+            result += ' ';
+          blank = false;
+          result += c;
         }
-        if (blank && !result.empty())
-          result += ' ';
-        blank = false;
-        result += c;
-      }
       return result;
     }
 
@@ -120,13 +120,13 @@ namespace ferroslosh
     {
       std::istringstream in(std::string(first_line - 1, '\n') + text);
       try
-      {
-        prm.parse_input(in, filename);
-      }
+        {
+          prm.parse_input(in, filename);
+        }
       catch (const ExceptionBase &e)
-      {
-        throw InputError(message_of(e));
-      }
+        {
+          throw InputError(message_of(e));
+        }
     }
 
 
@@ -148,53 +148,54 @@ namespace ferroslosh
       int          depth       = 0;
       std::string  line;
       while (std::getline(in, line))
-      {
-        ++line_number;
-        const std::string content = trim(line.substr(0, line.find('#')));
-        const bool        is_include =
-          content.rfind("include", 0) == 0 &&
-          (content.size() == 7 || content[7] == ' ' || content[7] == '\t');
-        if (content.rfind("subsection", 0) == 0)
-          ++depth;
-        else if (content == "end")
-          --depth;
-
-        if (!is_include)
         {
-          chunk += line + '\n';
-          continue;
+          ++line_number;
+          const std::string content = trim(line.substr(0, line.find('#')));
+          const bool        is_include =
+            content.rfind("include", 0) == 0 &&
+            (content.size() == 7 || content[7] == ' ' || content[7] == '\t');
+          if (content.rfind("subsection", 0) == 0)
+            ++depth;
+          else if (content == "end")
+            --depth;
+
+          if (!is_include)
+            {
+              chunk += line + '\n';
+              continue;
+            }
+
+          const std::string where =
+            path.string() + ":" + std::to_string(line_number) + ": ";
+          if (depth != 0)
+            throw InputError(where +
+                             "<include> is only allowed outside subsections.");
+
+          parse_chunk(prm, chunk, chunk_start, path.string());
+          chunk.clear();
+          chunk_start = line_number + 1;
+
+          const std::string name = trim(content.substr(7));
+          if (name.empty())
+            throw InputError(where + "<include> needs a file name.");
+          std::filesystem::path included(name);
+          if (included.is_relative())
+            {
+              const auto beside = path.parent_path() / included;
+              included = std::filesystem::exists(beside) ? beside : included;
+            }
+          if (!std::filesystem::exists(included))
+            throw InputError(where + "the include file <" + name +
+                             "> was found neither beside <" + path.string() +
+                             "> nor in the working directory.");
+          const std::string canonical =
+            std::filesystem::weakly_canonical(included);
+          if (std::find(include_stack.begin(),
+                        include_stack.end(),
+                        canonical) != include_stack.end())
+            throw InputError(where + "<" + name + "> includes itself.");
+          read_file_recursively(prm, included, include_stack);
         }
-
-        const std::string where =
-          path.string() + ":" + std::to_string(line_number) + ": ";
-        if (depth != 0)
-          throw InputError(where +
-                           "<include> is only allowed outside subsections.");
-
-        parse_chunk(prm, chunk, chunk_start, path.string());
-        chunk.clear();
-        chunk_start = line_number + 1;
-
-        const std::string name = trim(content.substr(7));
-        if (name.empty())
-          throw InputError(where + "<include> needs a file name.");
-        std::filesystem::path included(name);
-        if (included.is_relative())
-        {
-          const auto beside = path.parent_path() / included;
-          included = std::filesystem::exists(beside) ? beside : included;
-        }
-        if (!std::filesystem::exists(included))
-          throw InputError(where + "the include file <" + name +
-                           "> was found neither beside <" + path.string() +
-                           "> nor in the working directory.");
-        const std::string canonical =
-          std::filesystem::weakly_canonical(included);
-        if (std::find(include_stack.begin(), include_stack.end(), canonical) !=
-            include_stack.end())
-          throw InputError(where + "<" + name + "> includes itself.");
-        read_file_recursively(prm, included, include_stack);
-      }
       if (depth != 0)
         throw InputError(path.string() +
                          ": the numbers of <subsection> and <end> differ.");
@@ -232,27 +233,27 @@ namespace ferroslosh
     if (trim(text).empty())
       return points;
     for (const auto &item : Utilities::split_string_list(text, ';'))
-    {
-      const auto numbers = Utilities::split_string_list(item, ',');
-      if (numbers.size() < 2 || numbers.size() > 3)
-        throw InputError("The entry <" + entry + "> has the item <" + item +
-                         ">, but each item must be 2 or 3 numbers "
-                         "separated by ',' (items separated by ';').");
-      std::array<double, 3> point = {{0., 0., 0.}};
-      for (unsigned int d = 0; d < numbers.size(); ++d)
       {
-        try
-        {
-          point[d] = Utilities::string_to_double(numbers[d]);
-        }
-        catch (...)
-        {
-          throw InputError("The entry <" + entry + "> has <" + numbers[d] +
-                           ">, which is not a number.");
-        }
+        const auto numbers = Utilities::split_string_list(item, ',');
+        if (numbers.size() < 2 || numbers.size() > 3)
+          throw InputError("The entry <" + entry + "> has the item <" + item +
+                           ">, but each item must be 2 or 3 numbers "
+                           "separated by ',' (items separated by ';').");
+        std::array<double, 3> point = {{0., 0., 0.}};
+        for (unsigned int d = 0; d < numbers.size(); ++d)
+          {
+            try
+              {
+                point[d] = Utilities::string_to_double(numbers[d]);
+              }
+            catch (...)
+              {
+                throw InputError("The entry <" + entry + "> has <" +
+                                 numbers[d] + ">, which is not a number.");
+              }
+          }
+        points.push_back(point);
       }
-      points.push_back(point);
-    }
     return points;
   }
 
@@ -404,22 +405,23 @@ namespace ferroslosh
                          "(0, " + to_string(tank_height) +
                            ") m, i.e. (0, Tank height)");
     if (initial_fluid == "level set")
-    {
-      try
       {
-        FunctionParser<3> parser(1);
-        parser.initialize("x,y,z",
-                          level_set,
-                          std::map<std::string, double>{{"pi", numbers::PI}});
-        parser.value(Point<3>());
+        try
+          {
+            FunctionParser<3> parser(1);
+            parser.initialize("x,y,z",
+                              level_set,
+                              std::map<std::string, double>{
+                                {"pi", numbers::PI}});
+            parser.value(Point<3>());
+          }
+        catch (const ExceptionBase &)
+          {
+            throw InputError("The entry <Geometry/Level set> = <" + level_set +
+                             "> is not a valid muParser expression of x, y "
+                             "(and z in 3-D).");
+          }
       }
-      catch (const ExceptionBase &)
-      {
-        throw InputError("The entry <Geometry/Level set> = <" + level_set +
-                         "> is not a valid muParser expression of x, y "
-                         "(and z in 3-D).");
-      }
-    }
     require_above("Geometry/Domain factor", domain_factor, 2, false);
     require_above("Geometry/Coil gap", coil_gap, 0, false, "m");
     require_above("Geometry/Coil turns", coil_turns, 0, true);
@@ -521,12 +523,16 @@ namespace ferroslosh
     prm.leave_subsection();
 
     if (arrangement == "beside tank" || arrangement == "above and below tank")
-    {
-      require_above("Magnets/Distance to tank", distance_to_tank, 0, true, "m");
-      for (unsigned int d = 0; d < 3; ++d)
-        require_above("Magnets/Size", size[d], 0, true, "m (each extent)");
-      require_above("Magnets/Remanence", remanence, 0, true, "T");
-    }
+      {
+        require_above("Magnets/Distance to tank",
+                      distance_to_tank,
+                      0,
+                      true,
+                      "m");
+        for (unsigned int d = 0; d < 3; ++d)
+          require_above("Magnets/Size", size[d], 0, true, "m (each extent)");
+        require_above("Magnets/Remanence", remanence, 0, true, "T");
+      }
   }
 
 
@@ -558,67 +564,67 @@ namespace ferroslosh
     const double        L = geometry.tank_length, H = geometry.tank_height;
 
     if (arrangement == "explicit")
-    {
-      const auto c = parse_point_list(centres, "Magnets/Centres");
-      const auto s = parse_point_list(sizes, "Magnets/Sizes");
-      const auto b =
-        parse_point_list(remanences, "Magnets/Remanent flux densities");
-      if (c.size() != s.size() || c.size() != b.size())
-        throw InputError(
-          "The entries <Magnets/Centres>, <Magnets/Sizes> and "
-          "<Magnets/Remanent flux densities> must list the same number of "
-          "magnets, but list " +
-          std::to_string(c.size()) + ", " + std::to_string(s.size()) + " and " +
-          std::to_string(b.size()) + ".");
-      for (unsigned int m = 0; m < c.size(); ++m)
       {
-        Magnet magnet{c[m], s[m], b[m]};
-        if (magnet.size[2] == 0)
-          magnet.size[2] = size[2];
-        for (unsigned int d = 0; d < 3; ++d)
-          if (!(magnet.size[d] > 0))
-            throw_out_of_range("Magnets/Sizes",
-                               sizes,
-                               "(0, inf) m for every extent");
-        magnets.push_back(magnet);
+        const auto c = parse_point_list(centres, "Magnets/Centres");
+        const auto s = parse_point_list(sizes, "Magnets/Sizes");
+        const auto b =
+          parse_point_list(remanences, "Magnets/Remanent flux densities");
+        if (c.size() != s.size() || c.size() != b.size())
+          throw InputError(
+            "The entries <Magnets/Centres>, <Magnets/Sizes> and "
+            "<Magnets/Remanent flux densities> must list the same number of "
+            "magnets, but list " +
+            std::to_string(c.size()) + ", " + std::to_string(s.size()) +
+            " and " + std::to_string(b.size()) + ".");
+        for (unsigned int m = 0; m < c.size(); ++m)
+          {
+            Magnet magnet{c[m], s[m], b[m]};
+            if (magnet.size[2] == 0)
+              magnet.size[2] = size[2];
+            for (unsigned int d = 0; d < 3; ++d)
+              if (!(magnet.size[d] > 0))
+                throw_out_of_range("Magnets/Sizes",
+                                   sizes,
+                                   "(0, inf) m for every extent");
+            magnets.push_back(magnet);
+          }
       }
-    }
     else if (arrangement == "beside tank" ||
              arrangement == "above and below tank")
-    {
-      const bool         beside = (arrangement == "beside tank");
-      const unsigned int normal = beside ? 0 : 1; // axis towards the tank
-      const unsigned int along  = beside ? 1 : 0;
-      const unsigned int axis =
-        (magnetization == "normal to face") ? normal : along;
-
-      std::array<double, 3> extent;
-      extent[normal] = size[0];
-      extent[along]  = size[1];
-      extent[2]      = size[2];
-
-      const double half_tank = 0.5 * (beside ? L : H);
-      const double offset    = half_tank + distance_to_tank + 0.5 * size[0];
-      const double along_position =
-        beside ? -0.5 * H + geometry.fill_depth + height_above_surface : 0.;
-
-      for (const int side : {-1, +1})
       {
-        Magnet magnet;
-        magnet.centre                = {{0., 0., 0.}};
-        magnet.centre[normal]        = side * offset;
-        magnet.centre[along]         = along_position;
-        magnet.size                  = extent;
-        magnet.remanent_flux_density = {{0., 0., 0.}};
-        double sign                  = +1;
-        if (poles == "facing")
-          sign = (side < 0 ? +1 : -1);
-        else if (poles == "away")
-          sign = (side < 0 ? -1 : +1);
-        magnet.remanent_flux_density[axis] = sign * remanence;
-        magnets.push_back(magnet);
+        const bool         beside = (arrangement == "beside tank");
+        const unsigned int normal = beside ? 0 : 1; // axis towards the tank
+        const unsigned int along  = beside ? 1 : 0;
+        const unsigned int axis =
+          (magnetization == "normal to face") ? normal : along;
+
+        std::array<double, 3> extent;
+        extent[normal] = size[0];
+        extent[along]  = size[1];
+        extent[2]      = size[2];
+
+        const double half_tank = 0.5 * (beside ? L : H);
+        const double offset    = half_tank + distance_to_tank + 0.5 * size[0];
+        const double along_position =
+          beside ? -0.5 * H + geometry.fill_depth + height_above_surface : 0.;
+
+        for (const int side : {-1, +1})
+          {
+            Magnet magnet;
+            magnet.centre                = {{0., 0., 0.}};
+            magnet.centre[normal]        = side * offset;
+            magnet.centre[along]         = along_position;
+            magnet.size                  = extent;
+            magnet.remanent_flux_density = {{0., 0., 0.}};
+            double sign                  = +1;
+            if (poles == "facing")
+              sign = (side < 0 ? +1 : -1);
+            else if (poles == "away")
+              sign = (side < 0 ? -1 : +1);
+            magnet.remanent_flux_density[axis] = sign * remanence;
+            magnets.push_back(magnet);
+          }
       }
-    }
 
     // The coil region: nothing magnetic may sit inside the winding.
     const std::array<double, 3> coil_centre = {{0., 0., 0.}};
@@ -628,30 +634,30 @@ namespace ferroslosh
          geometry.tank_width + 2 * geometry.coil_gap}};
     const unsigned int n_dims = 2; // overlap in the sloshing plane
     for (unsigned int m = 0; m < magnets.size(); ++m)
-    {
-      const auto &a = magnets[m];
-      if (boxes_overlap(a.centre, a.size, coil_centre, coil_size, n_dims))
-        throw InputError(
-          "Magnet " + std::to_string(m + 1) + " (centre " +
-          to_string(a.centre[0]) + ", " + to_string(a.centre[1]) + " m, size " +
-          to_string(a.size[0]) + " x " + to_string(a.size[1]) +
-          " m) overlaps the tank or the coil around it (the tank grown by "
-          "<Geometry/Coil gap>); move it out (<Magnets/Distance to tank> "
-          "must exceed <Geometry/Coil gap>, explicit centres must keep the "
-          "magnet outside |x| < " +
-          to_string(0.5 * coil_size[0]) + ", |y| < " +
-          to_string(0.5 * coil_size[1]) + " m).");
-      for (unsigned int n = 0; n < m; ++n)
-        if (boxes_overlap(a.centre,
-                          a.size,
-                          magnets[n].centre,
-                          magnets[n].size,
-                          n_dims))
-          throw InputError("Magnets " + std::to_string(n + 1) + " and " +
-                           std::to_string(m + 1) +
-                           " overlap; the entries of <Magnets> must place "
-                           "them apart.");
-    }
+      {
+        const auto &a = magnets[m];
+        if (boxes_overlap(a.centre, a.size, coil_centre, coil_size, n_dims))
+          throw InputError(
+            "Magnet " + std::to_string(m + 1) + " (centre " +
+            to_string(a.centre[0]) + ", " + to_string(a.centre[1]) +
+            " m, size " + to_string(a.size[0]) + " x " + to_string(a.size[1]) +
+            " m) overlaps the tank or the coil around it (the tank grown by "
+            "<Geometry/Coil gap>); move it out (<Magnets/Distance to tank> "
+            "must exceed <Geometry/Coil gap>, explicit centres must keep the "
+            "magnet outside |x| < " +
+            to_string(0.5 * coil_size[0]) + ", |y| < " +
+            to_string(0.5 * coil_size[1]) + " m).");
+        for (unsigned int n = 0; n < m; ++n)
+          if (boxes_overlap(a.centre,
+                            a.size,
+                            magnets[n].centre,
+                            magnets[n].size,
+                            n_dims))
+            throw InputError("Magnets " + std::to_string(n + 1) + " and " +
+                             std::to_string(m + 1) +
+                             " overlap; the entries of <Magnets> must place "
+                             "them apart.");
+      }
     return magnets;
   }
 

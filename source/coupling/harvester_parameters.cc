@@ -30,19 +30,19 @@ namespace ferroslosh
       const HarvesterLayout<dim> layout(p.geometry, p.magnets);
       for (const auto &end :
            {p.output.field_line_start, p.output.field_line_end})
-      {
-        Point<dim> point;
-        for (unsigned int d = 0; d < dim; ++d)
-          point[d] = end[d];
-        if (!layout.domain.point_inside(point))
-          throw InputError(
-            "The entries <Output/Field line start> and <Output/Field line "
-            "end> must lie inside the computational domain, x in [" +
-            std::to_string(layout.domain.lower_bound(0)) + ", " +
-            std::to_string(layout.domain.upper_bound(0)) + "], y in [" +
-            std::to_string(layout.domain.lower_bound(1)) + ", " +
-            std::to_string(layout.domain.upper_bound(1)) + "] m.");
-      }
+        {
+          Point<dim> point;
+          for (unsigned int d = 0; d < dim; ++d)
+            point[d] = end[d];
+          if (!layout.domain.point_inside(point))
+            throw InputError(
+              "The entries <Output/Field line start> and <Output/Field line "
+              "end> must lie inside the computational domain, x in [" +
+              std::to_string(layout.domain.lower_bound(0)) + ", " +
+              std::to_string(layout.domain.upper_bound(0)) + "], y in [" +
+              std::to_string(layout.domain.lower_bound(1)) + ", " +
+              std::to_string(layout.domain.upper_bound(1)) + "] m.");
+        }
     }
   } // namespace
 
@@ -96,15 +96,15 @@ namespace ferroslosh
     ParameterHandler prm;
     declare_parameters(prm);
     try
-    {
-      prm.parse_input_from_string(prm_text);
-    }
+      {
+        prm.parse_input_from_string(prm_text);
+      }
     catch (const ExceptionBase &e)
-    {
-      std::ostringstream message;
-      e.print_info(message);
-      throw InputError(message.str());
-    }
+      {
+        std::ostringstream message;
+        e.print_info(message);
+        throw InputError(message.str());
+      }
     HarvesterParameters parameters;
     parameters.parse_parameters(prm);
     return parameters;

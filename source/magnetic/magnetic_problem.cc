@@ -110,11 +110,11 @@ namespace ferroslosh
     for (const auto &[index, point] : support_points)
       if (locally_owned_dofs.is_element(index) &&
           std::abs(point[1] - top) < 1e-12 * height)
-      {
-        const double distance = point.distance(target);
-        if (distance < best[0] || (distance == best[0] && point[0] < best[1]))
-          best = {{distance, point[0], double(index)}};
-      }
+        {
+          const double distance = point.distance(target);
+          if (distance < best[0] || (distance == best[0] && point[0] < best[1]))
+            best = {{distance, point[0], double(index)}};
+        }
     const auto candidates = Utilities::MPI::all_gather(mpi_communicator, best);
     for (const auto &c : candidates)
       if (c[0] < best[0] || (c[0] == best[0] && c[1] < best[1]))
@@ -185,52 +185,52 @@ namespace ferroslosh
 
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
-      {
-        fe_values.reinit(cell);
-        cell_matrix                      = 0;
-        cell_rhs                         = 0;
-        const double         coefficient = 1. + cell_susceptibility(cell);
-        const Tensor<1, dim> b0_over_mu0 =
-          cell_remanence(cell) / vacuum_permeability;
-        const bool in_magnet = b0_over_mu0.norm() > 0;
+        {
+          fe_values.reinit(cell);
+          cell_matrix                      = 0;
+          cell_rhs                         = 0;
+          const double         coefficient = 1. + cell_susceptibility(cell);
+          const Tensor<1, dim> b0_over_mu0 =
+            cell_remanence(cell) / vacuum_permeability;
+          const bool in_magnet = b0_over_mu0.norm() > 0;
 
-        for (const unsigned int q : fe_values.quadrature_point_indices())
-          for (const unsigned int i : fe_values.dof_indices())
-          {
-            const Tensor<1, dim> grad_i = fe_values.shape_grad(i, q);
-            for (const unsigned int j : fe_values.dof_indices())
-              cell_matrix(i, j) += coefficient * grad_i *
-                                   fe_values.shape_grad(j, q) *
-                                   fe_values.JxW(q);
-            if (in_magnet)
-              cell_rhs(i) += grad_i * b0_over_mu0 * fe_values.JxW(q);
-          }
-
-        // The flux of a uniform applied field through the outer
-        // boundary: d(psi)/dn = -H_a . n.
-        if (has_applied_field)
-          for (const auto &face : cell->face_iterators())
-            if (face->at_boundary())
-            {
-              fe_face_values.reinit(cell, face);
-              for (const unsigned int q :
-                   fe_face_values.quadrature_point_indices())
+          for (const unsigned int q : fe_values.quadrature_point_indices())
+            for (const unsigned int i : fe_values.dof_indices())
               {
-                const double flux =
-                  -applied_field * fe_face_values.normal_vector(q);
-                for (const unsigned int i : fe_face_values.dof_indices())
-                  cell_rhs(i) += flux * fe_face_values.shape_value(i, q) *
-                                 fe_face_values.JxW(q);
+                const Tensor<1, dim> grad_i = fe_values.shape_grad(i, q);
+                for (const unsigned int j : fe_values.dof_indices())
+                  cell_matrix(i, j) += coefficient * grad_i *
+                                       fe_values.shape_grad(j, q) *
+                                       fe_values.JxW(q);
+                if (in_magnet)
+                  cell_rhs(i) += grad_i * b0_over_mu0 * fe_values.JxW(q);
               }
-            }
 
-        cell->get_dof_indices(local_dof_indices);
-        constraints.distribute_local_to_global(cell_matrix,
-                                               cell_rhs,
-                                               local_dof_indices,
-                                               system_matrix,
-                                               system_rhs);
-      }
+          // The flux of a uniform applied field through the outer
+          // boundary: d(psi)/dn = -H_a . n.
+          if (has_applied_field)
+            for (const auto &face : cell->face_iterators())
+              if (face->at_boundary())
+                {
+                  fe_face_values.reinit(cell, face);
+                  for (const unsigned int q :
+                       fe_face_values.quadrature_point_indices())
+                    {
+                      const double flux =
+                        -applied_field * fe_face_values.normal_vector(q);
+                      for (const unsigned int i : fe_face_values.dof_indices())
+                        cell_rhs(i) += flux * fe_face_values.shape_value(i, q) *
+                                       fe_face_values.JxW(q);
+                    }
+                }
+
+          cell->get_dof_indices(local_dof_indices);
+          constraints.distribute_local_to_global(cell_matrix,
+                                                 cell_rhs,
+                                                 local_dof_indices,
+                                                 system_matrix,
+                                                 system_rhs);
+        }
     system_matrix.compress(VectorOperation::add);
     system_rhs.compress(VectorOperation::add);
   }
@@ -258,31 +258,32 @@ namespace ferroslosh
 
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned() && cell->material_id() == MaterialId::tank)
-      {
-        const unsigned int index = tank.index_of(cell->center());
-        const double chi_new = averaged_susceptibility(volume_fraction[index]);
-        const double change  = chi_new - tank_susceptibility[index];
-        if (change == 0.)
-          continue;
-        if (!have_laplace_matrix)
         {
-          fe_values.reinit(cell);
-          laplace_matrix = 0;
-          for (const unsigned int q : fe_values.quadrature_point_indices())
-            for (const unsigned int i : fe_values.dof_indices())
-              for (const unsigned int j : fe_values.dof_indices())
-                laplace_matrix(i, j) += fe_values.shape_grad(i, q) *
-                                        fe_values.shape_grad(j, q) *
-                                        fe_values.JxW(q);
-          have_laplace_matrix = true;
+          const unsigned int index = tank.index_of(cell->center());
+          const double       chi_new =
+            averaged_susceptibility(volume_fraction[index]);
+          const double change = chi_new - tank_susceptibility[index];
+          if (change == 0.)
+            continue;
+          if (!have_laplace_matrix)
+            {
+              fe_values.reinit(cell);
+              laplace_matrix = 0;
+              for (const unsigned int q : fe_values.quadrature_point_indices())
+                for (const unsigned int i : fe_values.dof_indices())
+                  for (const unsigned int j : fe_values.dof_indices())
+                    laplace_matrix(i, j) += fe_values.shape_grad(i, q) *
+                                            fe_values.shape_grad(j, q) *
+                                            fe_values.JxW(q);
+              have_laplace_matrix = true;
+            }
+          cell_matrix.equ(change, laplace_matrix);
+          cell->get_dof_indices(local_dof_indices);
+          constraints.distribute_local_to_global(cell_matrix,
+                                                 local_dof_indices,
+                                                 system_matrix);
+          ++n_changed;
         }
-        cell_matrix.equ(change, laplace_matrix);
-        cell->get_dof_indices(local_dof_indices);
-        constraints.distribute_local_to_global(cell_matrix,
-                                               local_dof_indices,
-                                               system_matrix);
-        ++n_changed;
-      }
     system_matrix.compress(VectorOperation::add);
 
     tank_volume_fraction = volume_fraction;
@@ -333,13 +334,13 @@ namespace ferroslosh
     const double rhs_norm  = system_rhs.l2_norm();
     double       tolerance = parameters.solver_tolerance * rhs_norm;
     if (have_solution)
-    {
-      TrilinosWrappers::MPI::Vector residual(system_rhs);
-      const double                  initial =
-        system_matrix.residual(residual, solution, system_rhs);
-      tolerance =
-        std::max(tolerance, parameters.correction_tolerance * initial);
-    }
+      {
+        TrilinosWrappers::MPI::Vector residual(system_rhs);
+        const double                  initial =
+          system_matrix.residual(residual, solution, system_rhs);
+        tolerance =
+          std::max(tolerance, parameters.correction_tolerance * initial);
+      }
     SolverControl control(parameters.max_iterations,
                           std::max(tolerance, 1e-300),
                           false,
@@ -348,20 +349,21 @@ namespace ferroslosh
     TrilinosWrappers::SolverCG cg(control);
     constraints.set_zero(solution);
     try
-    {
-      cg.solve(system_matrix, solution, system_rhs, *preconditioner);
-    }
+      {
+        cg.solve(system_matrix, solution, system_rhs, *preconditioner);
+      }
     catch (const SolverControl::NoConvergence &e)
-    {
-      AssertThrow(false,
-                  ExcMessage("The magnetic CG solve did not converge: after " +
-                             std::to_string(e.last_step) +
-                             " iterations the residual is " +
-                             std::to_string(e.last_residual) + " (target " +
-                             std::to_string(control.tolerance()) +
-                             "). Raise <Magnetics/Maximum iterations> or "
-                             "check the mesh."));
-    }
+      {
+        AssertThrow(false,
+                    ExcMessage(
+                      "The magnetic CG solve did not converge: after " +
+                      std::to_string(e.last_step) +
+                      " iterations the residual is " +
+                      std::to_string(e.last_residual) + " (target " +
+                      std::to_string(control.tolerance()) +
+                      "). Raise <Magnetics/Maximum iterations> or "
+                      "check the mesh."));
+      }
     constraints.distribute(solution);
     locally_relevant_solution = solution;
     have_solution             = true;
@@ -373,14 +375,14 @@ namespace ferroslosh
     const auto &residuals = control.get_history_data();
     if (control.last_step() >= 3 && residuals.size() > 1 &&
         residuals.front() > 0 && control.last_value() > 0)
-    {
-      const double rate = std::log(control.last_value() / residuals.front()) /
-                          control.last_step();
-      if (!std::isfinite(convergence_rate_after_build))
-        convergence_rate_after_build = rate;
-      else if (rate > 0.5 * convergence_rate_after_build)
-        preconditioner_is_stale = true;
-    }
+      {
+        const double rate = std::log(control.last_value() / residuals.front()) /
+                            control.last_step();
+        if (!std::isfinite(convergence_rate_after_build))
+          convergence_rate_after_build = rate;
+        else if (rate > 0.5 * convergence_rate_after_build)
+          preconditioner_is_stale = true;
+      }
 
     const auto &history = control.get_history_data();
     return {control.last_step(),
@@ -428,51 +430,52 @@ namespace ferroslosh
     std::vector<double>    sums(points.size() * n, 0.);
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
-      {
-        const BoundingBox<dim> box = cell->bounding_box();
-        for (unsigned int p = 0; p < points.size(); ++p)
         {
-          bool inside = true;
-          for (unsigned int d = 0; d < dim; ++d)
-          {
-            const double tolerance = 1e-10 * box.side_length(d);
-            inside = inside && points[p][d] >= box.lower_bound(d) - tolerance &&
-                     points[p][d] <= box.upper_bound(d) + tolerance;
-          }
-          if (!inside)
-            continue;
-          Point<dim> unit =
-            mapping.transform_real_to_unit_cell(cell, points[p]);
-          for (unsigned int d = 0; d < dim; ++d)
-            unit[d] = std::clamp(unit[d], 0., 1.);
-          const FieldSample s     = sample_in_cell(cell, unit);
-          double           *entry = &sums[p * n];
-          for (unsigned int d = 0; d < dim; ++d)
-          {
-            entry[d] += s.magnetic_field[d];
-            entry[dim + d] += s.flux_density[d];
-          }
-          entry[2 * dim] += s.potential;
-          entry[2 * dim + 1] += 1;
+          const BoundingBox<dim> box = cell->bounding_box();
+          for (unsigned int p = 0; p < points.size(); ++p)
+            {
+              bool inside = true;
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  const double tolerance = 1e-10 * box.side_length(d);
+                  inside                 = inside &&
+                           points[p][d] >= box.lower_bound(d) - tolerance &&
+                           points[p][d] <= box.upper_bound(d) + tolerance;
+                }
+              if (!inside)
+                continue;
+              Point<dim> unit =
+                mapping.transform_real_to_unit_cell(cell, points[p]);
+              for (unsigned int d = 0; d < dim; ++d)
+                unit[d] = std::clamp(unit[d], 0., 1.);
+              const FieldSample s     = sample_in_cell(cell, unit);
+              double           *entry = &sums[p * n];
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  entry[d] += s.magnetic_field[d];
+                  entry[dim + d] += s.flux_density[d];
+                }
+              entry[2 * dim] += s.potential;
+              entry[2 * dim + 1] += 1;
+            }
         }
-      }
     Utilities::MPI::sum(sums, mpi_communicator, sums);
 
     std::vector<FieldSample> samples(points.size());
     for (unsigned int p = 0; p < points.size(); ++p)
-    {
-      const double *entry = &sums[p * n];
-      const double  count = entry[2 * dim + 1];
-      AssertThrow(count > 0,
-                  ExcMessage("A field sample point lies outside the "
-                             "computational domain."));
-      for (unsigned int d = 0; d < dim; ++d)
       {
-        samples[p].magnetic_field[d] = entry[d] / count;
-        samples[p].flux_density[d]   = entry[dim + d] / count;
+        const double *entry = &sums[p * n];
+        const double  count = entry[2 * dim + 1];
+        AssertThrow(count > 0,
+                    ExcMessage("A field sample point lies outside the "
+                               "computational domain."));
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            samples[p].magnetic_field[d] = entry[d] / count;
+            samples[p].flux_density[d]   = entry[dim + d] / count;
+          }
+        samples[p].potential = entry[2 * dim] / count;
       }
-      samples[p].potential = entry[2 * dim] / count;
-    }
     return samples;
   }
 
@@ -491,19 +494,20 @@ namespace ferroslosh
     Tensor<1, dim> field_part, magnetization_part, remanence_part;
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned() && region.point_inside(cell->center()))
-      {
-        fe_values.reinit(cell);
-        fe_values.get_function_gradients(locally_relevant_solution, gradients);
-        const double chi = cell_susceptibility(cell);
-        for (const unsigned int q : fe_values.quadrature_point_indices())
         {
-          const Tensor<1, dim> H = -gradients[q];
-          field_part += vacuum_permeability * H * fe_values.JxW(q);
-          magnetization_part +=
-            vacuum_permeability * chi * H * fe_values.JxW(q);
+          fe_values.reinit(cell);
+          fe_values.get_function_gradients(locally_relevant_solution,
+                                           gradients);
+          const double chi = cell_susceptibility(cell);
+          for (const unsigned int q : fe_values.quadrature_point_indices())
+            {
+              const Tensor<1, dim> H = -gradients[q];
+              field_part += vacuum_permeability * H * fe_values.JxW(q);
+              magnetization_part +=
+                vacuum_permeability * chi * H * fe_values.JxW(q);
+            }
+          remanence_part += cell_remanence(cell) * cell->measure();
         }
-        remanence_part += cell_remanence(cell) * cell->measure();
-      }
     FluxIntegrals result;
     result.field_part = Utilities::MPI::sum(field_part, mpi_communicator);
     result.magnetization_part =
@@ -511,6 +515,21 @@ namespace ferroslosh
     result.flux_density = result.field_part + result.magnetization_part +
                           Utilities::MPI::sum(remanence_part, mpi_communicator);
     return result;
+  }
+
+
+
+  template <int dim>
+  std::pair<Tensor<1, dim>, Tensor<1, dim>>
+  MagneticProblem<dim>::fluid_fields(const double          volume_fraction,
+                                     const Tensor<1, dim> &averaged_field) const
+  {
+    if (volume_fraction <= 0 || fluid_susceptibility == 0)
+      return {Tensor<1, dim>(), Tensor<1, dim>()};
+    // (2.33): M1 = M_bar / f = chi_bar / f H_bar; (2.34): H1 = M1 / chi_1.
+    const Tensor<1, dim> M1 = averaged_susceptibility(volume_fraction) /
+                              volume_fraction * averaged_field;
+    return {M1, M1 / fluid_susceptibility};
   }
 
 
@@ -529,39 +548,39 @@ namespace ferroslosh
 
     flux_adjoints.resize(dim);
     for (unsigned int d = 0; d < dim; ++d)
-    {
-      TrilinosWrappers::MPI::Vector functional(locally_owned_dofs,
-                                               mpi_communicator);
-      for (const auto &cell : dof_handler.active_cell_iterators())
-        if (cell->is_locally_owned() && region.point_inside(cell->center()))
-        {
-          fe_values.reinit(cell);
-          cell_vector = 0;
-          const double factor =
-            -vacuum_permeability * (1. + cell_susceptibility(cell));
-          for (const unsigned int q : fe_values.quadrature_point_indices())
-            for (const unsigned int i : fe_values.dof_indices())
-              cell_vector(i) +=
-                factor * fe_values.shape_grad(i, q)[d] * fe_values.JxW(q);
-          cell->get_dof_indices(local_dof_indices);
-          constraints.distribute_local_to_global(cell_vector,
-                                                 local_dof_indices,
-                                                 functional);
-        }
-      functional.compress(VectorOperation::add);
+      {
+        TrilinosWrappers::MPI::Vector functional(locally_owned_dofs,
+                                                 mpi_communicator);
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          if (cell->is_locally_owned() && region.point_inside(cell->center()))
+            {
+              fe_values.reinit(cell);
+              cell_vector = 0;
+              const double factor =
+                -vacuum_permeability * (1. + cell_susceptibility(cell));
+              for (const unsigned int q : fe_values.quadrature_point_indices())
+                for (const unsigned int i : fe_values.dof_indices())
+                  cell_vector(i) +=
+                    factor * fe_values.shape_grad(i, q)[d] * fe_values.JxW(q);
+              cell->get_dof_indices(local_dof_indices);
+              constraints.distribute_local_to_global(cell_vector,
+                                                     local_dof_indices,
+                                                     functional);
+            }
+        functional.compress(VectorOperation::add);
 
-      if (!preconditioner)
-        build_preconditioner();
-      flux_adjoints[d].reinit(locally_owned_dofs, mpi_communicator);
-      SolverControl              control(parameters.max_iterations,
-                            parameters.solver_tolerance *
-                              std::max(functional.l2_norm(), 1e-300),
-                            false,
-                            false);
-      TrilinosWrappers::SolverCG cg(control);
-      cg.solve(system_matrix, flux_adjoints[d], functional, *preconditioner);
-      constraints.set_zero(flux_adjoints[d]);
-    }
+        if (!preconditioner)
+          build_preconditioner();
+        flux_adjoints[d].reinit(locally_owned_dofs, mpi_communicator);
+        SolverControl              control(parameters.max_iterations,
+                              parameters.solver_tolerance *
+                                std::max(functional.l2_norm(), 1e-300),
+                              false,
+                              false);
+        TrilinosWrappers::SolverCG cg(control);
+        cg.solve(system_matrix, flux_adjoints[d], functional, *preconditioner);
+        constraints.set_zero(flux_adjoints[d]);
+      }
   }
 
 
@@ -630,12 +649,12 @@ namespace ferroslosh
     Tensor<1, dim>              total;
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned() && cell->material_id() == MaterialId::tank)
-      {
-        kelvin_force(cell, quadrature, force);
-        const double weight_scale = cell->measure();
-        for (unsigned int q = 0; q < quadrature.size(); ++q)
-          total += force[q] * quadrature.weight(q) * weight_scale;
-      }
+        {
+          kelvin_force(cell, quadrature, force);
+          const double weight_scale = cell->measure();
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            total += force[q] * quadrature.weight(q) * weight_scale;
+        }
     return Utilities::MPI::sum(total, mpi_communicator);
   }
 
@@ -688,19 +707,26 @@ namespace ferroslosh
     const auto           cell = inputs.template get_cell<dim>();
     const double         chi  = problem.cell_susceptibility(cell);
     const Tensor<1, dim> b0   = problem.cell_remanence(cell);
+    const double         f =
+      cell->material_id() == MaterialId::tank ?
+                problem.tank_volume_fraction[problem.tank.index_of(cell->center())] :
+                0.;
     for (unsigned int q = 0; q < computed_quantities.size(); ++q)
-    {
-      const Tensor<1, dim> H = -inputs.solution_gradients[q];
-      const Tensor<1, dim> M = chi * H;
-      const Tensor<1, dim> B = vacuum_permeability * (H + M) + b0;
-      for (unsigned int d = 0; d < dim; ++d)
       {
-        computed_quantities[q](d)           = H[d];
-        computed_quantities[q](dim + d)     = B[d];
-        computed_quantities[q](2 * dim + d) = M[d];
+        const Tensor<1, dim> H = -inputs.solution_gradients[q];
+        const Tensor<1, dim> M = chi * H;
+        const Tensor<1, dim> B = vacuum_permeability * (H + M) + b0;
+        const auto [M1, H1]    = problem.fluid_fields(f, H);
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            computed_quantities[q](d)           = H[d];
+            computed_quantities[q](dim + d)     = B[d];
+            computed_quantities[q](2 * dim + d) = M[d];
+            computed_quantities[q](3 * dim + d) = M1[d];
+            computed_quantities[q](4 * dim + d) = H1[d];
+          }
+        computed_quantities[q](5 * dim) = B.norm();
       }
-      computed_quantities[q](3 * dim) = B.norm();
-    }
   }
 
 
@@ -710,7 +736,7 @@ namespace ferroslosh
   MagneticProblem<dim>::Postprocessor::get_names() const
   {
     std::vector<std::string> names;
-    for (const std::string name : {"H", "B", "M"})
+    for (const std::string name : {"H", "B", "M", "M1", "H1"})
       for (unsigned int d = 0; d < dim; ++d)
         names.push_back(name);
     names.push_back("B_magnitude");
@@ -724,7 +750,7 @@ namespace ferroslosh
   MagneticProblem<dim>::Postprocessor::get_data_component_interpretation() const
   {
     std::vector<DataComponentInterpretation::DataComponentInterpretation>
-      interpretation(3 * dim,
+      interpretation(5 * dim,
                      DataComponentInterpretation::component_is_part_of_vector);
     interpretation.push_back(DataComponentInterpretation::component_is_scalar);
     return interpretation;
@@ -749,11 +775,11 @@ namespace ferroslosh
     output_material_id.reinit(triangulation.n_active_cells());
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned())
-      {
-        output_susceptibility(cell->active_cell_index()) =
-          cell_susceptibility(cell);
-        output_material_id(cell->active_cell_index()) = cell->material_id();
-      }
+        {
+          output_susceptibility(cell->active_cell_index()) =
+            cell_susceptibility(cell);
+          output_material_id(cell->active_cell_index()) = cell->material_id();
+        }
     postprocessor = std::make_unique<Postprocessor>(*this);
     data_out.add_data_vector(dof_handler, locally_relevant_solution, "psi");
     data_out.add_data_vector(dof_handler,

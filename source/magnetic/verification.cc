@@ -114,6 +114,23 @@ namespace ferroslosh
 
     namespace
     {
+      CaseResult
+      result_of(const StaticMagneticSolve<2> &solve,
+                const unsigned int            tank_cells,
+                const double                  error,
+                const double                  second_error)
+      {
+        return {tank_cells,
+                solve.problem->n_dofs(),
+                solve.report.iterations,
+                error,
+                second_error,
+                solve.mesh_time + solve.setup_time + solve.preconditioner_time +
+                  solve.solve_time};
+      }
+
+
+
       std::string
       tank_cells_text(const unsigned int n)
       {
@@ -158,23 +175,20 @@ namespace ferroslosh
 
       double error2 = 0, norm2 = 0, max_error = 0, max_norm = 0;
       for (unsigned int i = 0; i < points.size(); ++i)
-      {
-        const Tensor<1, 2> exact =
-          vacuum_permeability *
-          rectangle_magnet_field(centre, size, b0, points[i]);
-        const double e = (samples[i].flux_density - exact).norm();
-        error2 += e * e;
-        norm2 += exact.norm_square();
-        max_error = std::max(max_error, e);
-        max_norm  = std::max(max_norm, exact.norm());
-      }
-      return {tank_cells,
-              solve.problem->n_dofs(),
-              solve.report.iterations,
-              std::sqrt(error2 / norm2),
-              max_error / max_norm,
-              solve.mesh_time + solve.setup_time + solve.preconditioner_time +
-                solve.solve_time};
+        {
+          const Tensor<1, 2> exact =
+            vacuum_permeability *
+            rectangle_magnet_field(centre, size, b0, points[i]);
+          const double e = (samples[i].flux_density - exact).norm();
+          error2 += e * e;
+          norm2 += exact.norm_square();
+          max_error = std::max(max_error, e);
+          max_norm  = std::max(max_norm, exact.norm());
+        }
+      return result_of(solve,
+                       tank_cells,
+                       std::sqrt(error2 / norm2),
+                       max_error / max_norm);
     }
 
 
@@ -211,29 +225,26 @@ namespace ferroslosh
       std::vector<Point<2>> points;
       for (int i = -4; i <= 4; ++i)
         for (int j = -4; j <= 4; ++j)
-        {
-          const Point<2> p(0.5 * radius * i / 4., 0.5 * radius * j / 4.);
-          if (p.norm() <= 0.5 * radius + 1e-12)
-            points.push_back(p);
-        }
+          {
+            const Point<2> p(0.5 * radius * i / 4., 0.5 * radius * j / 4.);
+            if (p.norm() <= 0.5 * radius + 1e-12)
+              points.push_back(p);
+          }
       const auto   samples = solve.problem->field_at_points(points);
       const double exact   = 2. / (2. + chi) * H0;
       double       mean = 0, max_error = 0;
       for (const auto &s : samples)
-      {
-        mean += s.magnetic_field[0] / samples.size();
-        max_error =
-          std::max(max_error,
-                   (s.magnetic_field - Tensor<1, 2>({exact, 0.})).norm() /
-                     exact);
-      }
-      return {tank_cells,
-              solve.problem->n_dofs(),
-              solve.report.iterations,
-              std::abs(mean - exact) / exact,
-              max_error,
-              solve.mesh_time + solve.setup_time + solve.preconditioner_time +
-                solve.solve_time};
+        {
+          mean += s.magnetic_field[0] / samples.size();
+          max_error =
+            std::max(max_error,
+                     (s.magnetic_field - Tensor<1, 2>({exact, 0.})).norm() /
+                       exact);
+        }
+      return result_of(solve,
+                       tank_cells,
+                       std::abs(mean - exact) / exact,
+                       max_error);
     }
 
 
@@ -260,28 +271,23 @@ namespace ferroslosh
       const double          surface = -0.5 * 0.127 + depth, offset = 1e-9;
       std::vector<Point<2>> points;
       for (const double x : {-0.02, 0., 0.02})
-      {
-        points.emplace_back(x, surface - offset);
-        points.emplace_back(x, surface + offset);
-      }
+        {
+          points.emplace_back(x, surface - offset);
+          points.emplace_back(x, surface + offset);
+        }
       const auto samples      = solve.problem->field_at_points(points);
       double     normal_error = 0, tangential_error = 0;
       for (unsigned int i = 0; i < points.size(); i += 2)
-      {
-        const auto &below = samples[i].magnetic_field;
-        const auto &above = samples[i + 1].magnetic_field;
-        normal_error =
-          std::max(normal_error, std::abs((1 + chi) * below[1] / above[1] - 1));
-        tangential_error =
-          std::max(tangential_error, std::abs(below[0] / above[0] - 1));
-      }
-      return {tank_cells,
-              solve.problem->n_dofs(),
-              solve.report.iterations,
-              normal_error,
-              tangential_error,
-              solve.mesh_time + solve.setup_time + solve.preconditioner_time +
-                solve.solve_time};
+        {
+          const auto &below = samples[i].magnetic_field;
+          const auto &above = samples[i + 1].magnetic_field;
+          normal_error =
+            std::max(normal_error,
+                     std::abs((1 + chi) * below[1] / above[1] - 1));
+          tangential_error =
+            std::max(tangential_error, std::abs(below[0] / above[0] - 1));
+        }
+      return result_of(solve, tank_cells, normal_error, tangential_error);
     }
 
 
@@ -325,26 +331,24 @@ namespace ferroslosh
         {{x0, y1, x0, y0, -1., 0.}},
       }};
       for (const auto &side : sides)
-      {
-        const Point<2>     a(side[0], side[1]), b(side[2], side[3]);
-        const Tensor<1, 2> normal({side[4], side[5]});
-        for (unsigned int panel = 0; panel < 64; ++panel)
-          for (unsigned int q = 0; q < gauss.size(); ++q)
-          {
-            const double       t = (panel + gauss.point(q)[0]) / 64.;
-            const Point<2>     p = a + t * (b - a);
-            const Tensor<1, 2> H = rectangle_magnet_field(centre, size, b0, p);
-            exact += 0.5 * vacuum_permeability * chi * H.norm_square() *
-                     normal * gauss.weight(q) * (b - a).norm() / 64.;
-          }
-      }
-      return {tank_cells,
-              solve.problem->n_dofs(),
-              solve.report.iterations,
-              (computed - exact).norm() / exact.norm(),
-              std::abs(computed[0] - exact[0]) / std::abs(exact[0]),
-              solve.mesh_time + solve.setup_time + solve.preconditioner_time +
-                solve.solve_time};
+        {
+          const Point<2>     a(side[0], side[1]), b(side[2], side[3]);
+          const Tensor<1, 2> normal({side[4], side[5]});
+          for (unsigned int panel = 0; panel < 64; ++panel)
+            for (unsigned int q = 0; q < gauss.size(); ++q)
+              {
+                const double       t = (panel + gauss.point(q)[0]) / 64.;
+                const Point<2>     p = a + t * (b - a);
+                const Tensor<1, 2> H =
+                  rectangle_magnet_field(centre, size, b0, p);
+                exact += 0.5 * vacuum_permeability * chi * H.norm_square() *
+                         normal * gauss.weight(q) * (b - a).norm() / 64.;
+              }
+        }
+      return result_of(solve,
+                       tank_cells,
+                       (computed - exact).norm() / exact.norm(),
+                       std::abs(computed[0] - exact[0]) / std::abs(exact[0]));
     }
 
 

@@ -43,20 +43,20 @@ main(int argc, char *argv[])
      L * D + a * 0.127 / numbers::PI * (std::sin(numbers::PI) - std::sin(0.))}};
   (void)slope;
   for (const auto &c : cases)
-  {
-    GeometryParameters geometry;
-    geometry.initial_fluid = c.fluid;
-    geometry.fill_depth    = D;
-    geometry.level_set     = c.level_set;
-    const auto f           = initial_volume_fractions(tank, geometry);
-    double     area        = 0;
-    for (const double v : f)
-      area += v * tank.cell_volume();
-    const auto [min, max] = std::minmax_element(f.begin(), f.end());
-    deallog << c.name << ": relative area error "
-            << (std::abs(area - c.exact_area) / c.exact_area < 1e-7 ?
-                  "below 1e-7" :
-                  "ABOVE 1e-7: " + std::to_string(area / c.exact_area - 1))
-            << ", f in [" << *min << ", " << *max << "]" << std::endl;
-  }
+    {
+      GeometryParameters geometry;
+      geometry.initial_fluid = c.fluid;
+      geometry.fill_depth    = D;
+      geometry.level_set     = c.level_set;
+      const auto f           = initial_volume_fractions(tank, geometry);
+      double     area        = 0;
+      for (const double v : f)
+        area += v * tank.cell_volume();
+      const auto [min, max] = std::minmax_element(f.begin(), f.end());
+      deallog << c.name << ": relative area error "
+              << (std::abs(area - c.exact_area) / c.exact_area < 1e-7 ?
+                    "below 1e-7" :
+                    "ABOVE 1e-7: " + std::to_string(area / c.exact_area - 1))
+              << ", f in [" << *min << ", " << *max << "]" << std::endl;
+    }
 }

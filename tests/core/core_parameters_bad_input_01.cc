@@ -26,21 +26,21 @@ main(int argc, char *argv[])
       files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   for (const auto &file : files)
-  {
-    std::string message = "NO ERROR";
-    try
     {
-      HarvesterParameters::read(file.string());
+      std::string message = "NO ERROR";
+      try
+        {
+          HarvesterParameters::read(file.string());
+        }
+      catch (const InputError &e)
+        {
+          message = e.what();
+          // Paths differ between machines: keep the file name only.
+          const std::string folder = file.parent_path().string() + "/";
+          for (auto at = message.find(folder); at != std::string::npos;
+               at      = message.find(folder))
+            message.erase(at, folder.size());
+        }
+      deallog << file.filename().string() << ": " << message << std::endl;
     }
-    catch (const InputError &e)
-    {
-      message = e.what();
-      // Paths differ between machines: keep the file name only.
-      const std::string folder = file.parent_path().string() + "/";
-      for (auto at = message.find(folder); at != std::string::npos;
-           at      = message.find(folder))
-        message.erase(at, folder.size());
-    }
-    deallog << file.filename().string() << ": " << message << std::endl;
-  }
 }

@@ -30,24 +30,24 @@ namespace
     const QGauss<1>    gauss(40);
     Tensor<1, 2>       H;
     for (unsigned int face = 0; face < 4; ++face)
-    {
-      const unsigned int normal = face / 2, along = 1 - normal;
-      const double       sign     = (face % 2 == 0) ? -1. : 1.;
-      const double       sigma    = sign * M[normal];
-      const double       position = c[normal] + sign * 0.5 * size[normal];
-      // 64 panels so that points close to a face are resolved.
-      for (unsigned int panel = 0; panel < 64; ++panel)
-        for (unsigned int q = 0; q < gauss.size(); ++q)
-        {
-          const double t = (panel + gauss.point(q)[0]) / 64. - 0.5;
-          Point<2>     s;
-          s[normal]            = position;
-          s[along]             = c[along] + t * size[along];
-          const Tensor<1, 2> r = p - s;
-          H += sigma / (2 * numbers::PI) * r / r.norm_square() *
-               gauss.weight(q) * size[along] / 64.;
-        }
-    }
+      {
+        const unsigned int normal = face / 2, along = 1 - normal;
+        const double       sign     = (face % 2 == 0) ? -1. : 1.;
+        const double       sigma    = sign * M[normal];
+        const double       position = c[normal] + sign * 0.5 * size[normal];
+        // 64 panels so that points close to a face are resolved.
+        for (unsigned int panel = 0; panel < 64; ++panel)
+          for (unsigned int q = 0; q < gauss.size(); ++q)
+            {
+              const double t = (panel + gauss.point(q)[0]) / 64. - 0.5;
+              Point<2>     s;
+              s[normal]            = position;
+              s[along]             = c[along] + t * size[along];
+              const Tensor<1, 2> r = p - s;
+              H += sigma / (2 * numbers::PI) * r / r.norm_square() *
+                   gauss.weight(q) * size[along] / 64.;
+            }
+      }
     return H;
   }
 } // namespace
@@ -66,29 +66,30 @@ main(int argc, char *argv[])
                            Point<2>(0.1, 0.02),
                            Point<2>(0.13, -0.03),
                            Point<2>(0.11, 0.)})
-  {
-    const Tensor<1, 2> exact = quadrature_field(centre, size, b0, p);
-    worst =
-      std::max(worst,
-               (verification::rectangle_magnet_field(centre, size, b0, p) -
-                exact)
-                   .norm() /
-                 exact.norm());
-  }
+    {
+      const Tensor<1, 2> exact = quadrature_field(centre, size, b0, p);
+      worst =
+        std::max(worst,
+                 (verification::rectangle_magnet_field(centre, size, b0, p) -
+                  exact)
+                     .norm() /
+                   exact.norm());
+    }
   deallog << "closed form vs quadrature: "
           << (worst < 1e-8 ? "agree to 1e-8" : "DIFFER") << std::endl;
 
   double previous = 0;
   for (const unsigned int n : {20u, 40u, 80u})
-  {
-    const auto r = verification::bar_magnet_case(MPI_COMM_WORLD, n);
-    deallog << "tank cells " << n << "^2, DoFs " << r.n_dofs << ", B error L2 "
-            << 100 * r.error << " %, max " << 100 * r.second_error << " %";
-    if (previous > 0)
-      deallog << ", order " << std::log2(previous / r.error);
-    deallog << std::endl;
-    previous = r.error;
-  }
+    {
+      const auto r = verification::bar_magnet_case(MPI_COMM_WORLD, n);
+      deallog << "tank cells " << n << "^2, DoFs " << r.n_dofs
+              << ", B error L2 " << 100 * r.error << " %, max "
+              << 100 * r.second_error << " %";
+      if (previous > 0)
+        deallog << ", order " << std::log2(previous / r.error);
+      deallog << std::endl;
+      previous = r.error;
+    }
   deallog << "L2 error at 80^2 below 1%: " << (previous < 0.01 ? "yes" : "NO")
           << std::endl;
 }

@@ -24,12 +24,13 @@ main(int argc, char *argv[])
           << std::endl;
   verification::CaseResult r{};
   for (const unsigned int n : {20u, 40u, 80u})
-  {
-    r = verification::disk_in_uniform_field_case(MPI_COMM_WORLD, n);
-    deallog << "tank cells " << n << "^2 (R/h = " << 0.04 / (0.127 / n)
-            << "), DoFs " << r.n_dofs << ", error of the mean " << 100 * r.error
-            << " %, max " << 100 * r.second_error << " %" << std::endl;
-  }
+    {
+      r = verification::disk_in_uniform_field_case(MPI_COMM_WORLD, n);
+      deallog << "tank cells " << n << "^2 (R/h = " << 0.04 / (0.127 / n)
+              << "), DoFs " << r.n_dofs << ", error of the mean "
+              << 100 * r.error << " %, max " << 100 * r.second_error << " %"
+              << std::endl;
+    }
   deallog << "within 1% at 80^2: "
           << (r.error < 0.01 && r.second_error < 0.01 ? "yes" : "NO")
           << std::endl;

@@ -21,13 +21,13 @@ main(int argc, char *argv[])
   initlog();
   verification::CaseResult r{};
   for (const unsigned int n : {20u, 40u, 80u})
-  {
-    r = verification::flat_layer_case(MPI_COMM_WORLD, n);
-    deallog << "tank cells " << n << "^2, DoFs " << r.n_dofs
-            << ", normal jump error " << 100 * r.error
-            << " %, tangential error " << 100 * r.second_error << " %"
-            << std::endl;
-  }
+    {
+      r = verification::flat_layer_case(MPI_COMM_WORLD, n);
+      deallog << "tank cells " << n << "^2, DoFs " << r.n_dofs
+              << ", normal jump error " << 100 * r.error
+              << " %, tangential error " << 100 * r.second_error << " %"
+              << std::endl;
+    }
   deallog << "within 1% at 80^2: "
           << (r.error < 0.01 && r.second_error < 0.01 ? "yes" : "NO")
           << std::endl;

@@ -21,12 +21,12 @@ main(int argc, char *argv[])
   initlog();
   verification::CaseResult r{};
   for (const unsigned int n : {20u, 40u, 80u})
-  {
-    r = verification::kelvin_force_case(MPI_COMM_WORLD, n);
-    deallog << "tank cells " << n << "^2: error of the total Kelvin force "
-            << 100 * r.error << " %, of its x component "
-            << 100 * r.second_error << " %" << std::endl;
-  }
+    {
+      r = verification::kelvin_force_case(MPI_COMM_WORLD, n);
+      deallog << "tank cells " << n << "^2: error of the total Kelvin force "
+              << 100 * r.error << " %, of its x component "
+              << 100 * r.second_error << " %" << std::endl;
+    }
   deallog << "within 2% at 80^2: " << (r.error < 0.02 ? "yes" : "NO")
           << std::endl;
 }

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Run a small magnet-pair scene, then open its solution.pvd the way ParaView
 does (VTK's own XML readers) and check the fields a user looks at: the names
-psi, H, B, M, B_magnitude, chi, material_id, the number of cells, and B at
+psi, H, B, M, M1, H1, B_magnitude, chi, material_id, the number of cells, and B at
 points of the field line against field_line.csv (VTK's probe filter
 interpolates the written Q2 patches linearly; the tolerance says so)."""
 import csv
@@ -34,7 +34,8 @@ cell_arrays = {grid.GetCellData().GetArrayName(i)
                for i in range(grid.GetCellData().GetNumberOfArrays())}
 # deal.II 9.4 writes cell data (chi, material_id) as values at the patch
 # vertices, constant on each cell: accept either kind.
-for name in ["psi", "H", "B", "M", "B_magnitude", "chi", "material_id"]:
+for name in ["psi", "H", "B", "M", "M1", "H1", "B_magnitude", "chi",
+             "material_id"]:
     assert name in point_arrays | cell_arrays, \
         f"field {name} missing: {point_arrays | cell_arrays}"
 assert grid.GetPointData().GetArray("B").GetNumberOfComponents() == 3

@@ -25,6 +25,7 @@
 
 #include <limits>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace ferroslosh
@@ -127,7 +128,7 @@ namespace ferroslosh
     SolverReport
     solve();
 
-    /** psi, H, B, M, chi and the material id for DataOut. */
+    /** psi, H, B, M, M1, H1, chi and the material id for DataOut. */
     void
     attach_output(DataOut<dim> &data_out) const;
 
@@ -177,6 +178,18 @@ namespace ferroslosh
     /** Integral of the Kelvin force over the tank (N/m in 2-D). */
     Tensor<1, dim>
     total_kelvin_force() const;
+
+    /**
+     * The fluid's own magnetization M1 and field H1 in a cell with volume
+     * fraction f and cell field H_bar, Eqs. (2.33)-(2.34):
+     * \f$\mathbf M_1 = \bar\chi/f\,\bar{\mathbf H}\f$,
+     * \f$\mathbf H_1 = \mathbf M_1/\chi_1\f$ (with the harmonic mean,
+     * \f$\mathbf H_1 = \bar{\mathbf H}/(1 + (1 - f)\chi_1)\f$); zero where
+     * f = 0. Written to the graphics as M1 and H1.
+     */
+    std::pair<Tensor<1, dim>, Tensor<1, dim>>
+    fluid_fields(const double          volume_fraction,
+                 const Tensor<1, dim> &averaged_field) const;
 
     /** Averaged susceptibility of Eq. (2.29) (or 2.27) for fraction f. */
     double

@@ -453,7 +453,8 @@ namespace ferroslosh
             if (face <= lower + 1e-9 * h[d] || face >= upper - 1e-9 * h[d])
               lines.push_back(face); // faces inside the tank's range: snapped
         const double maximum_size =
-          std::max(2 * coarse_size[d], layout.domain.side_length(d) / 48);
+          std::max(2 * coarse_size[d],
+                   layout.domain.side_length(d) / (dim == 2 ? 48 : 12));
         step_sizes[d] = graded_step_sizes(lines,
                                           fine_lower[d],
                                           fine_upper[d],

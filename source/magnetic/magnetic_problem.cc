@@ -627,7 +627,15 @@ namespace ferroslosh
       tria_cell->level(),
       tria_cell->index(),
       &dof_handler);
-    FEValues<dim> fe_values(fe, quadrature, update_gradients | update_hessians);
+    // The flow solver calls this for every tank cell and step: keep the
+    // FEValues for the quadrature it uses instead of building one per call.
+    if (!kelvin_fe_values || kelvin_fe_values->get_quadrature().get_points() !=
+                               quadrature.get_points())
+      kelvin_fe_values =
+        std::make_unique<FEValues<dim>>(fe,
+                                        quadrature,
+                                        update_gradients | update_hessians);
+    FEValues<dim> &fe_values = *kelvin_fe_values;
     fe_values.reinit(cell);
     std::vector<Tensor<1, dim>> gradients(quadrature.size());
     std::vector<Tensor<2, dim>> hessians(quadrature.size());

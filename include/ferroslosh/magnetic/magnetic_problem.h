@@ -19,6 +19,7 @@
 #include <deal.II/dofs/dof_handler.h>
 
 #include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
 
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
@@ -277,6 +278,8 @@ namespace ferroslosh
     /** Volume fraction per tank cell, as last assembled. */
     std::vector<double> tank_volume_fraction;
 
+    /** FEValues of the last quadrature kelvin_force() was asked for. */
+    mutable std::unique_ptr<FEValues<dim>> kelvin_fe_values;
     mutable std::unique_ptr<Postprocessor> postprocessor;
     mutable Vector<float>                  output_susceptibility;
     mutable Vector<float>                  output_material_id;

@@ -4,6 +4,7 @@
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/timer.h>
 
+#include <array>
 #include <cmath>
 
 namespace ferroslosh
@@ -131,6 +132,33 @@ namespace ferroslosh
 
 
 
+      // The bar magnet of cases (a) and the Kelvin force: 1.27 x 2.45 cm,
+      // B0 = 0.38 T along x, centred at (11, 0) cm beside the tank.
+      constexpr std::array<double, 2> bar_centre    = {{0.11, 0.}};
+      constexpr std::array<double, 2> bar_size      = {{0.0127, 0.0245}};
+      constexpr double                bar_remanence = 0.38;
+
+      std::string
+      bar_magnet_text()
+      {
+        return "subsection Magnets\n"
+               "  set Arrangement = explicit\n"
+               "  set Centres = " +
+               number_to_string(bar_centre[0]) + ", " +
+               number_to_string(bar_centre[1]) +
+               "\n"
+               "  set Sizes = " +
+               number_to_string(bar_size[0]) + ", " +
+               number_to_string(bar_size[1]) +
+               "\n"
+               "  set Remanent flux densities = " +
+               number_to_string(bar_remanence) +
+               ", 0\n"
+               "end\n";
+      }
+
+
+
       std::string
       tank_cells_text(const unsigned int n)
       {
@@ -146,22 +174,15 @@ namespace ferroslosh
                     const unsigned int tank_cells,
                     const double       domain_factor)
     {
-      const Point<2>     centre(0.11, 0.);
-      const Tensor<1, 2> size({0.0127, 0.0245});
-      const Tensor<1, 2> b0({0.38, 0.});
+      const Point<2>     centre(bar_centre[0], bar_centre[1]);
+      const Tensor<1, 2> size({bar_size[0], bar_size[1]});
+      const Tensor<1, 2> b0({bar_remanence, 0.});
       const auto         parameters = HarvesterParameters::from_string(
         scene_text("subsection Geometry\n"
                            "  set Initial fluid = none\n"
                            "  set Domain factor = " +
-                   number_to_string(domain_factor) +
-                   "\nend\n"
-                           "subsection Magnets\n"
-                           "  set Arrangement = explicit\n"
-                           "  set Centres = 0.11, 0\n"
-                           "  set Sizes = 0.0127, 0.0245\n"
-                           "  set Remanent flux densities = 0.38, 0\n"
-                           "end\n" +
-                   tank_cells_text(tank_cells)));
+                   number_to_string(domain_factor) + "\nend\n" +
+                   bar_magnet_text() + tank_cells_text(tank_cells)));
       const StaticMagneticSolve<2> solve(mpi_communicator, parameters);
 
       // Two lines outside the magnet: towards it along y = 0 through the
@@ -297,9 +318,9 @@ namespace ferroslosh
                       const unsigned int tank_cells)
     {
       const double       chi = 1e-3, depth = 0.0254;
-      const Point<2>     centre(0.11, 0.);
-      const Tensor<1, 2> size({0.0127, 0.0245});
-      const Tensor<1, 2> b0({0.38, 0.});
+      const Point<2>     centre(bar_centre[0], bar_centre[1]);
+      const Tensor<1, 2> size({bar_size[0], bar_size[1]});
+      const Tensor<1, 2> b0({bar_remanence, 0.});
       const auto         parameters = HarvesterParameters::from_string(
         scene_text("subsection Geometry\n"
                            "  set Initial fluid = flat\n"
@@ -307,14 +328,8 @@ namespace ferroslosh
                            "end\n"
                            "subsection Ferrofluid\n"
                            "  set Susceptibility = 0.001\n"
-                           "end\n"
-                           "subsection Magnets\n"
-                           "  set Arrangement = explicit\n"
-                           "  set Centres = 0.11, 0\n"
-                           "  set Sizes = 0.0127, 0.0245\n"
-                           "  set Remanent flux densities = 0.38, 0\n"
                            "end\n" +
-                   tank_cells_text(tank_cells)));
+                   bar_magnet_text() + tank_cells_text(tank_cells)));
       const StaticMagneticSolve<2> solve(mpi_communicator, parameters);
       const Tensor<1, 2> computed = solve.problem->total_kelvin_force();
 

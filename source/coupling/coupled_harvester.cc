@@ -1,5 +1,6 @@
 #include <ferroslosh/core/initial_fluid.h>
 #include <ferroslosh/coupling/coupled_harvester.h>
+#include <ferroslosh/interface/interface_tracker.h>
 #include <ferroslosh/magnetic/magnetic_problem.h>
 
 #include <deal.II/base/utilities.h>
@@ -276,6 +277,11 @@ namespace ferroslosh
           << Utilities::MPI::n_mpi_processes(mpi_communicator) << " MPI rank(s)"
           << std::endl;
     writer.create_directory();
+    if (parameters.scene.has("interface"))
+      {
+        run_interface_scene();
+        return;
+      }
     make_mesh();
 
     {

@@ -1,6 +1,7 @@
 #include <ferroslosh/core/harvester_mesh.h>
 #include <ferroslosh/coupling/harvester_parameters.h>
 
+#include <algorithm>
 #include <sstream>
 
 namespace ferroslosh
@@ -14,6 +15,8 @@ namespace ferroslosh
     MaterialParameters::declare_parameters(prm);
     MeshParameters::declare_parameters(prm);
     MagneticParameters::declare_parameters(prm);
+    InterfaceParameters::declare_parameters(prm);
+    TimeParameters::declare_parameters(prm);
     OutputParameters::declare_parameters(prm);
   }
 
@@ -57,17 +60,40 @@ namespace ferroslosh
     materials.parse_parameters(prm);
     mesh.parse_parameters(prm, scene.dimension);
     magnetics.parse_parameters(prm);
+    interface.parse_parameters(prm, scene.dimension);
+    time.parse_parameters(prm);
     output.parse_parameters(prm, scene);
 
+    // The physics this version provides, alone: magnetics (static field)
+    // or interface (VOF with a prescribed velocity).
+    const std::vector<std::string> available = {"magnetics", "interface"};
+    if (scene.physics.empty())
+      throw InputError("The entry <Scene/Physics> is empty; name one of: " +
+                       join(available, ", ") + ".");
     for (const auto &physics : scene.physics)
-      if (physics != "magnetics")
+      if (std::find(available.begin(), available.end(), physics) ==
+          available.end())
         throw InputError(
           "The entry <Scene/Physics> asks for <" + physics +
           ">, which this version of ferroslosh does not provide yet; the "
-          "available physics is: magnetics.");
-    if (scene.physics.empty())
-      throw InputError("The entry <Scene/Physics> is empty; name at least "
-                       "one of: magnetics.");
+          "available physics are: " +
+          join(available, ", ") + " (one at a time).");
+    if (scene.physics.size() > 1)
+      throw InputError("The entry <Scene/Physics> = <" +
+                       join(scene.physics, ", ") +
+                       "> combines physics, which this version of ferroslosh "
+                       "does not couple yet; name one of: " +
+                       join(available, ", ") + ".");
+    if (scene.has("interface"))
+      {
+        if (scene.dimension != 2)
+          throw InputError("The entry <Scene/Physics> = <interface> needs "
+                           "<Scene/Dimension> = 2 (the VOF tracker is 2-D).");
+        if (geometry.initial_fluid == "none")
+          throw InputError("The entry <Geometry/Initial fluid> is <none>, but "
+                           "an interface scene needs fluid: flat or level "
+                           "set.");
+      }
 
     magnets = magnet_parameters.make_magnets(geometry);
     if (scene.dimension == 2)

@@ -18,6 +18,8 @@ namespace ferroslosh
 {
   template <int dim>
   class MagneticProblem;
+  template <int dim>
+  class InterfaceTracker;
 
   /**
    * The driver (DESIGN.md): reads a scene, builds the one Triangulation and
@@ -42,6 +44,12 @@ namespace ferroslosh
     void
     make_mesh();
     void
+    make_tank_mesh();
+    void
+    run_interface_scene();
+    void
+    write_interface_graphics(const unsigned int step, const double time);
+    void
     solve_magnetics();
     void
     write_field_line() const;
@@ -60,6 +68,8 @@ namespace ferroslosh
     const TankBlock<dim>                      tank;
     std::vector<double>                       volume_fraction;
     std::unique_ptr<MagneticProblem<dim>>     magnetics;
+    std::unique_ptr<InterfaceTracker<dim>>    interface;
+    std::vector<std::pair<double, std::string>> interface_records;
     OutputWriter                              writer;
     JsonObject                                results;
   };

@@ -2,6 +2,8 @@
 #define ferroslosh_coupling_harvester_parameters_h
 
 #include <ferroslosh/core/parameters.h>
+#include <ferroslosh/core/time_parameters.h>
+#include <ferroslosh/interface/interface_parameters.h>
 #include <ferroslosh/magnetic/magnetic_parameters.h>
 
 #include <string>
@@ -23,6 +25,8 @@ namespace ferroslosh
     MaterialParameters                    materials;
     MeshParameters                        mesh;
     MagneticParameters                    magnetics;
+    InterfaceParameters                   interface;
+    TimeParameters                        time;
     OutputParameters                      output;
     std::vector<MagnetParameters::Magnet> magnets;
 

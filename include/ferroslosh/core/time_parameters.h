@@ -1,0 +1,29 @@
+#ifndef ferroslosh_core_time_parameters_h
+#define ferroslosh_core_time_parameters_h
+
+#include <deal.II/base/parameter_handler.h>
+
+namespace ferroslosh
+{
+  using namespace dealii;
+
+  /** Section `Time`: the time loop of transient scenes. */
+  struct TimeParameters
+  {
+    /** End time (s); 0 runs the initial state only. */
+    double end_time = 1.0;
+    /** Largest Courant number |u| dt / dx of a step, in (0, 1]. */
+    double courant_number = 0.5;
+    /** Largest time step (s). */
+    double maximum_time_step = 1.0e-2;
+    /** Graphics every this many steps; 0: the first and last step only. */
+    unsigned int output_interval = 0;
+
+    static void
+    declare_parameters(ParameterHandler &prm);
+    void
+    parse_parameters(ParameterHandler &prm);
+  };
+} // namespace ferroslosh
+
+#endif

@@ -1,0 +1,209 @@
+#ifndef ferroslosh_interface_interface_tracker_h
+#define ferroslosh_interface_interface_tracker_h
+
+#include <ferroslosh/core/harvester_mesh.h>
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/tensor.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace ferroslosh
+{
+  /**
+   * Cell-wise geometric VOF on the tank's structured block of cells,
+   * Sec. 2.2.2.3-2.2.2.4 (doc/interface.md). The volume fraction f of every
+   * tank cell (TankBlock order) is advected by face-normal velocities:
+   *
+   * - normals by Youngs' stencil (2.51)-(2.54), n = -grad f (out of the
+   *   fluid), the 3x3 block truncated at the walls (mirrored neighbours,
+   *   i.e. a 90 degree contact angle), or optionally ELVIRA;
+   * - PLIC lines n.x = alpha with the analytic inversion of (2.56) (Plic);
+   * - operator-split advection with the divergence correction
+   *   (2.74)-(2.78): the first sweep implicit in f, the second explicit,
+   *   the order alternating every step, each face's volume flux the fluid
+   *   of the donor cell's reconstruction inside the strip |u| dt wide
+   *   (Fig. 2.3); only active cells (2.73) are updated;
+   * - redistribution of over- and undershoots to neighbouring interface
+   *   cells so that 0 <= f <= 1 exactly with the volume unchanged;
+   * - curvature by height functions on adaptive columns of up to 7 cells
+   *   (2.81)-(2.82), then a parabola fitted to the heights found in both
+   *   directions (2.83)-(2.85), then to the PLIC segment centres of the 3x3
+   *   block, and zero only when all fail;
+   * - nodal H(f) and the sharp surface tension force (2.80).
+   *
+   * Curvature is positive for a droplet (kappa = div n, n out of the fluid),
+   * so the force (2.80) reads sigma kappa grad H(f) here: the dissertation's
+   * kappa is the opposite sign.
+   *
+   * Only 2-D is implemented; the 3-D instantiation refuses to construct.
+   * The data are replicated on every rank (the tank is small in 2-D).
+   */
+  template <int dim>
+  class InterfaceTracker
+  {
+  public:
+    /** Face-normal velocities (m/s). normal[d] holds the faces normal to
+     * direction d: in 2-D, x faces i + (n_x + 1) j and y faces i + n_x j. */
+    struct FaceVelocities
+    {
+      std::array<std::vector<double>, dim> normal;
+    };
+
+    /** How the curvature of the interface cells was obtained. */
+    struct CurvatureStatistics
+    {
+      unsigned int interface_cells       = 0;
+      unsigned int height_function       = 0;
+      unsigned int parabola_heights      = 0;
+      unsigned int parabola_centres      = 0;
+      unsigned int failed                = 0;
+    };
+
+    /** What one advection step did. */
+    struct StepReport
+    {
+      unsigned int active_cells       = 0;
+      unsigned int redistributed      = 0;
+      double       redistributed_volume = 0;
+    };
+
+    /** `normal_method`: youngs or elvira. */
+    InterfaceTracker(const TankBlock<dim> &tank,
+                     const std::string    &normal_method = "youngs");
+
+    void
+    set_volume_fractions(const std::vector<double> &volume_fraction);
+    const std::vector<double> &
+    get_volume_fractions() const;
+
+    /** Zero face velocities of the right sizes. */
+    FaceVelocities
+    make_face_velocities() const;
+
+    /** Sample `velocity` (dim components, its time already set) at the face
+     * centres. */
+    void
+    interpolate_velocity(const Function<dim> &velocity,
+                         FaceVelocities      &face_velocities) const;
+
+    /** Face velocities from a stream function (time set): the difference
+     * of psi over each face divided by its length, so that every cell's
+     * discrete divergence vanishes. 2-D only. */
+    void
+    interpolate_stream_function(const Function<dim> &stream_function,
+                                FaceVelocities      &face_velocities) const;
+
+    /** max over faces of |u| dt / h. */
+    double
+    courant_number(const FaceVelocities &face_velocities,
+                   const double          time_step) const;
+
+    /** Normals and line constants of the partially filled cells. */
+    void
+    reconstruct();
+
+    /**
+     * One time step of (2.74)-(2.78): both sweeps, the first implicit in
+     * f, the direction order alternating from call to call, then the
+     * redistribution. Leaves the reconstruction of the new f in place.
+     */
+    StepReport
+    advance(const FaceVelocities &face_velocities, const double time_step);
+
+    /** Curvature of every cell with 0 < f < 1 (zero elsewhere). Needs the
+     * reconstruction of the current f. */
+    CurvatureStatistics
+    compute_curvature();
+
+    const std::vector<double> &
+    get_curvature() const;
+
+    /** H(f) at the (n_x + 1)(n_y + 1) vertices of the tank block: the mean
+     * volume fraction of the cells sharing the vertex. */
+    std::vector<double>
+    nodal_heaviside() const;
+
+    /**
+     * The surface tension force (2.80) sigma kappa grad H(f) (N/m^3) at
+     * every tank cell, grad H from the bilinear interpolant of the nodal
+     * values. It is non-zero where grad H is (the interface cells and their
+     * neighbours); cells without a curvature of their own take the mean of
+     * the interface cells around them. Needs compute_curvature().
+     */
+    std::vector<Tensor<1, dim>>
+    surface_tension_force(const double surface_tension) const;
+
+    /** Fluid volume sum f |K| (compensated summation). */
+    double
+    volume() const;
+
+    /** Outward unit normal of each cell (zero where f is 0 or 1). */
+    const std::vector<Tensor<1, dim>> &
+    get_normals() const;
+
+    /** The PLIC segments (x0, y0, x1, y1) in m, one per interface cell. */
+    std::vector<std::array<double, 4>>
+    interface_segments() const;
+
+    const TankBlock<dim> &
+    get_tank() const;
+
+    /** Centre of the PLIC segment of tank cell `cell` (the cell centre if
+     * it has none), in m. */
+    Tensor<1, 2>
+    segment_centre(const unsigned int cell) const;
+
+  private:
+    double
+    value(const int i, const int j) const;
+    void
+    compute_normal(const unsigned int i, const unsigned int j);
+    Tensor<1, 2>
+    youngs_normal(const int i, const int j) const;
+    Tensor<1, 2>
+    elvira_normal(const int i, const int j, const Tensor<1, 2> &youngs) const;
+    void
+    sweep(const unsigned int    direction,
+          const bool            implicit,
+          const FaceVelocities &face_velocities,
+          const double          time_step,
+          StepReport           &report);
+    void
+    redistribute(StepReport &report);
+    bool
+    column_height(const unsigned int direction,
+                  const int          along,
+                  const int          across,
+                  const int          gas_side,
+                  double            &position) const;
+    bool
+    height_function_curvature(const unsigned int   direction,
+                              const int            i,
+                              const int            j,
+                              const Tensor<1, 2>  &normal,
+                              double              &kappa,
+                              std::vector<Tensor<1, 2>> &points) const;
+    bool
+    fit_parabola(const unsigned int               cell,
+                 const std::vector<Tensor<1, 2>> &points,
+                 double                           &kappa) const;
+    const TankBlock<dim> &tank;
+    const bool            use_elvira;
+    unsigned int          nx, ny;
+    double                dx, dy;
+    Tensor<1, 2>          origin;
+
+    std::vector<double>         volume_fraction;
+    std::vector<Tensor<1, dim>> normal;
+    std::vector<double>         line_constant;
+    std::vector<double>         curvature;
+    std::vector<double>         face_flux;
+    std::vector<unsigned char>  active;
+    unsigned int                step_parity;
+  };
+} // namespace ferroslosh
+
+#endif

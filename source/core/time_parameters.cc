@@ -1,0 +1,58 @@
+#include <ferroslosh/core/parameters.h>
+#include <ferroslosh/core/time_parameters.h>
+
+namespace ferroslosh
+{
+  void
+  TimeParameters::declare_parameters(ParameterHandler &prm)
+  {
+    const TimeParameters defaults;
+    prm.enter_subsection("Time");
+    prm.declare_entry("End time",
+                      number_to_string(defaults.end_time),
+                      Patterns::Double(),
+                      "Simulated time (s), >= 0; 0 evaluates the initial "
+                      "state only.");
+    prm.declare_entry("Courant number",
+                      number_to_string(defaults.courant_number),
+                      Patterns::Double(),
+                      "Largest |u| dt / dx of a step along any direction, in "
+                      "(0, 1]; the split VOF advection needs <= 1.");
+    prm.declare_entry("Maximum time step",
+                      number_to_string(defaults.maximum_time_step),
+                      Patterns::Double(),
+                      "Largest time step (s), > 0.");
+    prm.declare_entry("Output interval",
+                      std::to_string(defaults.output_interval),
+                      Patterns::Integer(0),
+                      "Graphics every this many time steps (with <Output/Write "
+                      "graphics>); 0 writes the first and the last step only.");
+    prm.leave_subsection();
+  }
+
+
+
+  void
+  TimeParameters::parse_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Time");
+    end_time          = prm.get_double("End time");
+    courant_number    = prm.get_double("Courant number");
+    maximum_time_step = prm.get_double("Maximum time step");
+    output_interval   = prm.get_integer("Output interval");
+    prm.leave_subsection();
+
+    if (!(end_time >= 0))
+      throw_out_of_range("Time/End time",
+                         number_to_string(end_time),
+                         "[0, inf) s");
+    if (!(courant_number > 0 && courant_number <= 1))
+      throw_out_of_range("Time/Courant number",
+                         number_to_string(courant_number),
+                         "(0, 1]");
+    if (!(maximum_time_step > 0))
+      throw_out_of_range("Time/Maximum time step",
+                         number_to_string(maximum_time_step),
+                         "(0, inf) s");
+  }
+} // namespace ferroslosh

@@ -1,0 +1,391 @@
+// The interface-only scene of CoupledHarvester (Scene/Physics = interface):
+// the VOF field on a mesh of the tank alone, advected by a prescribed
+// velocity, measured against its exact final state and, for static
+// interfaces, the exact curvature (doc/interface.md).
+
+#include <ferroslosh/core/initial_fluid.h>
+#include <ferroslosh/coupling/coupled_harvester.h>
+#include <ferroslosh/interface/interface_tracker.h>
+
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/utilities.h>
+
+#include <deal.II/grid/grid_generator.h>
+
+#include <deal.II/lac/vector.h>
+
+#include <deal.II/numerics/data_out.h>
+
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+namespace ferroslosh
+{
+  namespace
+  {
+    const std::map<std::string, double> constants = {{"pi", numbers::PI}};
+
+    /** The PLIC segments as VTK line cells (ASCII .vtu). */
+    std::string
+    segments_vtu(const std::vector<std::array<double, 4>> &segments)
+    {
+      std::ostringstream out;
+      out << std::setprecision(10);
+      out << "<?xml version=\"1.0\"?>\n"
+          << "<!-- PLIC interface segments written by ferroslosh -->\n"
+          << "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+             "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n"
+          << "<Piece NumberOfPoints=\"" << 2 * segments.size()
+          << "\" NumberOfCells=\"" << segments.size() << "\">\n"
+          << "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+             "format=\"ascii\">\n";
+      for (const auto &s : segments)
+        out << s[0] << ' ' << s[1] << " 0 " << s[2] << ' ' << s[3] << " 0\n";
+      out << "</DataArray>\n</Points>\n<Cells>\n"
+          << "<DataArray type=\"Int64\" Name=\"connectivity\" "
+             "format=\"ascii\">\n";
+      for (unsigned int k = 0; k < segments.size(); ++k)
+        out << 2 * k << ' ' << 2 * k + 1 << '\n';
+      out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" "
+             "format=\"ascii\">\n";
+      for (unsigned int k = 0; k < segments.size(); ++k)
+        out << 2 * (k + 1) << '\n';
+      out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" "
+             "format=\"ascii\">\n";
+      for (unsigned int k = 0; k < segments.size(); ++k)
+        out << "3\n";
+      out << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n"
+          << "</VTKFile>\n";
+      return out.str();
+    }
+  } // namespace
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::make_tank_mesh()
+  {
+    TimerOutput::Scope        scope(timer, "mesh");
+    std::vector<unsigned int> repetitions(dim);
+    for (unsigned int d = 0; d < dim; ++d)
+      repetitions[d] = tank.n_cells(d);
+    GridGenerator::subdivided_hyper_rectangle(
+      triangulation,
+      repetitions,
+      tank.box().get_boundary_points().first,
+      tank.box().get_boundary_points().second);
+    for (const auto &cell : triangulation.active_cell_iterators())
+      cell->set_material_id(MaterialId::tank);
+    pcout << "Mesh: the tank alone, " << triangulation.n_global_active_cells()
+          << " cells" << std::endl;
+    JsonObject mesh;
+    mesh.set("cells",
+             static_cast<unsigned long long>(
+               triangulation.n_global_active_cells()))
+      .set("tank_cells", tank.n_cells());
+    results.set("mesh", mesh);
+  }
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::write_interface_graphics(const unsigned int step,
+                                                  const double       time)
+  {
+    TimerOutput::Scope scope(timer, "output");
+    const auto        &f         = interface->get_volume_fractions();
+    const auto        &kappa     = interface->get_curvature();
+    const auto        &normals   = interface->get_normals();
+    const auto         force =
+      interface->surface_tension_force(parameters.materials.surface_tension);
+
+    const unsigned int n = triangulation.n_active_cells();
+    Vector<float> fraction(n), curvature(n), normal_x(n), normal_y(n),
+      force_x(n), force_y(n), subdomain(n);
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const unsigned int k = cell->active_cell_index();
+          const unsigned int c = tank.index_of(cell->center());
+          fraction[k]          = f[c];
+          curvature[k]         = kappa[c];
+          normal_x[k]          = normals[c][0];
+          normal_y[k]          = normals[c][1];
+          force_x[k]           = force[c][0];
+          force_y[k]           = force[c][1];
+        }
+    subdomain = triangulation.locally_owned_subdomain();
+
+    DataOut<dim> data_out;
+    data_out.attach_triangulation(triangulation);
+    data_out.add_data_vector(fraction, "volume_fraction");
+    data_out.add_data_vector(curvature, "curvature");
+    data_out.add_data_vector(normal_x, "normal_x");
+    data_out.add_data_vector(normal_y, "normal_y");
+    data_out.add_data_vector(force_x, "surface_tension_force_x");
+    data_out.add_data_vector(force_y, "surface_tension_force_y");
+    data_out.add_data_vector(subdomain, "subdomain");
+    data_out.build_patches();
+    DataOutBase::VtkFlags flags;
+    flags.compression_level = DataOutBase::VtkFlags::best_speed;
+    flags.time              = time;
+    data_out.set_flags(flags);
+    writer.write_solution(data_out, step, time);
+
+    // The PLIC segments, replicated data written by rank 0, and their own
+    // .pvd so that ParaView shows them over the cells.
+    const std::string name =
+      "interface-" + Utilities::int_to_string(step, 4) + ".vtu";
+    writer.write_text_file(name, segments_vtu(interface->interface_segments()));
+    interface_records.emplace_back(time, name);
+    std::ostringstream pvd;
+    pvd << std::setprecision(12)
+        << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" "
+           "version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n";
+    for (const auto &[t, file] : interface_records)
+      pvd << "  <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\""
+          << file << "\"/>\n";
+    pvd << "</Collection>\n</VTKFile>\n";
+    writer.write_text_file("interface.pvd", pvd.str());
+  }
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::run_interface_scene()
+  {
+    make_tank_mesh();
+    const auto &ip = parameters.interface;
+    const auto &tp = parameters.time;
+
+    std::vector<double> initial;
+    {
+      TimerOutput::Scope scope(timer, "initial fluid");
+      initial = initial_volume_fractions(tank, parameters.geometry);
+    }
+    interface = std::make_unique<InterfaceTracker<dim>>(tank, ip.normal);
+    interface->set_volume_fractions(initial);
+    const double initial_volume = interface->volume();
+    pcout << "Interface: VOF/PLIC with " << ip.normal << " normals on "
+          << tank.n_cells(0) << " x " << tank.n_cells(1) << " tank cells"
+          << std::endl
+          << "Initial fluid: " << parameters.geometry.initial_fluid
+          << ", volume " << std::scientific << std::setprecision(8)
+          << initial_volume << " m^2" << std::defaultfloat << std::endl;
+
+    // The prescribed velocity, or the stream function whose differences
+    // give discretely divergence-free face fluxes.
+    const bool use_stream_function = !ip.stream_function.empty();
+    const std::string variables =
+      std::string(dim == 2 ? "x,y" : "x,y,z") + ",t";
+    FunctionParser<dim> velocity(use_stream_function ? 1 : dim);
+    velocity.initialize(variables,
+                        use_stream_function ? ip.stream_function : ip.velocity,
+                        constants,
+                        true);
+    auto faces = interface->make_face_velocities();
+    const auto evaluate = [&](const double t) {
+      velocity.set_time(t);
+      if (use_stream_function)
+        interface->interpolate_stream_function(velocity, faces);
+      else
+        interface->interpolate_velocity(velocity, faces);
+    };
+
+    const bool   graphics  = parameters.output.write_graphics;
+    double       time      = 0;
+    unsigned int step      = 0;
+    double       max_volume_error = 0;
+    double       f_min = 1, f_max = 0;
+    unsigned int max_active = 0, redistributed = 0;
+    double       redistributed_volume = 0;
+    const auto   track_bounds = [&]() {
+      for (const double f : interface->get_volume_fractions())
+        {
+          f_min = std::min(f_min, f);
+          f_max = std::max(f_max, f);
+        }
+    };
+    track_bounds();
+    interface->compute_curvature();
+    if (graphics)
+      write_interface_graphics(0, 0.);
+
+    const double end_time = tp.end_time;
+    double       next_report = 0.1 * end_time;
+    {
+      TimerOutput::Scope scope(timer, "interface: advection");
+      while (time < end_time * (1 - 1e-12))
+        {
+          // The step: at most the maximum, landing on the end time, and
+          // shortened until the mid-step velocity keeps the Courant number.
+          double dt = std::min(tp.maximum_time_step, end_time - time);
+          evaluate(time + 0.5 * dt);
+          for (unsigned int attempt = 0; attempt < 10; ++attempt)
+            {
+              const double courant = interface->courant_number(faces, dt);
+              if (courant <= tp.courant_number)
+                break;
+              dt *= 0.99 * tp.courant_number / courant;
+              evaluate(time + 0.5 * dt);
+            }
+          AssertThrow(interface->courant_number(faces, dt) <= 1.,
+                      ExcMessage("The VOF step at t = " +
+                                 number_to_string(time) +
+                                 " s cannot keep the Courant number <= 1."));
+          if (end_time - (time + dt) < 1e-12 * end_time)
+            dt = end_time - time;
+
+          const auto report = interface->advance(faces, dt);
+          time += dt;
+          ++step;
+          max_active = std::max(max_active, report.active_cells);
+          redistributed += report.redistributed;
+          redistributed_volume += report.redistributed_volume;
+          max_volume_error =
+            std::max(max_volume_error,
+                     std::abs(interface->volume() - initial_volume) /
+                       initial_volume);
+          track_bounds();
+
+          if (time >= next_report * (1 - 1e-12) || time >= end_time)
+            {
+              pcout << "  t = " << std::fixed << std::setprecision(4) << time
+                    << " s, step " << step << ", volume error "
+                    << std::scientific << std::setprecision(1)
+                    << max_volume_error << std::defaultfloat << std::endl;
+              next_report += 0.1 * end_time;
+            }
+          if (graphics && tp.output_interval > 0 &&
+              step % tp.output_interval == 0 && time < end_time)
+            {
+              interface->compute_curvature();
+              write_interface_graphics(step, time);
+            }
+        }
+    }
+
+    typename InterfaceTracker<dim>::CurvatureStatistics statistics;
+    {
+      TimerOutput::Scope scope(timer, "interface: curvature");
+      statistics = interface->compute_curvature();
+    }
+    if (graphics)
+      write_interface_graphics(step, time);
+
+    // The shape error against the exact final fluid: the initial one unless
+    // the scene gives another level set.
+    std::vector<double> exact = initial;
+    if (!ip.exact_final_level_set.empty())
+      {
+        GeometryParameters exact_geometry = parameters.geometry;
+        exact_geometry.initial_fluid      = "level set";
+        exact_geometry.level_set          = ip.exact_final_level_set;
+        exact = initial_volume_fractions(tank, exact_geometry);
+      }
+    double shape_error = 0;
+    for (unsigned int c = 0; c < exact.size(); ++c)
+      shape_error +=
+        std::abs(interface->get_volume_fractions()[c] - exact[c]) *
+        tank.cell_volume();
+
+    const bool conserved = max_volume_error <= 1e-12;
+    pcout << "Steps: " << step << ", end time " << std::setprecision(8)
+          << time << " s" << std::endl
+          << "volume_error_rel = " << std::scientific << std::setprecision(2)
+          << max_volume_error << " (conserved to 1e-12: "
+          << (conserved ? "yes" : "no") << ")" << std::endl
+          << "f_min = " << f_min << ", f_max = " << f_max << std::endl
+          << "shape_error_L1 = " << std::setprecision(6) << shape_error
+          << " m^2" << std::defaultfloat << std::endl
+          << "Curvature: " << statistics.interface_cells
+          << " interface cells: height functions " << statistics.height_function
+          << ", parabola through heights " << statistics.parabola_heights
+          << ", through segment centres " << statistics.parabola_centres
+          << ", none " << statistics.failed << std::endl;
+
+    JsonObject json;
+    json.set("normal", ip.normal)
+      .set("steps", step)
+      .set("end_time_s", time)
+      .set("initial_volume", initial_volume)
+      .set("volume_error_rel", max_volume_error)
+      .set("shape_error_L1", shape_error)
+      .set("f_min", f_min)
+      .set("f_max", f_max)
+      .set("max_active_cells", max_active)
+      .set("redistributed_cells", redistributed)
+      .set("redistributed_volume", redistributed_volume);
+    JsonObject curvature_counts;
+    curvature_counts.set("interface_cells", statistics.interface_cells)
+      .set("height_function", statistics.height_function)
+      .set("parabola_heights", statistics.parabola_heights)
+      .set("parabola_centres", statistics.parabola_centres)
+      .set("failed", statistics.failed);
+    json.set("curvature_methods", curvature_counts);
+
+    if (!ip.exact_curvature.empty())
+      {
+        FunctionParser<dim> exact_curvature(1);
+        exact_curvature.initialize(dim == 2 ? "x,y" : "x,y,z",
+                                   ip.exact_curvature,
+                                   constants);
+        const auto &f     = interface->get_volume_fractions();
+        const auto &kappa = interface->get_curvature();
+        double      sum_error2 = 0, sum_exact2 = 0, max_error = 0,
+               max_exact = 0;
+        unsigned int n = 0;
+        for (unsigned int c = 0; c < f.size(); ++c)
+          if (f[c] > 0 && f[c] < 1)
+            {
+              const Tensor<1, 2> x = interface->segment_centre(c);
+              Point<dim>         p;
+              p[0]                = x[0];
+              p[1]                = x[1];
+              const double exact_value = exact_curvature.value(p);
+              const double error       = kappa[c] - exact_value;
+              sum_error2 += error * error;
+              sum_exact2 += exact_value * exact_value;
+              max_error = std::max(max_error, std::abs(error));
+              max_exact = std::max(max_exact, std::abs(exact_value));
+              ++n;
+            }
+        const double l2   = n > 0 ? std::sqrt(sum_error2 / sum_exact2) : 0.;
+        const double linf = n > 0 ? max_error / max_exact : 0.;
+        pcout << "curvature_error_L2 = " << std::scientific
+              << std::setprecision(6) << l2 << ", curvature_error_Linf = "
+              << linf << std::defaultfloat << " (relative, " << n
+              << " interface cells)" << std::endl;
+        json.set("curvature_error_L2", l2).set("curvature_error_Linf", linf);
+      }
+    results.set("interface", json);
+    results.set("volume_error_rel", max_volume_error)
+      .set("shape_error_L1", shape_error)
+      .set("f_min", f_min)
+      .set("f_max", f_max);
+
+    write_summary();
+    pcout << "Wrote " << writer.directory() << "/summary.json" << std::endl;
+    if (parameters.output.print_timing)
+      pcout << "Wall time: " << std::fixed << std::setprecision(2)
+            << wall_clock.wall_time() << " s" << std::defaultfloat << std::endl;
+  }
+
+
+
+  // The members defined in this file (the class itself is instantiated in
+  // coupled_harvester.cc).
+#define FERROSLOSH_INSTANTIATE(dim)                                    \
+  template void CoupledHarvester<dim>::make_tank_mesh();              \
+  template void CoupledHarvester<dim>::run_interface_scene();         \
+  template void CoupledHarvester<dim>::write_interface_graphics(      \
+    const unsigned int, const double);
+  FERROSLOSH_INSTANTIATE(2)
+  FERROSLOSH_INSTANTIATE(3)
+#undef FERROSLOSH_INSTANTIATE
+} // namespace ferroslosh

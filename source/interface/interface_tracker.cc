@@ -1,0 +1,936 @@
+#include <ferroslosh/interface/interface_tracker.h>
+#include <ferroslosh/interface/plic.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ferroslosh
+{
+  namespace
+  {
+    /**
+     * Volume fractions this close to 0 or 1 are snapped to it by the
+     * redistribution (their content moved to neighbouring interface cells),
+     * and count as empty or full in the height functions.
+     */
+    constexpr double snap_tolerance = 1e-12;
+
+    bool
+    is_partial(const double f)
+    {
+      return f > 0 && f < 1;
+    }
+  } // namespace
+
+
+
+  template <int dim>
+  InterfaceTracker<dim>::InterfaceTracker(const TankBlock<dim> &tank,
+                                          const std::string    &normal_method)
+    : tank(tank)
+    , use_elvira(normal_method == "elvira")
+    , nx(tank.n_cells(0))
+    , ny(tank.n_cells(1))
+    , dx(tank.cell_size(0))
+    , dy(tank.cell_size(1))
+    , step_parity(0)
+  {
+    AssertThrow(dim == 2,
+                ExcMessage("The InterfaceTracker (VOF) is implemented in 2-D "
+                           "only; set <Scene/Dimension> = 2."));
+    AssertThrow(normal_method == "youngs" || normal_method == "elvira",
+                ExcMessage("Unknown interface normal <" + normal_method +
+                           ">: youngs or elvira."));
+    origin[0] = tank.box().get_boundary_points().first[0];
+    origin[1] = tank.box().get_boundary_points().first[1];
+    volume_fraction.assign(tank.n_cells(), 0.);
+    normal.assign(tank.n_cells(), Tensor<1, dim>());
+    line_constant.assign(tank.n_cells(), 0.);
+    curvature.assign(tank.n_cells(), 0.);
+    active.assign(tank.n_cells(), 0);
+  }
+
+
+
+  template <int dim>
+  void
+  InterfaceTracker<dim>::set_volume_fractions(
+    const std::vector<double> &new_volume_fraction)
+  {
+    AssertDimension(new_volume_fraction.size(), volume_fraction.size());
+    volume_fraction = new_volume_fraction;
+    for (double &f : volume_fraction)
+      f = std::clamp(f, 0., 1.);
+    reconstruct();
+    std::fill(curvature.begin(), curvature.end(), 0.);
+  }
+
+
+
+  template <int dim>
+  const std::vector<double> &
+  InterfaceTracker<dim>::get_volume_fractions() const
+  {
+    return volume_fraction;
+  }
+
+
+
+  template <int dim>
+  const TankBlock<dim> &
+  InterfaceTracker<dim>::get_tank() const
+  {
+    return tank;
+  }
+
+
+
+  template <int dim>
+  const std::vector<double> &
+  InterfaceTracker<dim>::get_curvature() const
+  {
+    return curvature;
+  }
+
+
+
+  template <int dim>
+  const std::vector<Tensor<1, dim>> &
+  InterfaceTracker<dim>::get_normals() const
+  {
+    return normal;
+  }
+
+
+
+  template <int dim>
+  inline double
+  InterfaceTracker<dim>::value(const int i, const int j) const
+  {
+    // Outside the tank the mirrored neighbour: the stencils of (2.52)-(2.54)
+    // shrink to 2x3, 3x2 or 2x2 blocks with no difference across a wall.
+    const int ic = std::clamp(i, 0, static_cast<int>(nx) - 1);
+    const int jc = std::clamp(j, 0, static_cast<int>(ny) - 1);
+    return volume_fraction[ic + nx * jc];
+  }
+
+
+
+  // ------------------------------------------------------------ velocities
+
+  template <int dim>
+  typename InterfaceTracker<dim>::FaceVelocities
+  InterfaceTracker<dim>::make_face_velocities() const
+  {
+    FaceVelocities v;
+    v.normal[0].assign((nx + 1) * ny, 0.);
+    v.normal[1].assign(nx * (ny + 1), 0.);
+    return v;
+  }
+
+
+
+  template <int dim>
+  void
+  InterfaceTracker<dim>::interpolate_velocity(
+    const Function<dim> &velocity,
+    FaceVelocities      &face_velocities) const
+  {
+    AssertDimension(velocity.n_components, dim);
+    Point<dim> p;
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i <= nx; ++i)
+        {
+          p[0] = origin[0] + i * dx;
+          p[1] = origin[1] + (j + 0.5) * dy;
+          face_velocities.normal[0][i + (nx + 1) * j] = velocity.value(p, 0);
+        }
+    for (unsigned int j = 0; j <= ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        {
+          p[0] = origin[0] + (i + 0.5) * dx;
+          p[1] = origin[1] + j * dy;
+          face_velocities.normal[1][i + nx * j] = velocity.value(p, 1);
+        }
+  }
+
+
+
+  template <int dim>
+  void
+  InterfaceTracker<dim>::interpolate_stream_function(
+    const Function<dim> &stream_function,
+    FaceVelocities      &face_velocities) const
+  {
+    std::vector<double> psi((nx + 1) * (ny + 1));
+    Point<dim>          p;
+    for (unsigned int j = 0; j <= ny; ++j)
+      for (unsigned int i = 0; i <= nx; ++i)
+        {
+          p[0]                   = origin[0] + i * dx;
+          p[1]                   = origin[1] + j * dy;
+          psi[i + (nx + 1) * j] = stream_function.value(p);
+        }
+    const auto vertex = [&](const unsigned int i, const unsigned int j) {
+      return psi[i + (nx + 1) * j];
+    };
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i <= nx; ++i)
+        face_velocities.normal[0][i + (nx + 1) * j] =
+          (vertex(i, j + 1) - vertex(i, j)) / dy;
+    for (unsigned int j = 0; j <= ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        face_velocities.normal[1][i + nx * j] =
+          -(vertex(i + 1, j) - vertex(i, j)) / dx;
+  }
+
+
+
+  template <int dim>
+  double
+  InterfaceTracker<dim>::courant_number(const FaceVelocities &face_velocities,
+                                        const double          time_step) const
+  {
+    double courant = 0;
+    for (const double u : face_velocities.normal[0])
+      courant = std::max(courant, std::abs(u) * time_step / dx);
+    for (const double v : face_velocities.normal[1])
+      courant = std::max(courant, std::abs(v) * time_step / dy);
+    return courant;
+  }
+
+
+
+  // -------------------------------------------------------- reconstruction
+
+  template <int dim>
+  Tensor<1, 2>
+  InterfaceTracker<dim>::youngs_normal(const int i, const int j) const
+  {
+    // Eqs. (2.52)-(2.54) on a uniform block: the mean of the four vertex
+    // gradients, n = -grad f.
+    Tensor<1, 2> n;
+    n[0] = -((value(i + 1, j + 1) + 2 * value(i + 1, j) + value(i + 1, j - 1)) -
+             (value(i - 1, j + 1) + 2 * value(i - 1, j) +
+              value(i - 1, j - 1))) /
+           (8 * dx);
+    n[1] = -((value(i + 1, j + 1) + 2 * value(i, j + 1) + value(i - 1, j + 1)) -
+             (value(i + 1, j - 1) + 2 * value(i, j - 1) +
+              value(i - 1, j - 1))) /
+           (8 * dy);
+    return n;
+  }
+
+
+
+  template <int dim>
+  Tensor<1, 2>
+  InterfaceTracker<dim>::elvira_normal(const int           i,
+                                       const int           j,
+                                       const Tensor<1, 2> &youngs) const
+  {
+    // ELVIRA (Pilliod and Puckett): the candidate lines from backward,
+    // central and forward differences of the column and row sums of the
+    // 3x3 block; the one whose extension reproduces the block's volume
+    // fractions best in the least-squares sense wins.
+    double column[3], row[3];
+    for (int k = -1; k <= 1; ++k)
+      {
+        column[k + 1] = value(i + k, j - 1) + value(i + k, j) +
+                        value(i + k, j + 1);
+        row[k + 1] = value(i - 1, j + k) + value(i, j + k) +
+                     value(i + 1, j + k);
+      }
+    const double column_slopes[3] = {column[1] - column[0],
+                                     0.5 * (column[2] - column[0]),
+                                     column[2] - column[1]};
+    const double row_slopes[3]    = {row[1] - row[0],
+                                     0.5 * (row[2] - row[0]),
+                                     row[2] - row[1]};
+
+    std::vector<Tensor<1, 2>> candidates;
+    const auto signs = [](const double component) {
+      return component > 0 ? std::vector<double>{1.} :
+             component < 0 ? std::vector<double>{-1.} :
+                             std::vector<double>{1., -1.};
+    };
+    for (const double s : signs(youngs[1]))
+      for (const double slope : column_slopes)
+        candidates.push_back(Tensor<1, 2>({-slope * dy / dx, s}));
+    for (const double s : signs(youngs[0]))
+      for (const double slope : row_slopes)
+        candidates.push_back(Tensor<1, 2>({s, -slope * dx / dy}));
+
+    const double f_centre   = volume_fraction[i + nx * j];
+    double       best_error = std::numeric_limits<double>::max();
+    Tensor<1, 2> best       = youngs;
+    for (const auto &n : candidates)
+      {
+        const double alpha = Plic::line_constant(n[0], n[1], f_centre, dx, dy);
+        double       error = 0;
+        for (int b = -1; b <= 1; ++b)
+          for (int a = -1; a <= 1; ++a)
+            {
+              if (i + a < 0 || i + a >= static_cast<int>(nx) || j + b < 0 ||
+                  j + b >= static_cast<int>(ny))
+                continue;
+              const double predicted =
+                Plic::cut_area(
+                  n[0], n[1], alpha - n[0] * a * dx - n[1] * b * dy, dx, dy) /
+                (dx * dy);
+              const double difference = predicted - value(i + a, j + b);
+              error += difference * difference;
+            }
+        if (error < best_error)
+          {
+            best_error = error;
+            best       = n;
+          }
+      }
+    return best;
+  }
+
+
+
+  template <int dim>
+  void
+  InterfaceTracker<dim>::compute_normal(const unsigned int i,
+                                        const unsigned int j)
+  {
+    const unsigned int c = i + nx * j;
+    Tensor<1, 2>       n = youngs_normal(i, j);
+    if (use_elvira)
+      n = elvira_normal(i, j, n);
+    double norm = n.norm();
+    if (!(norm > 0))
+      {
+        // An isolated fragment has no gradient: reconstruct it as a layer
+        // on the cell's floor.
+        n    = Tensor<1, 2>({0., 1.});
+        norm = 1;
+      }
+    n /= norm;
+    for (unsigned int d = 0; d < 2; ++d)
+      normal[c][d] = n[d];
+    line_constant[c] =
+      Plic::line_constant(n[0], n[1], volume_fraction[c], dx, dy);
+  }
+
+
+
+  template <int dim>
+  void
+  InterfaceTracker<dim>::reconstruct()
+  {
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        {
+          const unsigned int c = i + nx * j;
+          if (is_partial(volume_fraction[c]))
+            compute_normal(i, j);
+          else
+            normal[c] = Tensor<1, dim>();
+        }
+  }
+
+
+
+  // ------------------------------------------------------------- advection
+
+  template <int dim>
+  void
+  InterfaceTracker<dim>::sweep(const unsigned int    direction,
+                               const bool            implicit,
+                               const FaceVelocities &face_velocities,
+                               const double          time_step,
+                               StepReport           &report)
+  {
+    reconstruct();
+    const std::vector<double> &u = face_velocities.normal[direction];
+    const unsigned int n_along   = direction == 0 ? nx : ny;
+    const unsigned int n_across  = direction == 0 ? ny : nx;
+    const double       h_along   = direction == 0 ? dx : dy;
+    const double       h_across  = direction == 0 ? dy : dx;
+    const double       cell_area = dx * dy;
+    // Faces normal to `direction`: index along + (n_along + 1) * across for
+    // x faces, and i + nx * j (= across + n_across * along) for y faces.
+    const auto face = [&](const unsigned int along, const unsigned int across) {
+      return direction == 0 ? along + (nx + 1) * across :
+                              across + nx * along;
+    };
+    const auto cell = [&](const unsigned int along, const unsigned int across) {
+      return direction == 0 ? along + nx * across : across + nx * along;
+    };
+
+    // The volume crossing every face during the step (positive along
+    // +direction): the fluid of the donor's reconstruction inside the strip
+    // of width |u| dt next to the face (Fig. 2.3). Nothing enters from
+    // outside the tank.
+    face_flux.resize(u.size());
+    for (unsigned int q = 0; q < n_across; ++q)
+      for (unsigned int p = 0; p <= n_along; ++p)
+        {
+          const unsigned int k     = face(p, q);
+          const double       speed = u[k];
+          const double       width = std::abs(speed) * time_step;
+          Assert(width <= h_along * (1 + 1e-12),
+                 ExcMessage("VOF strip wider than a cell: Courant > 1."));
+          double volume = 0;
+          if (speed > 0 && p > 0)
+            {
+              const unsigned int donor = cell(p - 1, q);
+              const double       f     = volume_fraction[donor];
+              if (f >= 1)
+                volume = width * h_across;
+              else if (f > 0)
+                {
+                  const auto &n = normal[donor];
+                  volume =
+                    direction == 0 ?
+                      Plic::sub_rectangle_area(
+                        n[0], n[1], line_constant[donor], dx - width, dx, 0, dy) :
+                      Plic::sub_rectangle_area(
+                        n[0], n[1], line_constant[donor], 0, dx, dy - width, dy);
+                }
+            }
+          else if (speed < 0 && p < n_along)
+            {
+              const unsigned int donor = cell(p, q);
+              const double       f     = volume_fraction[donor];
+              if (f >= 1)
+                volume = -width * h_across;
+              else if (f > 0)
+                {
+                  const auto &n = normal[donor];
+                  volume =
+                    -(direction == 0 ?
+                        Plic::sub_rectangle_area(
+                          n[0], n[1], line_constant[donor], 0, width, 0, dy) :
+                        Plic::sub_rectangle_area(
+                          n[0], n[1], line_constant[donor], 0, dx, 0, width));
+                }
+            }
+          face_flux[k] = volume;
+        }
+
+    // Active cells (2.73): partially filled, or full/empty next to a cell
+    // in another state. Internal and external cells keep f exactly.
+    const auto state = [&](const double f) { return f >= 1 ? 2 : f <= 0 ? 0 : 1; };
+    unsigned int n_active = 0;
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        {
+          const unsigned int c = i + nx * j;
+          const int          s = state(volume_fraction[c]);
+          bool               a = (s == 1);
+          if (!a)
+            a = (i > 0 && state(volume_fraction[c - 1]) != s) ||
+                (i + 1 < nx && state(volume_fraction[c + 1]) != s) ||
+                (j > 0 && state(volume_fraction[c - nx]) != s) ||
+                (j + 1 < ny && state(volume_fraction[c + nx]) != s);
+          active[c] = a;
+          n_active += a;
+        }
+    report.active_cells = std::max(report.active_cells, n_active);
+
+    // (2.77) implicit or (2.78) explicit in the dilatation term.
+    for (unsigned int q = 0; q < n_across; ++q)
+      for (unsigned int p = 0; p < n_along; ++p)
+        {
+          const unsigned int c = cell(p, q);
+          if (!active[c])
+            continue;
+          const unsigned int lower = face(p, q), upper = face(p + 1, q);
+          const double net = (face_flux[lower] - face_flux[upper]) / cell_area;
+          const double dilatation = (u[upper] - u[lower]) * time_step / h_along;
+          double      &f          = volume_fraction[c];
+          if (implicit)
+            f = (f + net) / (1 - dilatation);
+          else
+            f = f + net + f * dilatation;
+        }
+  }
+
+
+
+  template <int dim>
+  void
+  InterfaceTracker<dim>::redistribute(StepReport &report)
+  {
+    // Over- and undershoots, and values within snap_tolerance of 0 or 1,
+    // are set to 0 or 1; the difference goes to (or comes from) the
+    // interface cells around, ring after ring, in proportion to what each
+    // can take, then to any cell of the ring, then to all interface cells.
+    std::vector<unsigned int> neighbours;
+    for (unsigned int c = 0; c < volume_fraction.size(); ++c)
+      {
+        double &f = volume_fraction[c];
+        if ((f >= snap_tolerance && f <= 1 - snap_tolerance) || f == 0 ||
+            f == 1)
+          continue;
+        const double target = f < 0.5 ? 0. : 1.;
+        double       rest   = f - target;
+        f                   = target;
+        ++report.redistributed;
+        report.redistributed_volume += std::abs(rest) * dx * dy;
+
+        const int i = c % nx, j = c / nx;
+        // Capacity of cell k for `rest`: room below 1 or content above 0.
+        const bool excess   = rest > 0;
+        const auto capacity = [&](const unsigned int k, const bool any) {
+          const double g = volume_fraction[k];
+          if (!any && !is_partial(g))
+            return 0.;
+          // Cells still out of [0, 1] (not yet treated) have no room.
+          return std::max(excess ? 1 - g : g, 0.);
+        };
+        const auto spread = [&](const std::vector<unsigned int> &cells,
+                                const bool                       any) {
+          double total = 0;
+          for (const unsigned int k : cells)
+            total += capacity(k, any);
+          if (!(total > 0))
+            return;
+          if (total <= std::abs(rest))
+            {
+              for (const unsigned int k : cells)
+                {
+                  const double room = capacity(k, any);
+                  if (room > 0)
+                    {
+                      rest -= excess ? room : -room;
+                      volume_fraction[k] = excess ? 1. : 0.;
+                    }
+                }
+              return;
+            }
+          const double share = rest / total;
+          for (const unsigned int k : cells)
+            volume_fraction[k] += share * capacity(k, any);
+          rest = 0;
+        };
+        for (const bool any : {false, true})
+          for (int ring = 1; ring <= 3 && rest != 0; ++ring)
+            {
+              neighbours.clear();
+              for (int b = -ring; b <= ring; ++b)
+                for (int a = -ring; a <= ring; ++a)
+                  if ((std::abs(a) == ring || std::abs(b) == ring) &&
+                      i + a >= 0 && i + a < static_cast<int>(nx) &&
+                      j + b >= 0 && j + b < static_cast<int>(ny))
+                    neighbours.push_back((i + a) + nx * (j + b));
+              spread(neighbours, any);
+            }
+        if (rest != 0)
+          {
+            neighbours.clear();
+            for (unsigned int k = 0; k < volume_fraction.size(); ++k)
+              if (k != c)
+                neighbours.push_back(k);
+            spread(neighbours, true);
+          }
+        // Only a completely full or empty tank has no room left.
+        f += rest;
+      }
+  }
+
+
+
+  template <int dim>
+  typename InterfaceTracker<dim>::StepReport
+  InterfaceTracker<dim>::advance(const FaceVelocities &face_velocities,
+                                 const double          time_step)
+  {
+    AssertDimension(face_velocities.normal[0].size(), (nx + 1) * ny);
+    AssertDimension(face_velocities.normal[1].size(), nx * (ny + 1));
+    StepReport         report;
+    const unsigned int first = step_parity % 2;
+    sweep(first, true, face_velocities, time_step, report);
+    sweep(1 - first, false, face_velocities, time_step, report);
+    redistribute(report);
+    reconstruct();
+    ++step_parity;
+    return report;
+  }
+
+
+
+  // ------------------------------------------------------------- curvature
+
+  template <int dim>
+  bool
+  InterfaceTracker<dim>::column_height(const unsigned int direction,
+                                       const int          along,
+                                       const int          across,
+                                       const int          gas_side,
+                                       double            &position) const
+  {
+    // A column of the tank along `direction` through cell `along`, extended
+    // cell by cell (at most 3 each way: the adaptive asymmetric stencils of
+    // Fig. 2.9a) until it reaches an empty cell on the gas side and a full
+    // cell on the fluid side; its height (2.81) is the sum of f h.
+    const int    n_along = direction == 0 ? nx : ny;
+    const int    n_across = direction == 0 ? ny : nx;
+    const double h       = direction == 0 ? dx : dy;
+    if (across < 0 || across >= n_across)
+      return false;
+    const auto f = [&](const int p) {
+      return direction == 0 ? volume_fraction[p + nx * across] :
+                              volume_fraction[across + nx * p];
+    };
+    const double f0  = f(along);
+    double       sum = f0;
+    bool         gas = f0 <= snap_tolerance;
+    for (int m = 1; !gas && m <= 3; ++m)
+      {
+        const int p = along + m * gas_side;
+        if (p < 0 || p >= n_along)
+          return false;
+        sum += f(p);
+        gas = f(p) <= snap_tolerance;
+      }
+    if (!gas)
+      return false;
+    bool fluid      = f0 >= 1 - snap_tolerance;
+    int  fluid_cell = along;
+    for (int m = 1; !fluid && m <= 3; ++m)
+      {
+        const int p = along - m * gas_side;
+        if (p < 0 || p >= n_along)
+          return false;
+        sum += f(p);
+        fluid      = f(p) >= 1 - snap_tolerance;
+        fluid_cell = p;
+      }
+    if (!fluid)
+      return false;
+    const double start = origin[direction];
+    position           = gas_side > 0 ? start + fluid_cell * h + sum * h :
+                                        start + (fluid_cell + 1) * h - sum * h;
+    return true;
+  }
+
+
+
+  template <int dim>
+  bool
+  InterfaceTracker<dim>::height_function_curvature(
+    const unsigned int         direction,
+    const int                  i,
+    const int                  j,
+    const Tensor<1, 2>        &n,
+    double                    &kappa,
+    std::vector<Tensor<1, 2>> &points) const
+  {
+    if (n[direction] == 0)
+      return false;
+    const int    gas_side = n[direction] > 0 ? 1 : -1;
+    const int    along    = direction == 0 ? i : j;
+    const int    across   = direction == 0 ? j : i;
+    const double h_across = direction == 0 ? dy : dx;
+    double       height[3];
+    bool         all      = true;
+    for (int k = -1; k <= 1; ++k)
+      {
+        if (!column_height(
+              direction, along, across + k, gas_side, height[k + 1]))
+          {
+            all = false;
+            continue;
+          }
+        Tensor<1, 2> point;
+        point[direction]     = height[k + 1];
+        point[1 - direction] = origin[1 - direction] + (across + k + 0.5) * h_across;
+        points.push_back(point);
+      }
+    if (!all)
+      return false;
+    // (2.82) by central differences; the sign makes a droplet positive.
+    const double slope = (height[2] - height[0]) / (2 * h_across);
+    const double second =
+      (height[2] - 2 * height[1] + height[0]) / (h_across * h_across);
+    kappa = -gas_side * second / std::pow(1 + slope * slope, 1.5);
+    return true;
+  }
+
+
+
+  template <int dim>
+  Tensor<1, 2>
+  InterfaceTracker<dim>::segment_centre(const unsigned int c) const
+  {
+    std::array<double, 4> ends;
+    const unsigned int    i = c % nx, j = c / nx;
+    Tensor<1, 2>          centre;
+    centre[0] = origin[0] + (i + 0.5) * dx;
+    centre[1] = origin[1] + (j + 0.5) * dy;
+    if (Plic::segment(normal[c][0], normal[c][1], line_constant[c], dx, dy, ends))
+      {
+        centre[0] = origin[0] + i * dx + 0.5 * (ends[0] + ends[2]);
+        centre[1] = origin[1] + j * dy + 0.5 * (ends[1] + ends[3]);
+      }
+    return centre;
+  }
+
+
+
+  template <int dim>
+  bool
+  InterfaceTracker<dim>::fit_parabola(const unsigned int               c,
+                                      const std::vector<Tensor<1, 2>> &points,
+                                      double &kappa) const
+  {
+    // Step 1 of the fit: at least 3 mutually independent positions
+    // (|x_i - x_j| >= Delta), counted greedily.
+    const double              delta = std::min(dx, dy);
+    std::vector<Tensor<1, 2>> independent;
+    for (const auto &p : points)
+      if (std::all_of(independent.begin(),
+                      independent.end(),
+                      [&](const Tensor<1, 2> &q) {
+                        return (p - q).norm() >= delta * (1 - 1e-10);
+                      }))
+        independent.push_back(p);
+    if (independent.size() < 3)
+      return false;
+
+    // Steps 2-5: the frame R = [o, i', m] at the segment centre, the least
+    // squares parabola (2.83)-(2.84), its curvature (2.85) at o.
+    const Tensor<1, 2> o = segment_centre(c);
+    Tensor<1, 2>       m;
+    m[0] = normal[c][0];
+    m[1] = normal[c][1];
+    const Tensor<1, 2> t({-m[1], m[0]});
+    double             a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    double             b[3]    = {0, 0, 0};
+    for (const auto &p : points)
+      {
+        const double x = (p - o) * t / delta, y = (p - o) * m / delta;
+        const double basis[3] = {x * x, x, 1.};
+        for (unsigned int r = 0; r < 3; ++r)
+          {
+            for (unsigned int s = 0; s < 3; ++s)
+              a[r][s] += basis[r] * basis[s];
+            b[r] += basis[r] * y;
+          }
+      }
+    // Gaussian elimination with partial pivoting on the 3x3 system.
+    for (unsigned int col = 0; col < 3; ++col)
+      {
+        unsigned int pivot = col;
+        for (unsigned int r = col + 1; r < 3; ++r)
+          if (std::abs(a[r][col]) > std::abs(a[pivot][col]))
+            pivot = r;
+        if (!(std::abs(a[pivot][col]) > 1e-12))
+          return false;
+        std::swap(a[col], a[pivot]);
+        std::swap(b[col], b[pivot]);
+        for (unsigned int r = col + 1; r < 3; ++r)
+          {
+            const double factor = a[r][col] / a[col][col];
+            for (unsigned int s = col; s < 3; ++s)
+              a[r][s] -= factor * a[col][s];
+            b[r] -= factor * b[col];
+          }
+      }
+    double coefficient[3];
+    for (int r = 2; r >= 0; --r)
+      {
+        double sum = b[r];
+        for (unsigned int s = r + 1; s < 3; ++s)
+          sum -= a[r][s] * coefficient[s];
+        coefficient[r] = sum / a[r][r];
+      }
+    // The fit was in units of delta: a0 scales as 1/delta.
+    kappa = -2 * coefficient[0] / delta /
+            std::pow(1 + coefficient[1] * coefficient[1], 1.5);
+    return std::isfinite(kappa);
+  }
+
+
+
+  template <int dim>
+  typename InterfaceTracker<dim>::CurvatureStatistics
+  InterfaceTracker<dim>::compute_curvature()
+  {
+    CurvatureStatistics       statistics;
+    std::vector<Tensor<1, 2>> points;
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        {
+          const unsigned int c = i + nx * j;
+          curvature[c]         = 0;
+          if (!is_partial(volume_fraction[c]))
+            continue;
+          ++statistics.interface_cells;
+          Tensor<1, 2> n;
+          n[0] = normal[c][0];
+          n[1] = normal[c][1];
+          // The direction best aligned with the normal first, then the
+          // other (Sec. 2.2.2.4).
+          const unsigned int primary = std::abs(n[1]) >= std::abs(n[0]) ? 1 : 0;
+          points.clear();
+          double kappa = 0;
+          if (height_function_curvature(primary, i, j, n, kappa, points) ||
+              height_function_curvature(1 - primary, i, j, n, kappa, points))
+            {
+              curvature[c] = kappa;
+              ++statistics.height_function;
+              continue;
+            }
+          if (fit_parabola(c, points, kappa))
+            {
+              curvature[c] = kappa;
+              ++statistics.parabola_heights;
+              continue;
+            }
+          points.clear();
+          for (int b = -1; b <= 1; ++b)
+            for (int a = -1; a <= 1; ++a)
+              {
+                const int ia = i + a, jb = j + b;
+                if (ia >= 0 && ia < static_cast<int>(nx) && jb >= 0 &&
+                    jb < static_cast<int>(ny) &&
+                    is_partial(volume_fraction[ia + nx * jb]))
+                  points.push_back(segment_centre(ia + nx * jb));
+              }
+          if (fit_parabola(c, points, kappa))
+            {
+              curvature[c] = kappa;
+              ++statistics.parabola_centres;
+            }
+          else
+            ++statistics.failed;
+        }
+    return statistics;
+  }
+
+
+
+  // ------------------------------------------------------- surface tension
+
+  template <int dim>
+  std::vector<double>
+  InterfaceTracker<dim>::nodal_heaviside() const
+  {
+    std::vector<double> heaviside((nx + 1) * (ny + 1), 0.);
+    for (unsigned int j = 0; j <= ny; ++j)
+      for (unsigned int i = 0; i <= nx; ++i)
+        {
+          double       sum = 0;
+          unsigned int n   = 0;
+          for (unsigned int b = (j > 0 ? j - 1 : 0); b <= std::min(j, ny - 1);
+               ++b)
+            for (unsigned int a = (i > 0 ? i - 1 : 0);
+                 a <= std::min(i, nx - 1);
+                 ++a)
+              {
+                sum += volume_fraction[a + nx * b];
+                ++n;
+              }
+          heaviside[i + (nx + 1) * j] = sum / n;
+        }
+    return heaviside;
+  }
+
+
+
+  template <int dim>
+  std::vector<Tensor<1, dim>>
+  InterfaceTracker<dim>::surface_tension_force(
+    const double surface_tension) const
+  {
+    const std::vector<double>   heaviside = nodal_heaviside();
+    std::vector<Tensor<1, dim>> force(volume_fraction.size());
+    const auto                  H = [&](const unsigned int i, const unsigned int j) {
+      return heaviside[i + (nx + 1) * j];
+    };
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        {
+          // grad H of the bilinear interpolant at the centre: its cell mean.
+          Tensor<1, dim> gradient;
+          gradient[0] =
+            (H(i + 1, j) + H(i + 1, j + 1) - H(i, j) - H(i, j + 1)) / (2 * dx);
+          gradient[1] =
+            (H(i, j + 1) + H(i + 1, j + 1) - H(i, j) - H(i + 1, j)) / (2 * dy);
+          if (gradient.norm_square() == 0)
+            continue;
+          const unsigned int c     = i + nx * j;
+          double             kappa = curvature[c];
+          if (!is_partial(volume_fraction[c]))
+            {
+              double       sum = 0;
+              unsigned int n   = 0;
+              for (int b = -1; b <= 1; ++b)
+                for (int a = -1; a <= 1; ++a)
+                  {
+                    const int ia = i + a, jb = j + b;
+                    if (ia >= 0 && ia < static_cast<int>(nx) && jb >= 0 &&
+                        jb < static_cast<int>(ny) &&
+                        is_partial(volume_fraction[ia + nx * jb]))
+                      {
+                        sum += curvature[ia + nx * jb];
+                        ++n;
+                      }
+                  }
+              kappa = n > 0 ? sum / n : 0.;
+            }
+          force[c] = surface_tension * kappa * gradient;
+        }
+    return force;
+  }
+
+
+
+  // --------------------------------------------------------------- queries
+
+  template <int dim>
+  double
+  InterfaceTracker<dim>::volume() const
+  {
+    // Neumaier's compensated sum: the volume error is measured against
+    // 1e-12, far below what a plain sum of 10^4 terms resolves.
+    double sum = 0, compensation = 0;
+    for (const double f : volume_fraction)
+      {
+        const double t = sum + f;
+        if (std::abs(sum) >= std::abs(f))
+          compensation += (sum - t) + f;
+        else
+          compensation += (f - t) + sum;
+        sum = t;
+      }
+    return (sum + compensation) * dx * dy;
+  }
+
+
+
+  template <int dim>
+  std::vector<std::array<double, 4>>
+  InterfaceTracker<dim>::interface_segments() const
+  {
+    std::vector<std::array<double, 4>> segments;
+    for (unsigned int c = 0; c < volume_fraction.size(); ++c)
+      {
+        std::array<double, 4> ends;
+        if (is_partial(volume_fraction[c]) &&
+            Plic::segment(
+              normal[c][0], normal[c][1], line_constant[c], dx, dy, ends))
+          {
+            const double x0 = origin[0] + (c % nx) * dx;
+            const double y0 = origin[1] + (c / nx) * dy;
+            segments.push_back(
+              {{x0 + ends[0], y0 + ends[1], x0 + ends[2], y0 + ends[3]}});
+          }
+      }
+    return segments;
+  }
+
+
+
+  template class InterfaceTracker<2>;
+  template class InterfaceTracker<3>;
+} // namespace ferroslosh

@@ -682,11 +682,25 @@ namespace ferroslosh
                                       const std::vector<Tensor<1, 2>> &points,
                                       double &kappa) const
   {
-    // Step 1 of the fit: at least 3 mutually independent positions
-    // (|x_i - x_j| >= Delta), counted greedily.
+    // Steps 2-3: the frame R = [o, i', m] at the segment centre.
+    const Tensor<1, 2> o = segment_centre(c);
+    Tensor<1, 2>       m;
+    m[0] = normal[c][0];
+    m[1] = normal[c][1];
+    const Tensor<1, 2> t({-m[1], m[0]});
+
+    // Step 1: at least 3 mutually independent positions (|x_i - x_j| >=
+    // Delta), counted greedily in the order along the interface so that
+    // points 0.7 Delta apart on a diagonal do not hide the others.
     const double              delta = std::min(dx, dy);
+    std::vector<Tensor<1, 2>> sorted(points);
+    std::sort(sorted.begin(),
+              sorted.end(),
+              [&](const Tensor<1, 2> &p, const Tensor<1, 2> &q) {
+                return (p - o) * t < (q - o) * t;
+              });
     std::vector<Tensor<1, 2>> independent;
-    for (const auto &p : points)
+    for (const auto &p : sorted)
       if (std::all_of(independent.begin(),
                       independent.end(),
                       [&](const Tensor<1, 2> &q) {
@@ -696,13 +710,8 @@ namespace ferroslosh
     if (independent.size() < 3)
       return false;
 
-    // Steps 2-5: the frame R = [o, i', m] at the segment centre, the least
-    // squares parabola (2.83)-(2.84), its curvature (2.85) at o.
-    const Tensor<1, 2> o = segment_centre(c);
-    Tensor<1, 2>       m;
-    m[0] = normal[c][0];
-    m[1] = normal[c][1];
-    const Tensor<1, 2> t({-m[1], m[0]});
+    // Steps 4-5: the least squares parabola (2.83)-(2.84) through all the
+    // positions and its curvature (2.85) at o.
     double             a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
     double             b[3]    = {0, 0, 0};
     for (const auto &p : points)
@@ -780,6 +789,29 @@ namespace ferroslosh
               ++statistics.height_function;
               continue;
             }
+          // The heights of both directions (Fig. 2.9b), with the next
+          // columns on either side for a well-posed fit.
+          for (const unsigned int direction : {0u, 1u})
+            if (n[direction] != 0)
+              for (const int k : {-2, 2})
+                {
+                  const int    along    = direction == 0 ? i : j;
+                  const int    across   = (direction == 0 ? j : i) + k;
+                  const double h_across = direction == 0 ? dy : dx;
+                  double       position;
+                  if (column_height(direction,
+                                    along,
+                                    across,
+                                    n[direction] > 0 ? 1 : -1,
+                                    position))
+                    {
+                      Tensor<1, 2> point;
+                      point[direction] = position;
+                      point[1 - direction] =
+                        origin[1 - direction] + (across + 0.5) * h_across;
+                      points.push_back(point);
+                    }
+                }
           if (fit_parabola(c, points, kappa))
             {
               curvature[c] = kappa;

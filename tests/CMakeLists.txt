@@ -30,6 +30,10 @@ add_test(NAME scripts/vtu_readback
 add_test(NAME scripts/magnet_pair_serial_vs_mpi
   COMMAND bash ${_scripts}/serial_vs_mpi.sh $<TARGET_FILE:harvester>
           ${CMAKE_SOURCE_DIR}/prm/magnet_pair.prm ${DEAL_II_MPIEXEC})
+add_test(NAME scripts/interface_vtu_readback
+  COMMAND ${PYTHON_WITH_VTK} ${_scripts}/interface_vtu_readback.py
+          $<TARGET_FILE:harvester> ${CMAKE_SOURCE_DIR}/prm/vof_translation.prm)
 set_tests_properties(scripts/bad_input_exit_status scripts/vtu_readback
+  scripts/interface_vtu_readback
   scripts/magnet_pair_serial_vs_mpi PROPERTIES
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -31,6 +31,20 @@ namespace ferroslosh
 
 
 
+  QuietStandardError::QuietStandardError()
+    : saved(std::cerr.rdbuf(nullptr))
+  {
+  }
+
+
+
+  QuietStandardError::~QuietStandardError()
+  {
+    std::cerr.rdbuf(saved);
+  }
+
+
+
   std::string
   number_to_string(const double value)
   {
@@ -408,7 +422,8 @@ namespace ferroslosh
       {
         try
           {
-            FunctionParser<3> parser(1);
+            const QuietStandardError quiet;
+            FunctionParser<3>        parser(1);
             parser.initialize("x,y,z",
                               level_set,
                               std::map<std::string, double>{

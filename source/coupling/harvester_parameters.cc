@@ -60,8 +60,6 @@ namespace ferroslosh
     materials.parse_parameters(prm);
     mesh.parse_parameters(prm, scene.dimension);
     magnetics.parse_parameters(prm);
-    interface.parse_parameters(prm, scene.dimension);
-    time.parse_parameters(prm);
     output.parse_parameters(prm, scene);
 
     // The physics this version provides, alone: magnetics (static field)
@@ -94,6 +92,9 @@ namespace ferroslosh
                            "an interface scene needs fluid: flat or level "
                            "set.");
       }
+
+    interface.parse_parameters(prm, scene.dimension);
+    time.parse_parameters(prm);
 
     magnets = magnet_parameters.make_magnets(geometry);
     if (scene.dimension == 2)

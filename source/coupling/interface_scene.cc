@@ -223,8 +223,14 @@ namespace ferroslosh
       while (time < end_time * (1 - 1e-12))
         {
           // The step: at most the maximum, landing on the end time, and
-          // shortened until the mid-step velocity keeps the Courant number.
+          // shortened until the velocity at its start and at mid-step (the
+          // one used) keep the Courant number; the start guards against a
+          // long step centred on a reversal of the flow.
           double dt = std::min(tp.maximum_time_step, end_time - time);
+          evaluate(time);
+          const double courant_start = interface->courant_number(faces, dt);
+          if (courant_start > tp.courant_number)
+            dt *= 0.99 * tp.courant_number / courant_start;
           evaluate(time + 0.5 * dt);
           for (unsigned int attempt = 0; attempt < 10; ++attempt)
             {

@@ -51,6 +51,7 @@ namespace ferroslosh
         (time_dependent ? ",t" : "");
       try
         {
+          const QuietStandardError quiet;
           if (dimension == 2)
             try_parse<2>(expression, variables, n_components, time_dependent);
           else

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <stdexcept>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -197,6 +198,21 @@ namespace ferroslosh
 
   /** A number as text with 12 significant digits (std::to_string rounds
    * 1e-8 to "0.000000"). */
+  /**
+   * Silences std::cerr while alive: muParser's diagnostics, which deal.II
+   * prints there before it throws, would otherwise precede the one-line
+   * message naming the entry.
+   */
+  class QuietStandardError
+  {
+  public:
+    QuietStandardError();
+    ~QuietStandardError();
+
+  private:
+    std::streambuf *saved;
+  };
+
   std::string
   number_to_string(const double value);
 

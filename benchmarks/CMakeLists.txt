@@ -5,3 +5,8 @@ add_executable(magnetics_benchmark EXCLUDE_FROM_ALL
   ${CMAKE_CURRENT_SOURCE_DIR}/magnetics/magnetics_benchmark.cc)
 target_link_libraries(magnetics_benchmark ferroslosh-lib)
 deal_ii_setup_target(magnetics_benchmark)
+
+add_executable(interface_benchmark EXCLUDE_FROM_ALL
+  ${CMAKE_CURRENT_SOURCE_DIR}/interface/interface_benchmark.cc)
+target_link_libraries(interface_benchmark ferroslosh-lib)
+deal_ii_setup_target(interface_benchmark)

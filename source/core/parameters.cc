@@ -300,7 +300,9 @@ namespace ferroslosh
       Patterns::MultipleSelection("magnetics|flow|interface|surface tension"),
       "The physics this scene builds (nothing else is assembled or stored): "
       "magnetics (the scalar potential of Eq. 2.9), flow (Navier-Stokes in the "
-      "tank), interface (VOF), surface tension.");
+      "tank), interface (VOF; alone, advected by <Interface/Prescribed "
+      "velocity>), surface tension. This version runs magnetics or "
+      "interface, one at a time.");
     prm.declare_entry("Coupling",
                       defaults.coupling,
                       Patterns::Selection("two-way|one-way|none"),

@@ -311,6 +311,7 @@ namespace ferroslosh
           << " m^2" << std::defaultfloat << std::endl
           << "Curvature: " << statistics.interface_cells
           << " interface cells: height functions " << statistics.height_function
+          << ", neighbours' mean " << statistics.averaged
           << ", parabola through heights " << statistics.parabola_heights
           << ", through segment centres " << statistics.parabola_centres
           << ", none " << statistics.failed << std::endl;
@@ -330,6 +331,7 @@ namespace ferroslosh
     JsonObject curvature_counts;
     curvature_counts.set("interface_cells", statistics.interface_cells)
       .set("height_function", statistics.height_function)
+      .set("averaged", statistics.averaged)
       .set("parabola_heights", statistics.parabola_heights)
       .set("parabola_centres", statistics.parabola_centres)
       .set("failed", statistics.failed);

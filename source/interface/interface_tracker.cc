@@ -766,6 +766,13 @@ namespace ferroslosh
   {
     CurvatureStatistics       statistics;
     std::vector<Tensor<1, 2>> points;
+    const auto                unit_normal = [&](const unsigned int c) {
+      return Tensor<1, 2>({normal[c][0], normal[c][1]});
+    };
+
+    // Pass 1: height functions, the direction best aligned with the normal
+    // first, then the other (Sec. 2.2.2.4).
+    std::vector<unsigned char> from_heights(volume_fraction.size(), 0);
     for (unsigned int j = 0; j < ny; ++j)
       for (unsigned int i = 0; i < nx; ++i)
         {
@@ -774,44 +781,79 @@ namespace ferroslosh
           if (!is_partial(volume_fraction[c]))
             continue;
           ++statistics.interface_cells;
-          Tensor<1, 2> n;
-          n[0] = normal[c][0];
-          n[1] = normal[c][1];
-          // The direction best aligned with the normal first, then the
-          // other (Sec. 2.2.2.4).
+          const Tensor<1, 2> n       = unit_normal(c);
           const unsigned int primary = std::abs(n[1]) >= std::abs(n[0]) ? 1 : 0;
+          double             kappa   = 0;
           points.clear();
-          double kappa = 0;
           if (height_function_curvature(primary, i, j, n, kappa, points) ||
               height_function_curvature(1 - primary, i, j, n, kappa, points))
             {
-              curvature[c] = kappa;
+              curvature[c]    = kappa;
+              from_heights[c] = 1;
               ++statistics.height_function;
+            }
+        }
+
+    // Pass 2, where both directions failed (typically a cell cut near a
+    // corner by a 45 degree interface, whose neighbouring column needs more
+    // than 3 cells): the mean of the height-function curvatures of the
+    // 3x3 block, as Popinet's solvers do, then the fits of (2.83)-(2.85)
+    // through the heights of both directions and through the segment
+    // centres, and zero only when all fail.
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        {
+          const unsigned int c = i + nx * j;
+          if (!is_partial(volume_fraction[c]) || from_heights[c])
+            continue;
+          double       sum = 0;
+          unsigned int n_neighbours = 0;
+          for (int b = -1; b <= 1; ++b)
+            for (int a = -1; a <= 1; ++a)
+              {
+                const int ia = i + a, jb = j + b;
+                if (ia >= 0 && ia < static_cast<int>(nx) && jb >= 0 &&
+                    jb < static_cast<int>(ny) && from_heights[ia + nx * jb])
+                  {
+                    sum += curvature[ia + nx * jb];
+                    ++n_neighbours;
+                  }
+              }
+          if (n_neighbours > 0)
+            {
+              curvature[c] = sum / n_neighbours;
+              ++statistics.averaged;
               continue;
             }
-          // The heights of both directions (Fig. 2.9b), with the next
-          // columns on either side for a well-posed fit.
+
+          const Tensor<1, 2> n     = unit_normal(c);
+          double             kappa = 0;
+          points.clear();
           for (const unsigned int direction : {0u, 1u})
-            if (n[direction] != 0)
-              for (const int k : {-2, 2})
-                {
-                  const int    along    = direction == 0 ? i : j;
-                  const int    across   = (direction == 0 ? j : i) + k;
-                  const double h_across = direction == 0 ? dy : dx;
-                  double       position;
-                  if (column_height(direction,
-                                    along,
-                                    across,
-                                    n[direction] > 0 ? 1 : -1,
-                                    position))
-                    {
-                      Tensor<1, 2> point;
-                      point[direction] = position;
-                      point[1 - direction] =
-                        origin[1 - direction] + (across + 0.5) * h_across;
-                      points.push_back(point);
-                    }
-                }
+            {
+              height_function_curvature(direction, i, j, n, kappa, points);
+              // The next columns on either side, for a well-posed fit.
+              if (n[direction] != 0)
+                for (const int k : {-2, 2})
+                  {
+                    const int    along    = direction == 0 ? i : j;
+                    const int    across   = (direction == 0 ? j : i) + k;
+                    const double h_across = direction == 0 ? dy : dx;
+                    double       position;
+                    if (column_height(direction,
+                                      along,
+                                      across,
+                                      n[direction] > 0 ? 1 : -1,
+                                      position))
+                      {
+                        Tensor<1, 2> point;
+                        point[direction] = position;
+                        point[1 - direction] =
+                          origin[1 - direction] + (across + 0.5) * h_across;
+                        points.push_back(point);
+                      }
+                  }
+            }
           if (fit_parabola(c, points, kappa))
             {
               curvature[c] = kappa;

@@ -57,6 +57,7 @@ main()
       const double l2 = std::sqrt(sum2 / count);
       deallog << "R/dx = " << radius * n << ": " << statistics.interface_cells
               << " cells (heights " << statistics.height_function
+              << ", mean " << statistics.averaged
               << ", parabola/heights " << statistics.parabola_heights
               << ", parabola/centres " << statistics.parabola_centres
               << ", none " << statistics.failed << "), error L2 " << 100 * l2

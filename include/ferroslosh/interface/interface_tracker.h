@@ -29,9 +29,11 @@ namespace ferroslosh
    * - redistribution of over- and undershoots to neighbouring interface
    *   cells so that 0 <= f <= 1 exactly with the volume unchanged;
    * - curvature by height functions on adaptive columns of up to 7 cells
-   *   (2.81)-(2.82), then a parabola fitted to the heights found in both
-   *   directions (2.83)-(2.85), then to the PLIC segment centres of the 3x3
-   *   block, and zero only when all fail;
+   *   (2.81)-(2.82); where they fail the mean of the neighbours' height
+   *   function curvatures (an addition, as in Popinet's solvers), then a
+   *   parabola fitted to the heights found in both directions
+   *   (2.83)-(2.85), then to the PLIC segment centres of the 3x3 block, and
+   *   zero only when all fail;
    * - nodal H(f) and the sharp surface tension force (2.80).
    *
    * Curvature is positive for a droplet (kappa = div n, n out of the fluid),
@@ -57,6 +59,7 @@ namespace ferroslosh
     {
       unsigned int interface_cells       = 0;
       unsigned int height_function       = 0;
+      unsigned int averaged              = 0;
       unsigned int parabola_heights      = 0;
       unsigned int parabola_centres      = 0;
       unsigned int failed                = 0;

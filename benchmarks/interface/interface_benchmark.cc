@@ -30,11 +30,12 @@ namespace
 
 
   void
-  curvature_ladder()
+  curvature_ladder(const std::string &method)
   {
-    std::printf("# (a) circle curvature, height functions (Youngs normals), "
+    std::printf("# (a) circle curvature, %s (Youngs normals), "
                 "R = 0.16 in the unit box,\n#     8 centres off the grid; "
-                "errors relative to 1/R over all interface cells\n");
+                "errors relative to 1/R over all interface cells\n",
+                method.c_str());
     std::printf("%8s %6s %12s %12s %12s %8s %8s  %s\n",
                 "R/dx",
                 "cells",
@@ -44,15 +45,15 @@ namespace
                 "ord L2",
                 "ord Linf",
                 "heights/mean/parab.h/parab.c/none");
-    const double radius = 0.16;
+    const double radius      = 0.16;
     double       previous_l2 = 0, previous_linf = 0;
     for (const unsigned int n : {25u, 40u, 80u, 160u, 320u})
       {
         const TankBlock<2> tank(Point<2>(-0.5, -0.5),
                                 Point<2>(0.5, 0.5),
                                 {n, n});
-        double       l2_mean = 0, linf_mean = 0, linf_max = 0;
-        unsigned int counts[5] = {0, 0, 0, 0, 0};
+        double             l2_mean = 0, linf_mean = 0, linf_max = 0;
+        unsigned int       counts[5] = {0, 0, 0, 0, 0};
         const unsigned int n_centres = 8;
         for (unsigned int k = 0; k < n_centres; ++k)
           {
@@ -63,7 +64,7 @@ namespace
             geometry.level_set     = "sqrt((x - " + number_to_string(cx) +
                                  ")^2 + (y - " + number_to_string(cy) +
                                  ")^2) - " + number_to_string(radius);
-            InterfaceTracker<2> tracker(tank);
+            InterfaceTracker<2> tracker(tank, "youngs", method);
             tracker.set_volume_fractions(
               initial_volume_fractions(tank, geometry));
             const auto statistics = tracker.compute_curvature();
@@ -101,19 +102,20 @@ namespace
                           std::log(previous_linf / linf_mean) /
                             std::log(n / (n == 40 ? 25. : n / 2.)));
           }
-        std::printf("%8.1f %6u %11.4f%% %11.4f%% %11.4f%% %8s %8s  %u/%u/%u/%u/%u\n",
-                    radius * n,
-                    n,
-                    100 * l2_mean,
-                    100 * linf_mean,
-                    100 * linf_max,
-                    order_l2,
-                    order_linf,
-                    counts[0],
-                    counts[1],
-                    counts[2],
-                    counts[3],
-                    counts[4]);
+        std::printf(
+          "%8.1f %6u %11.4f%% %11.4f%% %11.4f%% %8s %8s  %u/%u/%u/%u/%u\n",
+          radius * n,
+          n,
+          100 * l2_mean,
+          100 * linf_mean,
+          100 * linf_max,
+          order_l2,
+          order_linf,
+          counts[0],
+          counts[1],
+          counts[2],
+          counts[3],
+          counts[4]);
         previous_l2   = l2_mean;
         previous_linf = linf_mean;
       }
@@ -136,9 +138,9 @@ namespace
                    "1/pi*cos(pi*x)^2*cos(pi*y)^2*cos(pi*t/15)",
                    {{"pi", M_PI}},
                    true);
-    auto               faces = tracker.make_face_velocities();
-    const double       dt    = 0.5 / n; // Courant 0.5 at |u| = 1
-    const unsigned int steps = 1000;    // t from 0 to 3.9: the stretching
+    auto               faces         = tracker.make_face_velocities();
+    const double       dt            = 0.5 / n; // Courant 0.5 at |u| = 1
+    const unsigned int steps         = 1000; // t from 0 to 3.9: the stretching
     double             velocity_time = 0, step_time = 0;
     unsigned int       interface_cells = 0;
     for (unsigned int s = 0; s < steps; ++s)
@@ -168,7 +170,8 @@ int
 main(int argc, char *argv[])
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  curvature_ladder();
+  curvature_ladder("height function");
+  curvature_ladder("corrected height function");
   std::printf("\n# (b) cost of one VOF step on one core, reversed vortex, "
               "1000 steps from t = 0 (Courant 0.5)\n");
   std::printf("%8s %8s %8s %14s %14s %16s\n",

@@ -10,9 +10,9 @@
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/utilities.h>
 
-#include <deal.II/grid/grid_generator.h>
-
 #include <deal.II/lac/vector.h>
+
+#include <deal.II/grid/grid_generator.h>
 
 #include <deal.II/numerics/data_out.h>
 
@@ -82,9 +82,10 @@ namespace ferroslosh
     pcout << "Mesh: the tank alone, " << triangulation.n_global_active_cells()
           << " cells" << std::endl;
     JsonObject mesh;
-    mesh.set("cells",
-             static_cast<unsigned long long>(
-               triangulation.n_global_active_cells()))
+    mesh
+      .set("cells",
+           static_cast<unsigned long long>(
+             triangulation.n_global_active_cells()))
       .set("tank_cells", tank.n_cells());
     results.set("mesh", mesh);
   }
@@ -97,14 +98,14 @@ namespace ferroslosh
                                                   const double       time)
   {
     TimerOutput::Scope scope(timer, "output");
-    const auto        &f         = interface->get_volume_fractions();
-    const auto        &kappa     = interface->get_curvature();
-    const auto        &normals   = interface->get_normals();
+    const auto        &f       = interface->get_volume_fractions();
+    const auto        &kappa   = interface->get_curvature();
+    const auto        &normals = interface->get_normals();
     const auto         force =
       interface->surface_tension_force(parameters.materials.surface_tension);
 
     const unsigned int n = triangulation.n_active_cells();
-    Vector<float> fraction(n), curvature(n), normal_x(n), normal_y(n),
+    Vector<float>      fraction(n), curvature(n), normal_x(n), normal_y(n),
       force_x(n), force_y(n), subdomain(n);
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -168,19 +169,20 @@ namespace ferroslosh
       TimerOutput::Scope scope(timer, "initial fluid");
       initial = initial_volume_fractions(tank, parameters.geometry);
     }
-    interface = std::make_unique<InterfaceTracker<dim>>(tank, ip.normal);
+    interface =
+      std::make_unique<InterfaceTracker<dim>>(tank, ip.normal, ip.curvature);
     interface->set_volume_fractions(initial);
     const double initial_volume = interface->volume();
-    pcout << "Interface: VOF/PLIC with " << ip.normal << " normals on "
-          << tank.n_cells(0) << " x " << tank.n_cells(1) << " tank cells"
-          << std::endl
+    pcout << "Interface: VOF/PLIC with " << ip.normal << " normals, "
+          << ip.curvature << " curvature, on " << tank.n_cells(0) << " x "
+          << tank.n_cells(1) << " tank cells" << std::endl
           << "Initial fluid: " << parameters.geometry.initial_fluid
           << ", volume " << std::scientific << std::setprecision(8)
           << initial_volume << " m^2" << std::defaultfloat << std::endl;
 
     // The prescribed velocity, or the stream function whose differences
     // give discretely divergence-free face fluxes.
-    const bool use_stream_function = !ip.stream_function.empty();
+    const bool        use_stream_function = !ip.stream_function.empty();
     const std::string variables =
       std::string(dim == 2 ? "x,y" : "x,y,z") + ",t";
     FunctionParser<dim> velocity(use_stream_function ? 1 : dim);
@@ -188,7 +190,7 @@ namespace ferroslosh
                         use_stream_function ? ip.stream_function : ip.velocity,
                         constants,
                         true);
-    auto faces = interface->make_face_velocities();
+    auto       faces    = interface->make_face_velocities();
     const auto evaluate = [&](const double t) {
       velocity.set_time(t);
       if (use_stream_function)
@@ -197,14 +199,14 @@ namespace ferroslosh
         interface->interpolate_velocity(velocity, faces);
     };
 
-    const bool   graphics  = parameters.output.write_graphics;
-    double       time      = 0;
-    unsigned int step      = 0;
+    const bool   graphics         = parameters.output.write_graphics;
+    double       time             = 0;
+    unsigned int step             = 0;
     double       max_volume_error = 0;
     double       f_min = 1, f_max = 0;
     unsigned int max_active = 0, redistributed = 0;
     double       redistributed_volume = 0;
-    const auto   track_bounds = [&]() {
+    const auto   track_bounds         = [&]() {
       for (const double f : interface->get_volume_fractions())
         {
           f_min = std::min(f_min, f);
@@ -216,7 +218,7 @@ namespace ferroslosh
     if (graphics)
       write_interface_graphics(0, 0.);
 
-    const double end_time = tp.end_time;
+    const double end_time    = tp.end_time;
     double       next_report = 0.1 * end_time;
     {
       TimerOutput::Scope scope(timer, "interface: advection");
@@ -241,9 +243,9 @@ namespace ferroslosh
               evaluate(time + 0.5 * dt);
             }
           AssertThrow(interface->courant_number(faces, dt) <= 1.,
-                      ExcMessage("The VOF step at t = " +
-                                 number_to_string(time) +
-                                 " s cannot keep the Courant number <= 1."));
+                      ExcMessage(
+                        "The VOF step at t = " + number_to_string(time) +
+                        " s cannot keep the Courant number <= 1."));
           if (end_time - (time + dt) < 1e-12 * end_time)
             dt = end_time - time;
 
@@ -296,16 +298,16 @@ namespace ferroslosh
       }
     double shape_error = 0;
     for (unsigned int c = 0; c < exact.size(); ++c)
-      shape_error +=
-        std::abs(interface->get_volume_fractions()[c] - exact[c]) *
-        tank.cell_volume();
+      shape_error += std::abs(interface->get_volume_fractions()[c] - exact[c]) *
+                     tank.cell_volume();
 
     const bool conserved = max_volume_error <= 1e-12;
-    pcout << "Steps: " << step << ", end time " << std::setprecision(8)
-          << time << " s" << std::endl
+    pcout << "Steps: " << step << ", end time " << std::setprecision(8) << time
+          << " s" << std::endl
           << "volume_error_rel = " << std::scientific << std::setprecision(2)
-          << max_volume_error << " (conserved to 1e-12: "
-          << (conserved ? "yes" : "no") << ")" << std::endl
+          << max_volume_error
+          << " (conserved to 1e-12: " << (conserved ? "yes" : "no") << ")"
+          << std::endl
           << "f_min = " << f_min << ", f_max = " << f_max << std::endl
           << "shape_error_L1 = " << std::setprecision(6) << shape_error
           << " m^2" << std::defaultfloat << std::endl
@@ -318,6 +320,7 @@ namespace ferroslosh
 
     JsonObject json;
     json.set("normal", ip.normal)
+      .set("curvature", ip.curvature)
       .set("steps", step)
       .set("end_time_s", time)
       .set("initial_volume", initial_volume)
@@ -345,16 +348,15 @@ namespace ferroslosh
                                    constants);
         const auto &f     = interface->get_volume_fractions();
         const auto &kappa = interface->get_curvature();
-        double      sum_error2 = 0, sum_exact2 = 0, max_error = 0,
-               max_exact = 0;
+        double sum_error2 = 0, sum_exact2 = 0, max_error = 0, max_exact = 0;
         unsigned int n = 0;
         for (unsigned int c = 0; c < f.size(); ++c)
           if (f[c] > 0 && f[c] < 1)
             {
-              const Tensor<1, 2> x = interface->segment_centre(c);
+              const Tensor<1, 2> x = interface->get_curvature_locations()[c];
               Point<dim>         p;
-              p[0]                = x[0];
-              p[1]                = x[1];
+              p[0]                     = x[0];
+              p[1]                     = x[1];
               const double exact_value = exact_curvature.value(p);
               const double error       = kappa[c] - exact_value;
               sum_error2 += error * error;
@@ -366,9 +368,9 @@ namespace ferroslosh
         const double l2   = n > 0 ? std::sqrt(sum_error2 / sum_exact2) : 0.;
         const double linf = n > 0 ? max_error / max_exact : 0.;
         pcout << "curvature_error_L2 = " << std::scientific
-              << std::setprecision(6) << l2 << ", curvature_error_Linf = "
-              << linf << std::defaultfloat << " (relative, " << n
-              << " interface cells)" << std::endl;
+              << std::setprecision(6) << l2
+              << ", curvature_error_Linf = " << linf << std::defaultfloat
+              << " (relative, " << n << " interface cells)" << std::endl;
         json.set("curvature_error_L2", l2).set("curvature_error_Linf", linf);
       }
     results.set("interface", json);
@@ -388,11 +390,12 @@ namespace ferroslosh
 
   // The members defined in this file (the class itself is instantiated in
   // coupled_harvester.cc).
-#define FERROSLOSH_INSTANTIATE(dim)                                    \
-  template void CoupledHarvester<dim>::make_tank_mesh();              \
-  template void CoupledHarvester<dim>::run_interface_scene();         \
-  template void CoupledHarvester<dim>::write_interface_graphics(      \
-    const unsigned int, const double);
+#define FERROSLOSH_INSTANTIATE(dim)                              \
+  template void CoupledHarvester<dim>::make_tank_mesh();         \
+  template void CoupledHarvester<dim>::run_interface_scene();    \
+  template void CoupledHarvester<dim>::write_interface_graphics( \
+    const unsigned int,                                          \
+    const double);
   FERROSLOSH_INSTANTIATE(2)
   FERROSLOSH_INSTANTIATE(3)
 #undef FERROSLOSH_INSTANTIATE

@@ -59,11 +59,10 @@ namespace ferroslosh
         }
       catch (const ExceptionBase &)
         {
-          throw InputError("The entry <" + entry + "> = <" + expression +
-                           "> is not " + std::to_string(n_components) +
-                           " valid muParser expression(s) of " + variables +
-                           (n_components > 1 ? ", separated by ';'" : "") +
-                           ".");
+          throw InputError(
+            "The entry <" + entry + "> = <" + expression + "> is not " +
+            std::to_string(n_components) + " valid muParser expression(s) of " +
+            variables + (n_components > 1 ? ", separated by ';'" : "") + ".");
         }
     }
   } // namespace
@@ -81,6 +80,15 @@ namespace ferroslosh
                       "Interface normal of the PLIC reconstruction: youngs "
                       "(Eqs. 2.51-2.54, validated by the dissertation) or "
                       "elvira (exact for straight lines).");
+    prm.declare_entry("Curvature",
+                      defaults.curvature,
+                      Patterns::Selection(
+                        "height function|corrected height function"),
+                      "height function: Eqs. (2.81)-(2.82) with the fallbacks "
+                      "of (2.83)-(2.85), as validated by the dissertation; "
+                      "corrected height function: the same with the leading "
+                      "truncation error of the column sums removed "
+                      "(doc/interface.md).");
     prm.declare_entry("Prescribed velocity",
                       defaults.velocity,
                       Patterns::Anything(),
@@ -112,11 +120,12 @@ namespace ferroslosh
 
 
   void
-  InterfaceParameters::parse_parameters(ParameterHandler &prm,
+  InterfaceParameters::parse_parameters(ParameterHandler  &prm,
                                         const unsigned int dimension)
   {
     prm.enter_subsection("Interface");
     normal                = prm.get("Normal");
+    curvature             = prm.get("Curvature");
     velocity              = prm.get("Prescribed velocity");
     stream_function       = prm.get("Prescribed stream function");
     exact_curvature       = prm.get("Exact curvature");
@@ -142,8 +151,11 @@ namespace ferroslosh
                          true);
       }
     if (!exact_curvature.empty())
-      check_expression(
-        "Interface/Exact curvature", exact_curvature, dimension, 1, false);
+      check_expression("Interface/Exact curvature",
+                       exact_curvature,
+                       dimension,
+                       1,
+                       false);
     if (!exact_final_level_set.empty())
       check_expression("Interface/Exact final level set",
                        exact_final_level_set,

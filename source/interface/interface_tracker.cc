@@ -28,9 +28,11 @@ namespace ferroslosh
 
   template <int dim>
   InterfaceTracker<dim>::InterfaceTracker(const TankBlock<dim> &tank,
-                                          const std::string    &normal_method)
+                                          const std::string    &normal_method,
+                                          const std::string &curvature_method)
     : tank(tank)
     , use_elvira(normal_method == "elvira")
+    , corrected_heights(curvature_method == "corrected height function")
     , nx(tank.n_cells(0))
     , ny(tank.n_cells(1))
     , dx(tank.cell_size(0))
@@ -43,6 +45,11 @@ namespace ferroslosh
     AssertThrow(normal_method == "youngs" || normal_method == "elvira",
                 ExcMessage("Unknown interface normal <" + normal_method +
                            ">: youngs or elvira."));
+    AssertThrow(curvature_method == "height function" ||
+                  curvature_method == "corrected height function",
+                ExcMessage("Unknown curvature method <" + curvature_method +
+                           ">: height function or corrected height "
+                           "function."));
     origin[0] = tank.box().get_boundary_points().first[0];
     origin[1] = tank.box().get_boundary_points().first[1];
     volume_fraction.assign(tank.n_cells(), 0.);
@@ -92,6 +99,15 @@ namespace ferroslosh
   InterfaceTracker<dim>::get_curvature() const
   {
     return curvature;
+  }
+
+
+
+  template <int dim>
+  const std::vector<Tensor<1, 2>> &
+  InterfaceTracker<dim>::get_curvature_locations() const
+  {
+    return curvature_location;
   }
 
 
@@ -150,8 +166,8 @@ namespace ferroslosh
     for (unsigned int j = 0; j <= ny; ++j)
       for (unsigned int i = 0; i < nx; ++i)
         {
-          p[0] = origin[0] + (i + 0.5) * dx;
-          p[1] = origin[1] + j * dy;
+          p[0]                                  = origin[0] + (i + 0.5) * dx;
+          p[1]                                  = origin[1] + j * dy;
           face_velocities.normal[1][i + nx * j] = velocity.value(p, 1);
         }
   }
@@ -169,8 +185,8 @@ namespace ferroslosh
     for (unsigned int j = 0; j <= ny; ++j)
       for (unsigned int i = 0; i <= nx; ++i)
         {
-          p[0]                   = origin[0] + i * dx;
-          p[1]                   = origin[1] + j * dy;
+          p[0]                  = origin[0] + i * dx;
+          p[1]                  = origin[1] + j * dy;
           psi[i + (nx + 1) * j] = stream_function.value(p);
         }
     const auto vertex = [&](const unsigned int i, const unsigned int j) {
@@ -212,14 +228,14 @@ namespace ferroslosh
     // Eqs. (2.52)-(2.54) on a uniform block: the mean of the four vertex
     // gradients, n = -grad f.
     Tensor<1, 2> n;
-    n[0] = -((value(i + 1, j + 1) + 2 * value(i + 1, j) + value(i + 1, j - 1)) -
-             (value(i - 1, j + 1) + 2 * value(i - 1, j) +
-              value(i - 1, j - 1))) /
-           (8 * dx);
-    n[1] = -((value(i + 1, j + 1) + 2 * value(i, j + 1) + value(i - 1, j + 1)) -
-             (value(i + 1, j - 1) + 2 * value(i, j - 1) +
-              value(i - 1, j - 1))) /
-           (8 * dy);
+    n[0] =
+      -((value(i + 1, j + 1) + 2 * value(i + 1, j) + value(i + 1, j - 1)) -
+        (value(i - 1, j + 1) + 2 * value(i - 1, j) + value(i - 1, j - 1))) /
+      (8 * dx);
+    n[1] =
+      -((value(i + 1, j + 1) + 2 * value(i, j + 1) + value(i - 1, j + 1)) -
+        (value(i + 1, j - 1) + 2 * value(i, j - 1) + value(i - 1, j - 1))) /
+      (8 * dy);
     return n;
   }
 
@@ -238,10 +254,10 @@ namespace ferroslosh
     double column[3], row[3];
     for (int k = -1; k <= 1; ++k)
       {
-        column[k + 1] = value(i + k, j - 1) + value(i + k, j) +
-                        value(i + k, j + 1);
-        row[k + 1] = value(i - 1, j + k) + value(i, j + k) +
-                     value(i + 1, j + k);
+        column[k + 1] =
+          value(i + k, j - 1) + value(i + k, j) + value(i + k, j + 1);
+        row[k + 1] =
+          value(i - 1, j + k) + value(i, j + k) + value(i + 1, j + k);
       }
     const double column_slopes[3] = {column[1] - column[0],
                                      0.5 * (column[2] - column[0]),
@@ -251,10 +267,10 @@ namespace ferroslosh
                                      row[2] - row[1]};
 
     std::vector<Tensor<1, 2>> candidates;
-    const auto signs = [](const double component) {
+    const auto                signs = [](const double component) {
       return component > 0 ? std::vector<double>{1.} :
-             component < 0 ? std::vector<double>{-1.} :
-                             std::vector<double>{1., -1.};
+                            component < 0 ? std::vector<double>{-1.} :
+                                            std::vector<double>{1., -1.};
     };
     for (const double s : signs(youngs[1]))
       for (const double slope : column_slopes)
@@ -277,8 +293,11 @@ namespace ferroslosh
                   j + b >= static_cast<int>(ny))
                 continue;
               const double predicted =
-                Plic::cut_area(
-                  n[0], n[1], alpha - n[0] * a * dx - n[1] * b * dy, dx, dy) /
+                Plic::cut_area(n[0],
+                               n[1],
+                               alpha - n[0] * a * dx - n[1] * b * dy,
+                               dx,
+                               dy) /
                 (dx * dy);
               const double difference = predicted - value(i + a, j + b);
               error += difference * difference;
@@ -348,17 +367,16 @@ namespace ferroslosh
                                StepReport           &report)
   {
     reconstruct();
-    const std::vector<double> &u = face_velocities.normal[direction];
-    const unsigned int n_along   = direction == 0 ? nx : ny;
-    const unsigned int n_across  = direction == 0 ? ny : nx;
-    const double       h_along   = direction == 0 ? dx : dy;
-    const double       h_across  = direction == 0 ? dy : dx;
-    const double       cell_area = dx * dy;
+    const std::vector<double> &u         = face_velocities.normal[direction];
+    const unsigned int         n_along   = direction == 0 ? nx : ny;
+    const unsigned int         n_across  = direction == 0 ? ny : nx;
+    const double               h_along   = direction == 0 ? dx : dy;
+    const double               h_across  = direction == 0 ? dy : dx;
+    const double               cell_area = dx * dy;
     // Faces normal to `direction`: index along + (n_along + 1) * across for
     // x faces, and i + nx * j (= across + n_across * along) for y faces.
     const auto face = [&](const unsigned int along, const unsigned int across) {
-      return direction == 0 ? along + (nx + 1) * across :
-                              across + nx * along;
+      return direction == 0 ? along + (nx + 1) * across : across + nx * along;
     };
     const auto cell = [&](const unsigned int along, const unsigned int across) {
       return direction == 0 ? along + nx * across : across + nx * along;
@@ -387,12 +405,21 @@ namespace ferroslosh
               else if (f > 0)
                 {
                   const auto &n = normal[donor];
-                  volume =
-                    direction == 0 ?
-                      Plic::sub_rectangle_area(
-                        n[0], n[1], line_constant[donor], dx - width, dx, 0, dy) :
-                      Plic::sub_rectangle_area(
-                        n[0], n[1], line_constant[donor], 0, dx, dy - width, dy);
+                  volume        = direction == 0 ?
+                                    Plic::sub_rectangle_area(n[0],
+                                                      n[1],
+                                                      line_constant[donor],
+                                                      dx - width,
+                                                      dx,
+                                                      0,
+                                                      dy) :
+                                    Plic::sub_rectangle_area(n[0],
+                                                      n[1],
+                                                      line_constant[donor],
+                                                      0,
+                                                      dx,
+                                                      dy - width,
+                                                      dy);
                 }
             }
           else if (speed < 0 && p < n_along)
@@ -404,12 +431,21 @@ namespace ferroslosh
               else if (f > 0)
                 {
                   const auto &n = normal[donor];
-                  volume =
-                    -(direction == 0 ?
-                        Plic::sub_rectangle_area(
-                          n[0], n[1], line_constant[donor], 0, width, 0, dy) :
-                        Plic::sub_rectangle_area(
-                          n[0], n[1], line_constant[donor], 0, dx, 0, width));
+                  volume        = -(direction == 0 ?
+                                      Plic::sub_rectangle_area(n[0],
+                                                        n[1],
+                                                        line_constant[donor],
+                                                        0,
+                                                        width,
+                                                        0,
+                                                        dy) :
+                                      Plic::sub_rectangle_area(n[0],
+                                                        n[1],
+                                                        line_constant[donor],
+                                                        0,
+                                                        dx,
+                                                        0,
+                                                        width));
                 }
             }
           face_flux[k] = volume;
@@ -417,7 +453,9 @@ namespace ferroslosh
 
     // Active cells (2.73): partially filled, or full/empty next to a cell
     // in another state. Internal and external cells keep f exactly.
-    const auto state = [&](const double f) { return f >= 1 ? 2 : f <= 0 ? 0 : 1; };
+    const auto state = [&](const double f) {
+      return f >= 1 ? 2 : f <= 0 ? 0 : 1;
+    };
     unsigned int n_active = 0;
     for (unsigned int j = 0; j < ny; ++j)
       for (unsigned int i = 0; i < nx; ++i)
@@ -571,9 +609,9 @@ namespace ferroslosh
     // cell by cell (at most 3 each way: the adaptive asymmetric stencils of
     // Fig. 2.9a) until it reaches an empty cell on the gas side and a full
     // cell on the fluid side; its height (2.81) is the sum of f h.
-    const int    n_along = direction == 0 ? nx : ny;
+    const int    n_along  = direction == 0 ? nx : ny;
     const int    n_across = direction == 0 ? ny : nx;
-    const double h       = direction == 0 ? dx : dy;
+    const double h        = direction == 0 ? dx : dy;
     if (across < 0 || across >= n_across)
       return false;
     const auto f = [&](const int p) {
@@ -631,26 +669,51 @@ namespace ferroslosh
     const int    across   = direction == 0 ? j : i;
     const double h_across = direction == 0 ? dy : dx;
     double       height[3];
-    bool         all      = true;
+    bool         all = true;
     for (int k = -1; k <= 1; ++k)
       {
-        if (!column_height(
-              direction, along, across + k, gas_side, height[k + 1]))
+        if (!column_height(direction,
+                           along,
+                           across + k,
+                           gas_side,
+                           height[k + 1]))
           {
             all = false;
             continue;
           }
         Tensor<1, 2> point;
-        point[direction]     = height[k + 1];
-        point[1 - direction] = origin[1 - direction] + (across + k + 0.5) * h_across;
+        point[direction] = height[k + 1];
+        point[1 - direction] =
+          origin[1 - direction] + (across + k + 0.5) * h_across;
         points.push_back(point);
       }
     if (!all)
       return false;
     // (2.82) by central differences; the sign makes a droplet positive.
-    const double slope = (height[2] - height[0]) / (2 * h_across);
-    const double second =
+    const double difference = (height[2] - height[0]) / (2 * h_across);
+    const double second_difference =
       (height[2] - 2 * height[1] + height[0]) / (h_across * h_across);
+    double slope = difference, second = second_difference;
+    if (corrected_heights)
+      {
+        // The heights are column averages: the differences are h' +
+        // (5/24) h_xxx dx^2 and h'' + (1/8) h_xxxx dx^2 to fourth order.
+        // h_xxx and h_xxxx are taken from the osculating circle (kappa
+        // constant): h_xxx = 3 h' h''^2 / q, h_xxxx = 3 h''^3 / q +
+        // 6 h' h'' h_xxx / q - 6 h'^2 h''^3 / q^2 with q = 1 + h'^2; two
+        // fixed-point passes.
+        const double dx2 = h_across * h_across;
+        for (unsigned int pass = 0; pass < 2; ++pass)
+          {
+            const double q     = 1 + slope * slope;
+            const double third = 3 * slope * second * second / q;
+            const double fourth =
+              3 * std::pow(second, 3) / q + 6 * slope * second * third / q -
+              6 * slope * slope * std::pow(second, 3) / (q * q);
+            slope  = difference - 5. / 24. * third * dx2;
+            second = second_difference - fourth * dx2 / 8;
+          }
+      }
     kappa = -gas_side * second / std::pow(1 + slope * slope, 1.5);
     return true;
   }
@@ -666,7 +729,12 @@ namespace ferroslosh
     Tensor<1, 2>          centre;
     centre[0] = origin[0] + (i + 0.5) * dx;
     centre[1] = origin[1] + (j + 0.5) * dy;
-    if (Plic::segment(normal[c][0], normal[c][1], line_constant[c], dx, dy, ends))
+    if (Plic::segment(normal[c][0],
+                      normal[c][1],
+                      line_constant[c],
+                      dx,
+                      dy,
+                      ends))
       {
         centre[0] = origin[0] + i * dx + 0.5 * (ends[0] + ends[2]);
         centre[1] = origin[1] + j * dy + 0.5 * (ends[1] + ends[3]);
@@ -712,8 +780,8 @@ namespace ferroslosh
 
     // Steps 4-5: the least squares parabola (2.83)-(2.84) through all the
     // positions and its curvature (2.85) at o.
-    double             a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-    double             b[3]    = {0, 0, 0};
+    double a[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    double b[3]    = {0, 0, 0};
     for (const auto &p : points)
       {
         const double x = (p - o) * t / delta, y = (p - o) * m / delta;
@@ -766,7 +834,8 @@ namespace ferroslosh
   {
     CurvatureStatistics       statistics;
     std::vector<Tensor<1, 2>> points;
-    const auto                unit_normal = [&](const unsigned int c) {
+    curvature_location.resize(volume_fraction.size());
+    const auto unit_normal = [&](const unsigned int c) {
       return Tensor<1, 2>({normal[c][0], normal[c][1]});
     };
 
@@ -790,6 +859,8 @@ namespace ferroslosh
             {
               curvature[c]    = kappa;
               from_heights[c] = 1;
+              // The central column's interface point, where (2.82) holds.
+              curvature_location[c] = points[points.size() - 2];
               ++statistics.height_function;
             }
         }
@@ -806,7 +877,8 @@ namespace ferroslosh
           const unsigned int c = i + nx * j;
           if (!is_partial(volume_fraction[c]) || from_heights[c])
             continue;
-          double       sum = 0;
+          curvature_location[c]     = segment_centre(c);
+          double       sum          = 0;
           unsigned int n_neighbours = 0;
           for (int b = -1; b <= 1; ++b)
             for (int a = -1; a <= 1; ++a)
@@ -897,8 +969,7 @@ namespace ferroslosh
           unsigned int n   = 0;
           for (unsigned int b = (j > 0 ? j - 1 : 0); b <= std::min(j, ny - 1);
                ++b)
-            for (unsigned int a = (i > 0 ? i - 1 : 0);
-                 a <= std::min(i, nx - 1);
+            for (unsigned int a = (i > 0 ? i - 1 : 0); a <= std::min(i, nx - 1);
                  ++a)
               {
                 sum += volume_fraction[a + nx * b];
@@ -918,7 +989,7 @@ namespace ferroslosh
   {
     const std::vector<double>   heaviside = nodal_heaviside();
     std::vector<Tensor<1, dim>> force(volume_fraction.size());
-    const auto                  H = [&](const unsigned int i, const unsigned int j) {
+    const auto H = [&](const unsigned int i, const unsigned int j) {
       return heaviside[i + (nx + 1) * j];
     };
     for (unsigned int j = 0; j < ny; ++j)
@@ -990,9 +1061,12 @@ namespace ferroslosh
     for (unsigned int c = 0; c < volume_fraction.size(); ++c)
       {
         std::array<double, 4> ends;
-        if (is_partial(volume_fraction[c]) &&
-            Plic::segment(
-              normal[c][0], normal[c][1], line_constant[c], dx, dy, ends))
+        if (is_partial(volume_fraction[c]) && Plic::segment(normal[c][0],
+                                                            normal[c][1],
+                                                            line_constant[c],
+                                                            dx,
+                                                            dy,
+                                                            ends))
           {
             const double x0 = origin[0] + (c % nx) * dx;
             const double y0 = origin[1] + (c / nx) * dy;

@@ -73,9 +73,9 @@ namespace ferroslosh
                   const double dx,
                   const double dy)
     {
-      f              = std::clamp(f, 0., 1.);
-      const double a = std::abs(nx) * dx;
-      const double b = std::abs(ny) * dy;
+      f                  = std::clamp(f, 0., 1.);
+      const double a     = std::abs(nx) * dx;
+      const double b     = std::abs(ny) * dy;
       const double lower = std::min(a, b);
       const double upper = std::max(a, b);
 
@@ -162,8 +162,8 @@ namespace ferroslosh
         return false;
       // The line p(s) = p0 + s t with p0 its point nearest the origin and t
       // along it, clipped to the cell (Liang-Barsky).
-      const double p0[2] = {alpha * nx / norm2, alpha * ny / norm2};
-      const double t[2]  = {-ny, nx};
+      const double p0[2]   = {alpha * nx / norm2, alpha * ny / norm2};
+      const double t[2]    = {-ny, nx};
       const double size[2] = {dx, dy};
       double       s_min   = -std::numeric_limits<double>::infinity();
       double       s_max   = std::numeric_limits<double>::infinity();

@@ -31,7 +31,7 @@ namespace
     std::vector<double> f(tank.n_cells());
     for (unsigned int c = 0; c < f.size(); ++c)
       {
-        const auto box = tank.cell_box(c);
+        const auto   box = tank.cell_box(c);
         const double a = box.lower_bound(d), b = box.upper_bound(d);
         f[c] = std::max(0., std::min(b, upper) - std::max(a, lower)) / (b - a);
       }
@@ -57,11 +57,12 @@ main()
       for (unsigned int step = 0; step < 20; ++step)
         tracker.advance(faces, dt);
       const double shift = 20 * dt * speed;
-      const auto exact = band(tank, d, 0.213 + shift, 0.517 + shift);
-      double     error = 0;
+      const auto   exact = band(tank, d, 0.213 + shift, 0.517 + shift);
+      double       error = 0;
       for (unsigned int c = 0; c < exact.size(); ++c)
         error =
-          std::max(error, std::abs(tracker.get_volume_fractions()[c] - exact[c]));
+          std::max(error,
+                   std::abs(tracker.get_volume_fractions()[c] - exact[c]));
       deallog << (d == 1 ? "horizontal band moved up" :
                            "vertical band moved right")
               << " by " << shift << ": max |f - f_exact| = " << error / 1e-12
@@ -69,18 +70,18 @@ main()
     }
 
   // Rotation of an off-centre disk at Courant 1.
-  const TankBlock<2>  block(Point<2>(-0.5, -0.5), Point<2>(0.5, 0.5), {24, 24});
-  GeometryParameters  geometry;
+  const TankBlock<2> block(Point<2>(-0.5, -0.5), Point<2>(0.5, 0.5), {24, 24});
+  GeometryParameters geometry;
   geometry.initial_fluid = "level set";
   geometry.level_set     = "sqrt((x - 0.1)^2 + (y - 0.15)^2) - 0.2";
   InterfaceTracker<2> tracker(block, "youngs");
   tracker.set_volume_fractions(initial_volume_fractions(block, geometry));
-  const double        initial_volume = tracker.volume();
-  FunctionParser<2>   psi(1);
+  const double      initial_volume = tracker.volume();
+  FunctionParser<2> psi(1);
   psi.initialize("x,y", "-0.5*(x^2 + y^2)", {});
   auto faces = tracker.make_face_velocities();
   tracker.interpolate_stream_function(psi, faces);
-  const double dt = 1.0 / tracker.courant_number(faces, 1.0);
+  const double dt    = 1.0 / tracker.courant_number(faces, 1.0);
   double       f_min = 1, f_max = 0, volume_error = 0;
   unsigned int redistributed = 0;
   for (unsigned int step = 0; step < 200; ++step)
@@ -91,9 +92,9 @@ main()
           f_min = std::min(f_min, f);
           f_max = std::max(f_max, f);
         }
-      volume_error = std::max(volume_error,
-                              std::abs(tracker.volume() - initial_volume) /
-                                initial_volume);
+      volume_error =
+        std::max(volume_error,
+                 std::abs(tracker.volume() - initial_volume) / initial_volume);
     }
   deallog << "rotation at Courant " << tracker.courant_number(faces, dt)
           << ", 200 steps: f in [" << f_min << ", " << f_max

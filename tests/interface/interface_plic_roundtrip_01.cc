@@ -51,8 +51,8 @@ int
 main()
 {
   initlog();
-  const double fractions[] = {1e-9, 1e-3, 0.05, 0.2, 0.35, 0.5,
-                              0.65, 0.8,  0.95, 0.999, 1 - 1e-9};
+  const double fractions[] =
+    {1e-9, 1e-3, 0.05, 0.2, 0.35, 0.5, 0.65, 0.8, 0.95, 0.999, 1 - 1e-9};
   for (const auto &[dx, dy] : {std::pair{1.0, 1.0}, std::pair{2.0, 1.0}})
     {
       std::map<std::string, unsigned int> count;
@@ -69,8 +69,8 @@ main()
           for (const double f : fractions)
             {
               const double alpha = Plic::line_constant(nx, ny, f, dx, dy);
-              const double back  = Plic::cut_area(nx, ny, alpha, dx, dy) /
-                                  (dx * dy);
+              const double back =
+                Plic::cut_area(nx, ny, alpha, dx, dy) / (dx * dy);
               max_error = std::max(max_error, std::abs(back - f));
               ++count[plic_case(nx, ny, alpha, dx, dy)];
               ++n_samples;
@@ -81,8 +81,8 @@ main()
       for (const auto &[name, n] : count)
         deallog << ' ' << name << ' ' << n;
       deallog << std::endl
-              << "  max |f(alpha(f)) - f| = " << max_error / 1e-12
-              << " x 1e-12" << std::endl;
+              << "  max |f(alpha(f)) - f| = " << max_error / 1e-12 << " x 1e-12"
+              << std::endl;
     }
 
   // The end points: f = 0 and 1 give the cell's corner values of alpha.

@@ -4,8 +4,8 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <array>
-#include <stdexcept>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 

@@ -58,20 +58,20 @@ namespace ferroslosh
     void
     write_summary() const;
 
-    const MPI_Comm                            mpi_communicator;
-    const HarvesterParameters                 parameters;
-    ConditionalOStream                        pcout;
-    TimerOutput                               timer;
-    Timer                                     wall_clock;
-    parallel::distributed::Triangulation<dim> triangulation;
-    const HarvesterLayout<dim>                layout;
-    const TankBlock<dim>                      tank;
-    std::vector<double>                       volume_fraction;
-    std::unique_ptr<MagneticProblem<dim>>     magnetics;
-    std::unique_ptr<InterfaceTracker<dim>>    interface;
+    const MPI_Comm                              mpi_communicator;
+    const HarvesterParameters                   parameters;
+    ConditionalOStream                          pcout;
+    TimerOutput                                 timer;
+    Timer                                       wall_clock;
+    parallel::distributed::Triangulation<dim>   triangulation;
+    const HarvesterLayout<dim>                  layout;
+    const TankBlock<dim>                        tank;
+    std::vector<double>                         volume_fraction;
+    std::unique_ptr<MagneticProblem<dim>>       magnetics;
+    std::unique_ptr<InterfaceTracker<dim>>      interface;
     std::vector<std::pair<double, std::string>> interface_records;
-    OutputWriter                              writer;
-    JsonObject                                results;
+    OutputWriter                                writer;
+    JsonObject                                  results;
   };
 } // namespace ferroslosh
 

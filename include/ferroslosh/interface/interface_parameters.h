@@ -19,6 +19,8 @@ namespace ferroslosh
     /** youngs (Eqs. 2.51-2.54, the default the dissertation validates) or
      * elvira. */
     std::string normal = "youngs";
+    /** height function (Eqs. 2.81-2.82) or corrected height function. */
+    std::string curvature = "height function";
     /** Prescribed velocity "u; v" (m/s), muParser of x, y, t. */
     std::string velocity = "0; 0";
     /** Prescribed stream function (m^2/s), muParser of x, y, t; when not

@@ -57,25 +57,32 @@ namespace ferroslosh
     /** How the curvature of the interface cells was obtained. */
     struct CurvatureStatistics
     {
-      unsigned int interface_cells       = 0;
-      unsigned int height_function       = 0;
-      unsigned int averaged              = 0;
-      unsigned int parabola_heights      = 0;
-      unsigned int parabola_centres      = 0;
-      unsigned int failed                = 0;
+      unsigned int interface_cells  = 0;
+      unsigned int height_function  = 0;
+      unsigned int averaged         = 0;
+      unsigned int parabola_heights = 0;
+      unsigned int parabola_centres = 0;
+      unsigned int failed           = 0;
     };
 
     /** What one advection step did. */
     struct StepReport
     {
-      unsigned int active_cells       = 0;
-      unsigned int redistributed      = 0;
+      unsigned int active_cells         = 0;
+      unsigned int redistributed        = 0;
       double       redistributed_volume = 0;
     };
 
-    /** `normal_method`: youngs or elvira. */
+    /**
+     * `normal_method`: youngs or elvira. `curvature_method`: height
+     * function (Eqs. 2.81-2.82) or corrected height function, which removes
+     * the leading truncation error of the column averages and of the
+     * central differences, closing the third and fourth derivatives of the
+     * height with those of the osculating circle (doc/interface.md).
+     */
     InterfaceTracker(const TankBlock<dim> &tank,
-                     const std::string    &normal_method = "youngs");
+                     const std::string    &normal_method = "youngs",
+                     const std::string &curvature_method = "height function");
 
     void
     set_volume_fractions(const std::vector<double> &volume_fraction);
@@ -123,6 +130,12 @@ namespace ferroslosh
 
     const std::vector<double> &
     get_curvature() const;
+
+    /** Where each interface cell's curvature was measured (m): the central
+     * column's interface point for height functions, else the segment
+     * centre. Set by compute_curvature(). */
+    const std::vector<Tensor<1, 2>> &
+    get_curvature_locations() const;
 
     /** H(f) at the (n_x + 1)(n_y + 1) vertices of the tank block: the mean
      * volume fraction of the cells sharing the vertex. */
@@ -183,18 +196,19 @@ namespace ferroslosh
                   const int          gas_side,
                   double            &position) const;
     bool
-    height_function_curvature(const unsigned int   direction,
-                              const int            i,
-                              const int            j,
-                              const Tensor<1, 2>  &normal,
-                              double              &kappa,
+    height_function_curvature(const unsigned int         direction,
+                              const int                  i,
+                              const int                  j,
+                              const Tensor<1, 2>        &normal,
+                              double                    &kappa,
                               std::vector<Tensor<1, 2>> &points) const;
     bool
-    fit_parabola(const unsigned int               cell,
-                 const std::vector<Tensor<1, 2>> &points,
-                 double                           &kappa) const;
+                          fit_parabola(const unsigned int               cell,
+                                       const std::vector<Tensor<1, 2>> &points,
+                                       double                          &kappa) const;
     const TankBlock<dim> &tank;
     const bool            use_elvira;
+    const bool            corrected_heights;
     unsigned int          nx, ny;
     double                dx, dy;
     Tensor<1, 2>          origin;
@@ -203,6 +217,7 @@ namespace ferroslosh
     std::vector<Tensor<1, dim>> normal;
     std::vector<double>         line_constant;
     std::vector<double>         curvature;
+    std::vector<Tensor<1, 2>>   curvature_location;
     std::vector<double>         face_flux;
     std::vector<unsigned char>  active;
     unsigned int                step_parity;

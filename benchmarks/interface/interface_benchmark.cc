@@ -34,7 +34,7 @@ namespace
   {
     std::printf("# (a) circle curvature, %s (Youngs normals), "
                 "R = 0.16 in the unit box,\n#     8 centres off the grid; "
-                "errors relative to 1/R over all interface cells\n",
+                "errors |kappa R - 1| over all interface cells\n",
                 method.c_str());
     std::printf("%8s %6s %12s %12s %12s %8s %8s  %s\n",
                 "R/dx",
@@ -103,12 +103,12 @@ namespace
                             std::log(n / (n == 40 ? 25. : n / 2.)));
           }
         std::printf(
-          "%8.1f %6u %11.4f%% %11.4f%% %11.4f%% %8s %8s  %u/%u/%u/%u/%u\n",
+          "%8.1f %6u %11.3e %11.3e %11.3e %8s %8s  %u/%u/%u/%u/%u\n",
           radius * n,
           n,
-          100 * l2_mean,
-          100 * linf_mean,
-          100 * linf_max,
+          l2_mean,
+          linf_mean,
+          linf_max,
           order_l2,
           order_linf,
           counts[0],

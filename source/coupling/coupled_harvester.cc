@@ -2,6 +2,7 @@
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>
 #include <ferroslosh/magnetic/magnetic_problem.h>
+#include <ferroslosh/sloshing/sloshing_problem.h>
 
 #include <deal.II/base/utilities.h>
 
@@ -277,6 +278,11 @@ namespace ferroslosh
           << Utilities::MPI::n_mpi_processes(mpi_communicator) << " MPI rank(s)"
           << std::endl;
     writer.create_directory();
+    if (parameters.scene.has("flow"))
+      {
+        run_sloshing_scene();
+        return;
+      }
     if (parameters.scene.has("interface"))
       {
         run_interface_scene();

@@ -2,6 +2,7 @@
 #include <ferroslosh/coupling/harvester_parameters.h>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace ferroslosh
@@ -16,6 +17,7 @@ namespace ferroslosh
     MeshParameters::declare_parameters(prm);
     MagneticParameters::declare_parameters(prm);
     InterfaceParameters::declare_parameters(prm);
+    SloshingParameters::declare_parameters(prm);
     TimeParameters::declare_parameters(prm);
     OutputParameters::declare_parameters(prm);
   }
@@ -62,31 +64,36 @@ namespace ferroslosh
     magnetics.parse_parameters(prm);
     output.parse_parameters(prm, scene);
 
-    // The physics this version provides, alone: magnetics (static field)
-    // or interface (VOF with a prescribed velocity).
-    const std::vector<std::string> available = {"magnetics", "interface"};
+    // The physics combinations this version provides: magnetics (the
+    // static field), interface (VOF with a prescribed velocity), and flow
+    // with interface (sloshing), with or without surface tension.
+    const std::vector<std::string> available = {
+      "magnetics", "flow", "interface", "surface tension"};
+    const std::vector<std::string> combinations = {
+      "magnetics", "interface", "flow, interface",
+      "flow, interface, surface tension"};
     if (scene.physics.empty())
       throw InputError("The entry <Scene/Physics> is empty; name one of: " +
-                       join(available, ", ") + ".");
-    for (const auto &physics : scene.physics)
-      if (std::find(available.begin(), available.end(), physics) ==
-          available.end())
-        throw InputError(
-          "The entry <Scene/Physics> asks for <" + physics +
-          ">, which this version of ferroslosh does not provide yet; the "
-          "available physics are: " +
-          join(available, ", ") + " (one at a time).");
-    if (scene.physics.size() > 1)
+                       join(combinations, " | ") + ".");
+    std::vector<std::string> sorted;
+    for (const auto &name : available)
+      if (scene.has(name))
+        sorted.push_back(name);
+    if (std::find(combinations.begin(),
+                  combinations.end(),
+                  join(sorted, ", ")) == combinations.end())
       throw InputError("The entry <Scene/Physics> = <" +
                        join(scene.physics, ", ") +
-                       "> combines physics, which this version of ferroslosh "
-                       "does not couple yet; name one of: " +
-                       join(available, ", ") + ".");
+                       "> is not a combination this version of ferroslosh "
+                       "provides; the available ones are: " +
+                       join(combinations, " | ") + ".");
     if (scene.has("interface"))
       {
         if (scene.dimension != 2)
-          throw InputError("The entry <Scene/Physics> = <interface> needs "
-                           "<Scene/Dimension> = 2 (the VOF tracker is 2-D).");
+          throw InputError("The entry <Scene/Physics> = <" +
+                           join(scene.physics, ", ") +
+                           "> needs <Scene/Dimension> = 2 (the VOF tracker "
+                           "is 2-D).");
         if (geometry.initial_fluid == "none")
           throw InputError("The entry <Geometry/Initial fluid> is <none>, but "
                            "an interface scene needs fluid: flat or level "
@@ -95,6 +102,16 @@ namespace ferroslosh
 
     interface.parse_parameters(prm, scene.dimension);
     time.parse_parameters(prm);
+    flow.parse_parameters(prm);
+    for (const double x : flow.probe_positions())
+      if (!(std::abs(x) <= 0.5 * geometry.tank_length))
+        throw_out_of_range("Flow/Probe positions",
+                           number_to_string(x),
+                           "[-L/2, L/2] = [" +
+                             number_to_string(-0.5 * geometry.tank_length) +
+                             ", " +
+                             number_to_string(0.5 * geometry.tank_length) +
+                             "] m (the tank is centred at x = 0)");
 
     magnets = magnet_parameters.make_magnets(geometry);
     if (scene.dimension == 2)

@@ -6,6 +6,7 @@
 #include <ferroslosh/core/initial_fluid.h>
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>
+#include <ferroslosh/sloshing/sloshing_problem.h>
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/utilities.h>
@@ -130,6 +131,8 @@ namespace ferroslosh
     data_out.add_data_vector(force_x, "surface_tension_force_x");
     data_out.add_data_vector(force_y, "surface_tension_force_y");
     data_out.add_data_vector(subdomain, "subdomain");
+    if (sloshing)
+      sloshing->attach_output(data_out);
     data_out.build_patches();
     DataOutBase::VtkFlags flags;
     flags.compression_level = DataOutBase::VtkFlags::best_speed;

@@ -20,6 +20,8 @@ namespace ferroslosh
   class MagneticProblem;
   template <int dim>
   class InterfaceTracker;
+  template <int dim>
+  class SloshingProblem;
 
   /**
    * The driver (DESIGN.md): reads a scene, builds the one Triangulation and
@@ -48,6 +50,8 @@ namespace ferroslosh
     void
     run_interface_scene();
     void
+    run_sloshing_scene();
+    void
     write_interface_graphics(const unsigned int step, const double time);
     void
     solve_magnetics();
@@ -69,6 +73,7 @@ namespace ferroslosh
     std::vector<double>                         volume_fraction;
     std::unique_ptr<MagneticProblem<dim>>       magnetics;
     std::unique_ptr<InterfaceTracker<dim>>      interface;
+    std::unique_ptr<SloshingProblem<dim>>       sloshing;
     std::vector<std::pair<double, std::string>> interface_records;
     OutputWriter                                writer;
     JsonObject                                  results;

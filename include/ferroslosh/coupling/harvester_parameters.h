@@ -5,6 +5,7 @@
 #include <ferroslosh/core/time_parameters.h>
 #include <ferroslosh/interface/interface_parameters.h>
 #include <ferroslosh/magnetic/magnetic_parameters.h>
+#include <ferroslosh/sloshing/sloshing_parameters.h>
 
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@ namespace ferroslosh
     MeshParameters                        mesh;
     MagneticParameters                    magnetics;
     InterfaceParameters                   interface;
+    SloshingParameters                    flow;
     TimeParameters                        time;
     OutputParameters                      output;
     std::vector<MagnetParameters::Magnet> magnets;

@@ -1,0 +1,40 @@
+#ifndef ferroslosh_sloshing_sloshing_parameters_h
+#define ferroslosh_sloshing_sloshing_parameters_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+#include <vector>
+
+namespace ferroslosh
+{
+  using namespace dealii;
+
+  /** Sections `Flow` and `Excitation`: the Navier-Stokes solver of the tank
+   * (Sec. 2.2.2.2) and the shaker's motion x_b = A sin(2 pi f t). */
+  struct SloshingParameters
+  {
+    /** beta of the predictor-corrector (Eqs. 87-94), in [0.5, 1]. */
+    double integration_parameter = 0.5;
+    /** Newton iterations per step (Eqs. 99-100), >= 2. */
+    unsigned int nonlinear_iterations = 2;
+    /** Gravitational acceleration (m/s^2), along -y. */
+    double gravity = 9.81;
+    /** x positions (m) of the free-surface probes of probes.csv. */
+    std::string probes = "";
+    /** Shaker amplitude A (m) and frequency f (Hz). */
+    double excitation_amplitude = 0;
+    double excitation_frequency = 1;
+
+    static void
+    declare_parameters(ParameterHandler &prm);
+    void
+    parse_parameters(ParameterHandler &prm);
+
+    /** The probe positions, parsed. */
+    std::vector<double>
+    probe_positions() const;
+  };
+} // namespace ferroslosh
+
+#endif

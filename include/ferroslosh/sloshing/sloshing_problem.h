@@ -1,0 +1,117 @@
+#ifndef ferroslosh_sloshing_sloshing_problem_h
+#define ferroslosh_sloshing_sloshing_problem_h
+
+#include <ferroslosh/core/harvester_mesh.h>
+#include <ferroslosh/core/parameters.h>
+#include <ferroslosh/sloshing/sloshing_parameters.h>
+
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/tensor.h>
+
+#include <deal.II/distributed/tria.h>
+
+#include <deal.II/dofs/dof_handler.h>
+
+#include <deal.II/fe/fe_system.h>
+
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <deal.II/numerics/data_out.h>
+
+#include <vector>
+
+namespace ferroslosh
+{
+  /**
+   * Two-phase incompressible Navier-Stokes in the tank, Sec. 2.2.2.2
+   * (doc/sloshing.md): Q1-Q1 velocity-pressure with the SUPG/PSPG/LSIC
+   * weak form (2.35), tau from (2.40)-(2.45), density and viscosity
+   * averaged with the volume fraction in every cell (2.38)-(2.39), and the
+   * predictor-corrector of appendix B (Eqs. 87-105): v, p predicted,
+   * then `Nonlinear iterations` Newton corrections of the acceleration and
+   * the pressure with the consistent Jacobian (tau frozen).
+   *
+   * Body forces (2.37): gravity, the shaker's -rho x_b'' along x, and the
+   * per-cell forces handed in by the driver (surface tension, later the
+   * Kelvin force). No-slip walls and the pressure pinned at the top centre
+   * (2.23)-(2.24).
+   *
+   * This version lives on a triangulation of the tank alone (the flow and
+   * interface scenes); on the harvester mesh it will take FE_Nothing
+   * outside the tank.
+   */
+  template <int dim>
+  class SloshingProblem
+  {
+  public:
+    SloshingProblem(const MPI_Comm                             mpi_communicator,
+                    const parallel::distributed::Triangulation<dim> &triangulation,
+                    const TankBlock<dim>                      &tank,
+                    const MaterialParameters                  &materials,
+                    const SloshingParameters                  &parameters);
+
+    void
+    setup_dofs();
+
+    /**
+     * Advance from t to t + dt with the cell-wise volume fraction
+     * `volume_fraction` (TankBlock order) and the extra body force
+     * `cell_force` per tank cell (N/m^3, may be empty). Returns the norm
+     * of the last Newton correction of the acceleration relative to the
+     * acceleration.
+     */
+    double
+    advance(const double                       time,
+            const double                       time_step,
+            const std::vector<double>         &volume_fraction,
+            const std::vector<Tensor<1, dim>> &cell_force);
+
+    /** Velocity at the (n_x + 1)(n_y + 1) tank vertices, replicated. */
+    std::vector<Tensor<1, dim>>
+    vertex_velocities() const;
+
+    /** max |V| over the vertices. */
+    double
+    max_velocity() const;
+
+    void
+    attach_output(DataOut<dim> &data_out) const;
+
+    types::global_dof_index
+    n_dofs() const;
+
+    /** Shaker acceleration x_b''(t) along x (m/s^2). */
+    double
+    base_acceleration(const double time) const;
+
+  private:
+    void
+    assemble_system(const double                       time,
+                    const double                       time_step,
+                    const std::vector<double>         &volume_fraction,
+                    const std::vector<Tensor<1, dim>> &cell_force);
+
+    const MPI_Comm                                   mpi_communicator;
+    const parallel::distributed::Triangulation<dim> &triangulation;
+    const TankBlock<dim>                            &tank;
+    const MaterialParameters                         materials;
+    const SloshingParameters                         parameters;
+
+    FESystem<dim>             fe;
+    DoFHandler<dim>           dof_handler;
+    IndexSet                  locally_owned_dofs;
+    IndexSet                  locally_relevant_dofs;
+    AffineConstraints<double> constraints;
+    std::vector<bool>         is_pressure_dof;
+
+    TrilinosWrappers::SparseMatrix system_matrix;
+    TrilinosWrappers::MPI::Vector  system_rhs;
+    /** (v, p) and their rates (a, dp/dt), owned and ghosted. */
+    TrilinosWrappers::MPI::Vector solution, rate;
+    TrilinosWrappers::MPI::Vector ghosted_solution, ghosted_rate;
+  };
+} // namespace ferroslosh
+
+#endif

@@ -1,0 +1,241 @@
+// The sloshing scene of CoupledHarvester (Scene/Physics = flow, interface
+// [, surface tension]): the weakly coupled step of Fig. 2.10 without the
+// magnetic part, on a mesh of the tank alone (doc/sloshing.md).
+
+#include <ferroslosh/core/initial_fluid.h>
+#include <ferroslosh/coupling/coupled_harvester.h>
+#include <ferroslosh/interface/interface_tracker.h>
+#include <ferroslosh/sloshing/sloshing_problem.h>
+
+#include <deal.II/base/utilities.h>
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace ferroslosh
+{
+  namespace
+  {
+    /** The VOF face velocities from the Q1 vertex velocities: the mean of
+     * the face's two vertices, its midpoint value. */
+    template <int dim>
+    void
+    transfer_velocity_to_interface(
+      const TankBlock<dim>                              &tank,
+      const std::vector<Tensor<1, dim>>                 &vertex_velocity,
+      typename InterfaceTracker<dim>::FaceVelocities    &faces)
+    {
+      const unsigned int nx = tank.n_cells(0), ny = tank.n_cells(1);
+      const auto vertex = [&](const unsigned int i, const unsigned int j) {
+        return vertex_velocity[i + (nx + 1) * j];
+      };
+      for (unsigned int j = 0; j < ny; ++j)
+        for (unsigned int i = 0; i <= nx; ++i)
+          faces.normal[0][i + (nx + 1) * j] =
+            0.5 * (vertex(i, j)[0] + vertex(i, j + 1)[0]);
+      for (unsigned int j = 0; j <= ny; ++j)
+        for (unsigned int i = 0; i < nx; ++i)
+          faces.normal[1][i + nx * j] =
+            0.5 * (vertex(i, j)[1] + vertex(i + 1, j)[1]);
+    }
+  } // namespace
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::run_sloshing_scene()
+  {
+    make_tank_mesh();
+    const auto &ip          = parameters.interface;
+    const auto &tp          = parameters.time;
+    const auto &materials   = parameters.materials;
+    const bool  capillarity = parameters.scene.has("surface tension");
+
+    std::vector<double> initial;
+    {
+      TimerOutput::Scope scope(timer, "initial fluid");
+      initial = initial_volume_fractions(tank, parameters.geometry);
+    }
+    interface =
+      std::make_unique<InterfaceTracker<dim>>(tank, ip.normal, ip.curvature);
+    interface->set_volume_fractions(initial);
+    const double initial_volume = interface->volume();
+
+    sloshing = std::make_unique<SloshingProblem<dim>>(
+      mpi_communicator, triangulation, tank, materials, parameters.flow);
+    {
+      TimerOutput::Scope scope(timer, "flow: setup");
+      sloshing->setup_dofs();
+    }
+    pcout << "Flow: Q1-Q1 SUPG/PSPG/LSIC, " << sloshing->n_dofs()
+          << " DoFs; interface: " << ip.normal << " normals"
+          << (capillarity ? ", surface tension with " + ip.curvature :
+                            std::string())
+          << std::endl
+          << "Initial fluid: " << parameters.geometry.initial_fluid
+          << ", volume " << std::scientific << std::setprecision(8)
+          << initial_volume << " m^2" << std::defaultfloat << std::endl;
+
+    // Probes: the free-surface elevation from the column sums of f.
+    const std::vector<double> probes = parameters.flow.probe_positions();
+    const double              x0     = tank.box().lower_bound(0);
+    const double              y0     = tank.box().lower_bound(1);
+    std::vector<unsigned int> columns;
+    for (const double x : probes)
+      columns.push_back(std::min<unsigned int>(
+        static_cast<unsigned int>((x - x0) / tank.cell_size(0)),
+        tank.n_cells(0) - 1));
+    std::ostringstream probe_csv;
+    probe_csv << "# free-surface elevation (m, from the tank floor) at the "
+                 "probe x positions (m), from the column sums of f\nt";
+    for (const double x : probes)
+      probe_csv << ",x=" << x;
+    probe_csv << '\n' << std::scientific << std::setprecision(10);
+    const auto record_probes = [&](const double time) {
+      if (probes.empty())
+        return;
+      const auto &f = interface->get_volume_fractions();
+      probe_csv << time;
+      for (const unsigned int i : columns)
+        {
+          double height = 0;
+          for (unsigned int j = 0; j < tank.n_cells(1); ++j)
+            height += f[i + tank.n_cells(0) * j] * tank.cell_size(1);
+          probe_csv << ',' << height;
+        }
+      probe_csv << '\n';
+    };
+
+    const double h = std::min(tank.cell_size(0), tank.cell_size(1));
+    // The capillary time-step limit (Brackbill et al.).
+    const double capillary_step =
+      capillarity && materials.surface_tension > 0 ?
+        std::sqrt((materials.ferrofluid_density + materials.gas_density) *
+                  h * h * h / (4 * numbers::PI * materials.surface_tension)) :
+        std::numeric_limits<double>::max();
+
+    const bool   graphics = parameters.output.write_graphics;
+    double       time = 0, max_volume_error = 0, f_min = 1, f_max = 0;
+    double       max_velocity_run = 0;
+    unsigned int step = 0;
+    const auto   track = [&]() {
+      for (const double f : interface->get_volume_fractions())
+        {
+          f_min = std::min(f_min, f);
+          f_max = std::max(f_max, f);
+        }
+      max_volume_error =
+        std::max(max_volume_error,
+                 std::abs(interface->volume() - initial_volume) /
+                   initial_volume);
+    };
+    track();
+    record_probes(0.);
+    if (graphics)
+      write_interface_graphics(0, 0.);
+
+    auto         faces       = interface->make_face_velocities();
+    const double end_time    = tp.end_time;
+    double       next_report = 0.1 * end_time;
+    std::vector<Tensor<1, dim>> force;
+    while (time < end_time * (1 - 1e-12))
+      {
+        const auto vertex_velocity = sloshing->vertex_velocities();
+        double     speed           = 0;
+        for (const auto &v : vertex_velocity)
+          speed = std::max(speed, v.norm());
+        double dt = std::min({tp.maximum_time_step, end_time - time,
+                              capillary_step});
+        if (speed > 0)
+          dt = std::min(dt, tp.courant_number * h / speed);
+        if (end_time - (time + dt) < 1e-12 * end_time)
+          dt = end_time - time;
+
+        // Fig. 2.10: the interface moves with the last velocity, then the
+        // surface tension of the new interface, then the flow.
+        {
+          TimerOutput::Scope scope(timer, "interface: advection");
+          transfer_velocity_to_interface<dim>(tank, vertex_velocity, faces);
+          AssertThrow(interface->courant_number(faces, dt) <= 1.,
+                      ExcMessage("The VOF Courant number exceeds 1 at t = " +
+                                 number_to_string(time) + " s."));
+          interface->advance(faces, dt);
+        }
+        if (capillarity)
+          {
+            TimerOutput::Scope scope(timer, "interface: curvature");
+            interface->compute_curvature();
+            force = interface->surface_tension_force(materials.surface_tension);
+          }
+        {
+          TimerOutput::Scope scope(timer, "flow: step");
+          sloshing->advance(
+            time, dt, interface->get_volume_fractions(), force);
+        }
+        time += dt;
+        ++step;
+        track();
+        record_probes(time);
+        const double current = sloshing->max_velocity();
+        AssertThrow(std::isfinite(current),
+                    ExcMessage("The flow solver diverged at t = " +
+                               number_to_string(time) +
+                               " s (non-finite velocity)."));
+        max_velocity_run = std::max(max_velocity_run, current);
+
+        if (time >= next_report * (1 - 1e-12) || time >= end_time)
+          {
+            pcout << "  t = " << std::fixed << std::setprecision(4) << time
+                  << " s, step " << step << ", max |V| " << std::scientific
+                  << std::setprecision(3) << current << " m/s, volume error "
+                  << std::setprecision(1) << max_volume_error
+                  << std::defaultfloat << std::endl;
+            next_report += 0.1 * end_time;
+          }
+        if (graphics && tp.output_interval > 0 &&
+            step % tp.output_interval == 0 && time < end_time)
+          write_interface_graphics(step, time);
+      }
+    if (graphics)
+      write_interface_graphics(step, time);
+    if (!probes.empty())
+      writer.write_text_file("probes.csv", probe_csv.str());
+
+    const double final_velocity = sloshing->max_velocity();
+    pcout << "Steps: " << step << ", end time " << std::setprecision(8)
+          << time << " s" << std::endl
+          << "max_velocity = " << std::scientific << std::setprecision(3)
+          << final_velocity << " m/s at the end, " << max_velocity_run
+          << " m/s over the run" << std::endl
+          << "volume_error_rel = " << std::setprecision(2) << max_volume_error
+          << " (conserved to 1e-12: "
+          << (max_volume_error <= 1e-12 ? "yes" : "no") << ")" << std::endl
+          << "f_min = " << f_min << ", f_max = " << f_max << std::defaultfloat
+          << std::endl;
+
+    JsonObject json;
+    json.set("dofs", static_cast<unsigned long long>(sloshing->n_dofs()))
+      .set("steps", step)
+      .set("end_time_s", time)
+      .set("integration_parameter", parameters.flow.integration_parameter)
+      .set("nonlinear_iterations", parameters.flow.nonlinear_iterations);
+    results.set("flow", json)
+      .set("max_velocity", final_velocity)
+      .set("max_velocity_over_run", max_velocity_run)
+      .set("volume_error_rel", max_volume_error)
+      .set("f_min", f_min)
+      .set("f_max", f_max);
+    write_summary();
+    pcout << "Wrote " << writer.directory() << "/summary.json" << std::endl;
+    if (parameters.output.print_timing)
+      pcout << "Wall time: " << std::fixed << std::setprecision(2)
+            << wall_clock.wall_time() << " s" << std::defaultfloat << std::endl;
+  }
+
+
+
+  template void CoupledHarvester<2>::run_sloshing_scene();
+  template void CoupledHarvester<3>::run_sloshing_scene();
+} // namespace ferroslosh

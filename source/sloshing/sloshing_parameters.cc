@@ -1,0 +1,112 @@
+#include <ferroslosh/core/parameters.h>
+#include <ferroslosh/sloshing/sloshing_parameters.h>
+
+#include <deal.II/base/utilities.h>
+
+namespace ferroslosh
+{
+  void
+  SloshingParameters::declare_parameters(ParameterHandler &prm)
+  {
+    const SloshingParameters defaults;
+    prm.enter_subsection("Flow");
+    prm.declare_entry("Integration parameter",
+                      number_to_string(defaults.integration_parameter),
+                      Patterns::Double(),
+                      "beta of the predictor-corrector time integration "
+                      "(appendix B, Eqs. 87-94), in [0.5, 1]: 0.5 is the "
+                      "trapezoidal rule, 1 backward Euler.");
+    prm.declare_entry("Nonlinear iterations",
+                      std::to_string(defaults.nonlinear_iterations),
+                      Patterns::Integer(),
+                      "Newton iterations per time step (Eqs. 99-100), >= 2 "
+                      "(the first one starts from a zero acceleration).");
+    prm.declare_entry("Gravity",
+                      number_to_string(defaults.gravity),
+                      Patterns::Double(),
+                      "Gravitational acceleration (m/s^2) along -y, >= 0.");
+    prm.declare_entry("Probe positions",
+                      defaults.probes,
+                      Patterns::Anything(),
+                      "x positions (m) where probes.csv records the free-"
+                      "surface elevation from the column sums of f, "
+                      "comma-separated, inside the tank.");
+    prm.leave_subsection();
+    prm.enter_subsection("Excitation");
+    prm.declare_entry("Amplitude",
+                      number_to_string(defaults.excitation_amplitude),
+                      Patterns::Double(),
+                      "Shaker displacement amplitude A (m), >= 0: x_b = A "
+                      "sin(2 pi f t), applied as the tank-frame body force "
+                      "-rho x_b'' (Eq. 2.22).");
+    prm.declare_entry("Frequency",
+                      number_to_string(defaults.excitation_frequency),
+                      Patterns::Double(),
+                      "Shaker frequency f (Hz), > 0.");
+    prm.leave_subsection();
+  }
+
+
+
+  void
+  SloshingParameters::parse_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Flow");
+    integration_parameter = prm.get_double("Integration parameter");
+    nonlinear_iterations  = prm.get_integer("Nonlinear iterations");
+    gravity               = prm.get_double("Gravity");
+    probes                = prm.get("Probe positions");
+    prm.leave_subsection();
+    prm.enter_subsection("Excitation");
+    excitation_amplitude = prm.get_double("Amplitude");
+    excitation_frequency = prm.get_double("Frequency");
+    prm.leave_subsection();
+
+    if (!(integration_parameter >= 0.5 && integration_parameter <= 1))
+      throw_out_of_range("Flow/Integration parameter",
+                         number_to_string(integration_parameter),
+                         "[0.5, 1]");
+    if (nonlinear_iterations < 2)
+      throw_out_of_range("Flow/Nonlinear iterations",
+                         std::to_string(nonlinear_iterations),
+                         "[2, inf)");
+    if (!(gravity >= 0))
+      throw_out_of_range("Flow/Gravity",
+                         number_to_string(gravity),
+                         "[0, inf) m/s^2");
+    if (!(excitation_amplitude >= 0))
+      throw_out_of_range("Excitation/Amplitude",
+                         number_to_string(excitation_amplitude),
+                         "[0, inf) m");
+    if (!(excitation_frequency > 0))
+      throw_out_of_range("Excitation/Frequency",
+                         number_to_string(excitation_frequency),
+                         "(0, inf) Hz");
+    probe_positions();
+  }
+
+
+
+  std::vector<double>
+  SloshingParameters::probe_positions() const
+  {
+    std::vector<double> positions;
+    for (const auto &item : Utilities::split_string_list(probes, ','))
+      {
+        try
+          {
+            std::size_t used  = 0;
+            const double x    = std::stod(item, &used);
+            if (used != item.size())
+              throw std::invalid_argument(item);
+            positions.push_back(x);
+          }
+        catch (const std::exception &)
+          {
+            throw InputError("The entry <Flow/Probe positions> = <" + probes +
+                             "> is not a comma-separated list of numbers.");
+          }
+      }
+    return positions;
+  }
+} // namespace ferroslosh

@@ -1,0 +1,414 @@
+#include <ferroslosh/sloshing/sloshing_problem.h>
+
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/dofs/dof_tools.h>
+
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
+
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/trilinos_solver.h>
+
+#include <deal.II/numerics/vector_tools.h>
+
+#include <cmath>
+#include <limits>
+
+namespace ferroslosh
+{
+  template <int dim>
+  SloshingProblem<dim>::SloshingProblem(
+    const MPI_Comm                                   mpi_communicator,
+    const parallel::distributed::Triangulation<dim> &triangulation,
+    const TankBlock<dim>                            &tank,
+    const MaterialParameters                        &materials,
+    const SloshingParameters                        &parameters)
+    : mpi_communicator(mpi_communicator)
+    , triangulation(triangulation)
+    , tank(tank)
+    , materials(materials)
+    , parameters(parameters)
+    , fe(FE_Q<dim>(1), dim, FE_Q<dim>(1), 1)
+    , dof_handler(triangulation)
+  {
+  }
+
+
+
+  template <int dim>
+  void
+  SloshingProblem<dim>::setup_dofs()
+  {
+    dof_handler.distribute_dofs(fe);
+    locally_owned_dofs = dof_handler.locally_owned_dofs();
+    DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant_dofs);
+
+    const FEValuesExtractors::Vector velocities(0);
+    const FEValuesExtractors::Scalar pressure(dim);
+    const IndexSet                   pressure_dofs =
+      DoFTools::extract_dofs(dof_handler, fe.component_mask(pressure));
+    is_pressure_dof.assign(dof_handler.n_dofs(), false);
+    for (const auto index : pressure_dofs)
+      is_pressure_dof[index] = true;
+
+    // (2.24): the pressure pinned at the top centre, the pressure DoF on
+    // the top wall nearest to it (ties to the smaller x), chosen from
+    // coordinates so that every partition pins the same one.
+    std::map<types::global_dof_index, Point<dim>> support_points;
+    DoFTools::map_dofs_to_support_points(MappingQ1<dim>(),
+                                         dof_handler,
+                                         support_points);
+    const double top    = tank.box().upper_bound(1);
+    Point<dim>   target = tank.box().center();
+    target[1]           = top;
+    std::array<double, 3> best = {{std::numeric_limits<double>::max(),
+                                   std::numeric_limits<double>::max(),
+                                   -1.}};
+    for (const auto &[index, point] : support_points)
+      if (locally_owned_dofs.is_element(index) && is_pressure_dof[index] &&
+          std::abs(point[1] - top) < 1e-9 * tank.box().side_length(1))
+        {
+          const double distance = point.distance(target);
+          if (distance < best[0] || (distance == best[0] && point[0] < best[1]))
+            best = {{distance, point[0], double(index)}};
+        }
+    for (const auto &c : Utilities::MPI::all_gather(mpi_communicator, best))
+      if (c[0] < best[0] || (c[0] == best[0] && c[1] < best[1]))
+        best = c;
+    const auto pinned = static_cast<types::global_dof_index>(best[2]);
+
+    // (2.23): no-slip walls. The constraints hold for the Newton increments
+    // (the acceleration and the pressure change), so they are homogeneous.
+    constraints.clear();
+    constraints.reinit(locally_relevant_dofs);
+    DoFTools::make_hanging_node_constraints(dof_handler, constraints);
+    for (const auto id : triangulation.get_boundary_ids())
+      VectorTools::interpolate_boundary_values(dof_handler,
+                                               id,
+                                               Functions::ZeroFunction<dim>(
+                                                 dim + 1),
+                                               constraints,
+                                               fe.component_mask(velocities));
+    if (locally_relevant_dofs.is_element(pinned))
+      constraints.add_line(pinned);
+    constraints.close();
+
+    DynamicSparsityPattern dsp(locally_relevant_dofs);
+    DoFTools::make_sparsity_pattern(dof_handler, dsp, constraints, false);
+    SparsityTools::distribute_sparsity_pattern(dsp,
+                                               locally_owned_dofs,
+                                               mpi_communicator,
+                                               locally_relevant_dofs);
+    system_matrix.reinit(locally_owned_dofs,
+                         locally_owned_dofs,
+                         dsp,
+                         mpi_communicator);
+    system_rhs.reinit(locally_owned_dofs, mpi_communicator);
+    solution.reinit(locally_owned_dofs, mpi_communicator);
+    rate.reinit(locally_owned_dofs, mpi_communicator);
+    ghosted_solution.reinit(locally_owned_dofs,
+                            locally_relevant_dofs,
+                            mpi_communicator);
+    ghosted_rate.reinit(locally_owned_dofs,
+                        locally_relevant_dofs,
+                        mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  types::global_dof_index
+  SloshingProblem<dim>::n_dofs() const
+  {
+    return dof_handler.n_dofs();
+  }
+
+
+
+  template <int dim>
+  double
+  SloshingProblem<dim>::base_acceleration(const double time) const
+  {
+    const double omega = 2 * numbers::PI * parameters.excitation_frequency;
+    return -parameters.excitation_amplitude * omega * omega *
+           std::sin(omega * time);
+  }
+
+
+
+  template <int dim>
+  void
+  SloshingProblem<dim>::assemble_system(
+    const double                       time,
+    const double                       time_step,
+    const std::vector<double>         &volume_fraction,
+    const std::vector<Tensor<1, dim>> &cell_force)
+  {
+    system_matrix = 0;
+    system_rhs    = 0;
+    const QGauss<dim>   quadrature(2);
+    FEValues<dim>       fe_values(fe,
+                            quadrature,
+                            update_values | update_gradients |
+                              update_JxW_values);
+    const unsigned int  n_q      = quadrature.size();
+    const unsigned int  n_dofs   = fe.n_dofs_per_cell();
+    const double        beta_dt  = parameters.integration_parameter * time_step;
+    const FEValuesExtractors::Vector velocities(0);
+    const FEValuesExtractors::Scalar pressure(dim);
+
+    FullMatrix<double>                   cell_matrix(n_dofs, n_dofs);
+    Vector<double>                       cell_rhs(n_dofs);
+    std::vector<types::global_dof_index> dof_indices(n_dofs);
+    std::vector<Tensor<1, dim>>          V(n_q), A(n_q), grad_p(n_q);
+    std::vector<Tensor<2, dim>>          grad_V(n_q);
+    std::vector<double>                  p(n_q), div_V(n_q);
+    std::vector<Tensor<1, dim>>          phi_u(n_dofs), grad_phi_p(n_dofs);
+    std::vector<Tensor<2, dim>>          grad_phi_u(n_dofs);
+    std::vector<SymmetricTensor<2, dim>> sym_grad_phi_u(n_dofs);
+    std::vector<double>                  div_phi_u(n_dofs), phi_p(n_dofs);
+
+    Tensor<1, dim> acceleration_field;
+    acceleration_field[1] = -parameters.gravity;
+    acceleration_field[0] = -base_acceleration(time + time_step);
+
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          cell_matrix = 0;
+          cell_rhs    = 0;
+          const unsigned int c = tank.index_of(cell->center());
+          // (2.38)-(2.39): the cell's mixture density and viscosity.
+          const double f   = std::clamp(volume_fraction[c], 0., 1.);
+          const double rho = f * materials.ferrofluid_density +
+                             (1 - f) * materials.gas_density;
+          const double eta = f * materials.ferrofluid_viscosity +
+                             (1 - f) * materials.gas_viscosity;
+          const double   nu    = eta / rho;
+          Tensor<1, dim> force = rho * acceleration_field;
+          if (!cell_force.empty())
+            force += cell_force[c];
+
+          fe_values[velocities].get_function_values(ghosted_solution, V);
+          fe_values[velocities].get_function_gradients(ghosted_solution,
+                                                       grad_V);
+          fe_values[velocities].get_function_divergences(ghosted_solution,
+                                                         div_V);
+          fe_values[velocities].get_function_values(ghosted_rate, A);
+          fe_values[pressure].get_function_values(ghosted_solution, p);
+          fe_values[pressure].get_function_gradients(ghosted_solution, grad_p);
+
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              for (unsigned int k = 0; k < n_dofs; ++k)
+                {
+                  phi_u[k]          = fe_values[velocities].value(k, q);
+                  grad_phi_u[k]     = fe_values[velocities].gradient(k, q);
+                  sym_grad_phi_u[k] = fe_values[velocities].symmetric_gradient(k, q);
+                  div_phi_u[k]      = fe_values[velocities].divergence(k, q);
+                  phi_p[k]          = fe_values[pressure].value(k, q);
+                  grad_phi_p[k]     = fe_values[pressure].gradient(k, q);
+                }
+
+              // (2.40)-(2.45), with the element length (2.43) from the
+              // scalar shape functions of one velocity component.
+              const double speed = V[q].norm();
+              double       h     = cell->diameter() / std::sqrt(double(dim));
+              if (speed > 1e-12)
+                {
+                  double sum = 0;
+                  for (unsigned int k = 0; k < n_dofs; ++k)
+                    if (fe.system_to_component_index(k).first == 0)
+                      sum += std::abs(V[q] * fe_values.shape_grad(k, q));
+                  if (sum > 0)
+                    h = 2 * speed / sum;
+                }
+              const double tau =
+                1. / std::sqrt(std::pow(2. / time_step, 2) +
+                               std::pow(2. * speed / h, 2) +
+                               std::pow(4. * nu / (h * h), 2));
+              const double reynolds = speed * h / (2 * nu);
+              const double tau_lsic =
+                0.5 * h * speed * (reynolds <= 3 ? reynolds / 3 : 1.);
+
+              const Tensor<1, dim> convection = grad_V[q] * V[q];
+              const Tensor<1, dim> inertia    = rho * (A[q] + convection);
+              // Strong momentum residual; the viscous term vanishes for Q1.
+              const Tensor<1, dim> strong = inertia + grad_p[q] - force;
+              const SymmetricTensor<2, dim> strain = symmetrize(grad_V[q]);
+              const double                  JxW    = fe_values.JxW(q);
+
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                {
+                  const Tensor<1, dim> supg_test = grad_phi_u[i] * V[q];
+                  const double residual =
+                    phi_u[i] * (inertia - force) - p[q] * div_phi_u[i] +
+                    2 * eta * (sym_grad_phi_u[i] * strain) +
+                    phi_p[i] * div_V[q] + tau * (supg_test * strong) +
+                    tau / rho * (grad_phi_p[i] * strong) +
+                    tau_lsic * rho * div_phi_u[i] * div_V[q];
+                  cell_rhs(i) -= residual * JxW;
+
+                  for (unsigned int j = 0; j < n_dofs; ++j)
+                    {
+                      // Increments: the acceleration (velocity DoFs, with
+                      // dv = beta dt da) and the pressure.
+                      const Tensor<1, dim> d_velocity = beta_dt * phi_u[j];
+                      const Tensor<1, dim> d_inertia =
+                        rho * phi_u[j] +
+                        rho * beta_dt *
+                          (grad_phi_u[j] * V[q] + grad_V[q] * phi_u[j]);
+                      const Tensor<1, dim> d_strong = d_inertia + grad_phi_p[j];
+                      const double         d_div    = beta_dt * div_phi_u[j];
+                      const double         entry =
+                        phi_u[i] * d_inertia - phi_p[j] * div_phi_u[i] +
+                        2 * eta * beta_dt *
+                          (sym_grad_phi_u[i] * sym_grad_phi_u[j]) +
+                        phi_p[i] * d_div + tau * (supg_test * d_strong) +
+                        tau * ((grad_phi_u[i] * d_velocity) * strong) +
+                        tau / rho * (grad_phi_p[i] * d_strong) +
+                        tau_lsic * rho * div_phi_u[i] * d_div;
+                      cell_matrix(i, j) += entry * JxW;
+                    }
+                }
+            }
+          cell->get_dof_indices(dof_indices);
+          constraints.distribute_local_to_global(
+            cell_matrix, cell_rhs, dof_indices, system_matrix, system_rhs);
+        }
+    system_matrix.compress(VectorOperation::add);
+    system_rhs.compress(VectorOperation::add);
+  }
+
+
+
+  template <int dim>
+  double
+  SloshingProblem<dim>::advance(const double                       time,
+                                const double                       time_step,
+                                const std::vector<double>         &volume_fraction,
+                                const std::vector<Tensor<1, dim>> &cell_force)
+  {
+    const double beta = parameters.integration_parameter;
+    // Predictor (87)-(90).
+    for (const auto index : locally_owned_dofs)
+      {
+        solution[index] += time_step * (1 - beta) * rate[index];
+        rate[index] = 0;
+      }
+    solution.compress(VectorOperation::insert);
+    rate.compress(VectorOperation::insert);
+
+    TrilinosWrappers::MPI::Vector increment(locally_owned_dofs,
+                                            mpi_communicator);
+    double relative_correction = 0;
+    for (unsigned int iteration = 0;
+         iteration < parameters.nonlinear_iterations;
+         ++iteration)
+      {
+        ghosted_solution = solution;
+        ghosted_rate     = rate;
+        assemble_system(time, time_step, volume_fraction, cell_force);
+        SolverControl                  control(1, 0);
+        TrilinosWrappers::SolverDirect solver(control);
+        solver.solve(system_matrix, increment, system_rhs);
+        constraints.distribute(increment);
+        // Correctors (91)-(94).
+        double correction = 0, size = 0;
+        for (const auto index : locally_owned_dofs)
+          if (is_pressure_dof[index])
+            {
+              solution[index] += increment[index];
+              rate[index] += increment[index] / (beta * time_step);
+            }
+          else
+            {
+              solution[index] += beta * time_step * increment[index];
+              rate[index] += increment[index];
+              correction += increment[index] * increment[index];
+              size += rate[index] * rate[index];
+            }
+        solution.compress(VectorOperation::insert);
+        rate.compress(VectorOperation::insert);
+        correction          = Utilities::MPI::sum(correction, mpi_communicator);
+        size                = Utilities::MPI::sum(size, mpi_communicator);
+        relative_correction = std::sqrt(correction / std::max(size, 1e-300));
+      }
+    ghosted_solution = solution;
+    ghosted_rate     = rate;
+    return relative_correction;
+  }
+
+
+
+  template <int dim>
+  std::vector<Tensor<1, dim>>
+  SloshingProblem<dim>::vertex_velocities() const
+  {
+    const unsigned int nx = tank.n_cells(0), ny = tank.n_cells(1);
+    const Point<dim>   lower = tank.box().get_boundary_points().first;
+    std::vector<double> values(dim * (nx + 1) * (ny + 1), 0.);
+    std::vector<double> counts((nx + 1) * (ny + 1), 0.);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const unsigned int v : cell->vertex_indices())
+          {
+            const Point<dim> x = cell->vertex(v);
+            const unsigned int i = static_cast<unsigned int>(
+              std::lround((x[0] - lower[0]) / tank.cell_size(0)));
+            const unsigned int j = static_cast<unsigned int>(
+              std::lround((x[1] - lower[1]) / tank.cell_size(1)));
+            const unsigned int k = i + (nx + 1) * j;
+            for (unsigned int d = 0; d < dim; ++d)
+              values[dim * k + d] +=
+                ghosted_solution[cell->vertex_dof_index(v, d)];
+            counts[k] += 1;
+          }
+    Utilities::MPI::sum(values, mpi_communicator, values);
+    Utilities::MPI::sum(counts, mpi_communicator, counts);
+    std::vector<Tensor<1, dim>> velocity(counts.size());
+    for (unsigned int k = 0; k < counts.size(); ++k)
+      for (unsigned int d = 0; d < dim; ++d)
+        velocity[k][d] = counts[k] > 0 ? values[dim * k + d] / counts[k] : 0.;
+    return velocity;
+  }
+
+
+
+  template <int dim>
+  double
+  SloshingProblem<dim>::max_velocity() const
+  {
+    double maximum = 0;
+    for (const auto &v : vertex_velocities())
+      maximum = std::max(maximum, v.norm());
+    return maximum;
+  }
+
+
+
+  template <int dim>
+  void
+  SloshingProblem<dim>::attach_output(DataOut<dim> &data_out) const
+  {
+    std::vector<std::string> names(dim, "velocity");
+    names.emplace_back("pressure");
+    std::vector<DataComponentInterpretation::DataComponentInterpretation>
+      interpretation(dim,
+                     DataComponentInterpretation::component_is_part_of_vector);
+    interpretation.push_back(DataComponentInterpretation::component_is_scalar);
+    data_out.add_data_vector(dof_handler,
+                             ghosted_solution,
+                             names,
+                             interpretation);
+  }
+
+
+
+  template class SloshingProblem<2>;
+  template class SloshingProblem<3>;
+} // namespace ferroslosh

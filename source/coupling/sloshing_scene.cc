@@ -158,6 +158,7 @@ namespace ferroslosh
         {
           TimerOutput::Scope scope(timer, "interface: advection");
           transfer_velocity_to_interface<dim>(tank, vertex_velocity, faces);
+          interface->make_divergence_free(faces);
           AssertThrow(interface->courant_number(faces, dt) <= 1.,
                       ExcMessage("The VOF Courant number exceeds 1 at t = " +
                                  number_to_string(time) + " s."));

@@ -3,6 +3,11 @@
 
 #include <deal.II/base/exceptions.h>
 
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/vector.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -57,6 +62,89 @@ namespace ferroslosh
     line_constant.assign(tank.n_cells(), 0.);
     curvature.assign(tank.n_cells(), 0.);
     active.assign(tank.n_cells(), 0);
+  }
+
+
+
+  template <int dim>
+  InterfaceTracker<dim>::~InterfaceTracker() = default;
+
+
+
+  template <int dim>
+  double
+  InterfaceTracker<dim>::make_divergence_free(FaceVelocities &faces)
+  {
+    const unsigned int n = nx * ny;
+    if (!cell_laplacian)
+      {
+        // The 5-point Laplacian with no flux through the walls; cell 0's
+        // equation (implied by the others in a closed tank) pins phi.
+        DynamicSparsityPattern dsp(n, n);
+        for (unsigned int c = 0; c < n; ++c)
+          {
+            dsp.add(c, c);
+            const unsigned int i = c % nx, j = c / nx;
+            if (c == 0)
+              continue;
+            if (i > 0)
+              dsp.add(c, c - 1);
+            if (i + 1 < nx)
+              dsp.add(c, c + 1);
+            if (j > 0)
+              dsp.add(c, c - nx);
+            if (j + 1 < ny)
+              dsp.add(c, c + nx);
+          }
+        SparsityPattern pattern;
+        pattern.copy_from(dsp);
+        SparseMatrix<double> matrix(pattern);
+        const double         wx = dy / dx, wy = dx / dy;
+        for (unsigned int c = 0; c < n; ++c)
+          {
+            if (c == 0)
+              {
+                matrix.set(0, 0, wx + wy);
+                continue;
+              }
+            const unsigned int i = c % nx, j = c / nx;
+            const auto         link = [&](const unsigned int k, const double w) {
+              matrix.add(c, c, w);
+              matrix.add(c, k, -w);
+            };
+            if (i > 0)
+              link(c - 1, wx);
+            if (i + 1 < nx)
+              link(c + 1, wx);
+            if (j > 0)
+              link(c - nx, wy);
+            if (j + 1 < ny)
+              link(c + nx, wy);
+          }
+        cell_laplacian = std::make_unique<SparseDirectUMFPACK>();
+        cell_laplacian->initialize(matrix);
+      }
+
+    auto &u = faces.normal[0];
+    auto &v = faces.normal[1];
+    Vector<double> phi(n);
+    double         largest = 0;
+    for (unsigned int c = 0; c < n; ++c)
+      {
+        const unsigned int i = c % nx, j = c / nx;
+        const double       outflow = (u[i + 1 + (nx + 1) * j] - u[i + (nx + 1) * j]) * dy +
+                               (v[i + nx * (j + 1)] - v[i + nx * j]) * dx;
+        largest = std::max(largest, std::abs(outflow));
+        phi[c]  = c == 0 ? 0. : -outflow;
+      }
+    cell_laplacian->solve(phi);
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 1; i < nx; ++i)
+        u[i + (nx + 1) * j] -= (phi[i + nx * j] - phi[i - 1 + nx * j]) / dx;
+    for (unsigned int j = 1; j < ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        v[i + nx * j] -= (phi[i + nx * j] - phi[i + nx * (j - 1)]) / dy;
+    return largest;
   }
 
 

@@ -21,6 +21,12 @@ namespace ferroslosh
                       Patterns::Integer(),
                       "Newton iterations per time step (Eqs. 99-100), >= 2 "
                       "(the first one starts from a zero acceleration).");
+    prm.declare_entry("Linear solver",
+                      defaults.linear_solver,
+                      Patterns::Selection("direct|gmres"),
+                      "Solver of each Newton correction: direct (Trilinos "
+                      "Amesos KLU) or gmres (ILU(2)-preconditioned, faster "
+                      "on large tanks).");
     prm.declare_entry("Gravity",
                       number_to_string(defaults.gravity),
                       Patterns::Double(),
@@ -54,6 +60,7 @@ namespace ferroslosh
     prm.enter_subsection("Flow");
     integration_parameter = prm.get_double("Integration parameter");
     nonlinear_iterations  = prm.get_integer("Nonlinear iterations");
+    linear_solver         = prm.get("Linear solver");
     gravity               = prm.get_double("Gravity");
     probes                = prm.get("Probe positions");
     prm.leave_subsection();

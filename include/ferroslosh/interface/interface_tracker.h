@@ -7,8 +7,14 @@
 #include <deal.II/base/tensor.h>
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
+
+namespace dealii
+{
+  class SparseDirectUMFPACK;
+}
 
 namespace ferroslosh
 {
@@ -83,6 +89,7 @@ namespace ferroslosh
     InterfaceTracker(const TankBlock<dim> &tank,
                      const std::string    &normal_method = "youngs",
                      const std::string &curvature_method = "height function");
+    ~InterfaceTracker();
 
     void
     set_volume_fractions(const std::vector<double> &volume_fraction);
@@ -105,6 +112,18 @@ namespace ferroslosh
     void
     interpolate_stream_function(const Function<dim> &stream_function,
                                 FaceVelocities      &face_velocities) const;
+
+    /**
+     * Project face velocities of a closed tank onto discretely
+     * divergence-free ones: u_f -= (phi_R - phi_L) / h with the cell
+     * potential phi of the finite-volume Poisson problem sum_f (u_f.n -
+     * dphi/dn) |f| = 0 (no flux through the walls, factorised once). The
+     * flow solver's velocities satisfy continuity only weakly; with the
+     * projected fluxes the split advection conserves the volume to
+     * round-off. Returns the largest |div u| |K| before the projection.
+     */
+    double
+    make_divergence_free(FaceVelocities &face_velocities);
 
     /** max over faces of |u| dt / h. */
     double
@@ -221,6 +240,7 @@ namespace ferroslosh
     std::vector<double>         face_flux;
     std::vector<unsigned char>  active;
     unsigned int                step_parity;
+    std::unique_ptr<SparseDirectUMFPACK> cell_laplacian;
   };
 } // namespace ferroslosh
 

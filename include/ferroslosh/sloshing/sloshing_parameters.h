@@ -18,6 +18,8 @@ namespace ferroslosh
     double integration_parameter = 0.5;
     /** Newton iterations per step (Eqs. 99-100), >= 2. */
     unsigned int nonlinear_iterations = 2;
+    /** direct (Amesos KLU) or gmres (ILU(2) preconditioned). */
+    std::string linear_solver = "direct";
     /** Gravitational acceleration (m/s^2), along -y. */
     double gravity = 9.81;
     /** x positions (m) of the free-surface probes of probes.csv. */

@@ -102,20 +102,19 @@ namespace
                           std::log(previous_linf / linf_mean) /
                             std::log(n / (n == 40 ? 25. : n / 2.)));
           }
-        std::printf(
-          "%8.1f %6u %11.3e %11.3e %11.3e %8s %8s  %u/%u/%u/%u/%u\n",
-          radius * n,
-          n,
-          l2_mean,
-          linf_mean,
-          linf_max,
-          order_l2,
-          order_linf,
-          counts[0],
-          counts[1],
-          counts[2],
-          counts[3],
-          counts[4]);
+        std::printf("%8.1f %6u %11.3e %11.3e %11.3e %8s %8s  %u/%u/%u/%u/%u\n",
+                    radius * n,
+                    n,
+                    l2_mean,
+                    linf_mean,
+                    linf_max,
+                    order_l2,
+                    order_linf,
+                    counts[0],
+                    counts[1],
+                    counts[2],
+                    counts[3],
+                    counts[4]);
         previous_l2   = l2_mean;
         previous_linf = linf_mean;
       }

@@ -67,10 +67,14 @@ namespace ferroslosh
     // The physics combinations this version provides: magnetics (the
     // static field), interface (VOF with a prescribed velocity), and flow
     // with interface (sloshing), with or without surface tension.
-    const std::vector<std::string> available = {
-      "magnetics", "flow", "interface", "surface tension"};
+    const std::vector<std::string> available    = {"magnetics",
+                                                   "flow",
+                                                   "interface",
+                                                   "surface tension"};
     const std::vector<std::string> combinations = {
-      "magnetics", "interface", "flow, interface",
+      "magnetics",
+      "interface",
+      "flow, interface",
       "flow, interface, surface tension"};
     if (scene.physics.empty())
       throw InputError("The entry <Scene/Physics> is empty; name one of: " +

@@ -22,9 +22,9 @@ namespace ferroslosh
     template <int dim>
     void
     transfer_velocity_to_interface(
-      const TankBlock<dim>                              &tank,
-      const std::vector<Tensor<1, dim>>                 &vertex_velocity,
-      typename InterfaceTracker<dim>::FaceVelocities    &faces)
+      const TankBlock<dim>                           &tank,
+      const std::vector<Tensor<1, dim>>              &vertex_velocity,
+      typename InterfaceTracker<dim>::FaceVelocities &faces)
     {
       const unsigned int nx = tank.n_cells(0), ny = tank.n_cells(1);
       const auto vertex = [&](const unsigned int i, const unsigned int j) {
@@ -63,8 +63,11 @@ namespace ferroslosh
     interface->set_volume_fractions(initial);
     const double initial_volume = interface->volume();
 
-    sloshing = std::make_unique<SloshingProblem<dim>>(
-      mpi_communicator, triangulation, tank, materials, parameters.flow);
+    sloshing = std::make_unique<SloshingProblem<dim>>(mpi_communicator,
+                                                      triangulation,
+                                                      tank,
+                                                      materials,
+                                                      parameters.flow);
     {
       TimerOutput::Scope scope(timer, "flow: setup");
       sloshing->setup_dofs();
@@ -84,9 +87,9 @@ namespace ferroslosh
     const double              y0     = tank.box().lower_bound(1);
     std::vector<unsigned int> columns;
     for (const double x : probes)
-      columns.push_back(std::min<unsigned int>(
-        static_cast<unsigned int>((x - x0) / tank.cell_size(0)),
-        tank.n_cells(0) - 1));
+      columns.push_back(std::min<unsigned int>(static_cast<unsigned int>(
+                                                 (x - x0) / tank.cell_size(0)),
+                                               tank.n_cells(0) - 1));
     std::ostringstream probe_csv;
     probe_csv << "# free-surface elevation (m, from the tank floor) at the "
                  "probe x positions (m), from the column sums of f\nt";
@@ -112,15 +115,15 @@ namespace ferroslosh
     // The capillary time-step limit (Brackbill et al.).
     const double capillary_step =
       capillarity && materials.surface_tension > 0 ?
-        std::sqrt((materials.ferrofluid_density + materials.gas_density) *
-                  h * h * h / (4 * numbers::PI * materials.surface_tension)) :
+        std::sqrt((materials.ferrofluid_density + materials.gas_density) * h *
+                  h * h / (4 * numbers::PI * materials.surface_tension)) :
         std::numeric_limits<double>::max();
 
     const bool   graphics = parameters.output.write_graphics;
     double       time = 0, max_volume_error = 0, f_min = 1, f_max = 0;
     double       max_velocity_run = 0;
-    unsigned int step = 0;
-    const auto   track = [&]() {
+    unsigned int step             = 0;
+    const auto   track            = [&]() {
       for (const double f : interface->get_volume_fractions())
         {
           f_min = std::min(f_min, f);
@@ -136,9 +139,9 @@ namespace ferroslosh
     if (graphics)
       write_interface_graphics(0, 0.);
 
-    auto         faces       = interface->make_face_velocities();
-    const double end_time    = tp.end_time;
-    double       next_report = 0.1 * end_time;
+    auto                        faces       = interface->make_face_velocities();
+    const double                end_time    = tp.end_time;
+    double                      next_report = 0.1 * end_time;
     std::vector<Tensor<1, dim>> force;
     while (time < end_time * (1 - 1e-12))
       {
@@ -146,8 +149,8 @@ namespace ferroslosh
         double     speed           = 0;
         for (const auto &v : vertex_velocity)
           speed = std::max(speed, v.norm());
-        double dt = std::min({tp.maximum_time_step, end_time - time,
-                              capillary_step});
+        double dt =
+          std::min({tp.maximum_time_step, end_time - time, capillary_step});
         if (speed > 0)
           dt = std::min(dt, tp.courant_number * h / speed);
         if (end_time - (time + dt) < 1e-12 * end_time)
@@ -172,8 +175,7 @@ namespace ferroslosh
           }
         {
           TimerOutput::Scope scope(timer, "flow: step");
-          sloshing->advance(
-            time, dt, interface->get_volume_fractions(), force);
+          sloshing->advance(time, dt, interface->get_volume_fractions(), force);
         }
         time += dt;
         ++step;
@@ -205,8 +207,8 @@ namespace ferroslosh
       writer.write_text_file("probes.csv", probe_csv.str());
 
     const double final_velocity = sloshing->max_velocity();
-    pcout << "Steps: " << step << ", end time " << std::setprecision(8)
-          << time << " s" << std::endl
+    pcout << "Steps: " << step << ", end time " << std::setprecision(8) << time
+          << " s" << std::endl
           << "max_velocity = " << std::scientific << std::setprecision(3)
           << final_velocity << " m/s at the end, " << max_velocity_run
           << " m/s over the run" << std::endl
@@ -237,6 +239,8 @@ namespace ferroslosh
 
 
 
-  template void CoupledHarvester<2>::run_sloshing_scene();
-  template void CoupledHarvester<3>::run_sloshing_scene();
+  template void
+  CoupledHarvester<2>::run_sloshing_scene();
+  template void
+  CoupledHarvester<3>::run_sloshing_scene();
 } // namespace ferroslosh

@@ -108,7 +108,7 @@ namespace ferroslosh
                 continue;
               }
             const unsigned int i = c % nx, j = c / nx;
-            const auto         link = [&](const unsigned int k, const double w) {
+            const auto link = [&](const unsigned int k, const double w) {
               matrix.add(c, c, w);
               matrix.add(c, k, -w);
             };
@@ -125,15 +125,16 @@ namespace ferroslosh
         cell_laplacian->initialize(matrix);
       }
 
-    auto &u = faces.normal[0];
-    auto &v = faces.normal[1];
+    auto          &u = faces.normal[0];
+    auto          &v = faces.normal[1];
     Vector<double> phi(n);
     double         largest = 0;
     for (unsigned int c = 0; c < n; ++c)
       {
         const unsigned int i = c % nx, j = c / nx;
-        const double       outflow = (u[i + 1 + (nx + 1) * j] - u[i + (nx + 1) * j]) * dy +
-                               (v[i + nx * (j + 1)] - v[i + nx * j]) * dx;
+        const double       outflow =
+          (u[i + 1 + (nx + 1) * j] - u[i + (nx + 1) * j]) * dy +
+          (v[i + nx * (j + 1)] - v[i + nx * j]) * dx;
         largest = std::max(largest, std::abs(outflow));
         phi[c]  = c == 0 ? 0. : -outflow;
       }

@@ -102,7 +102,7 @@ namespace ferroslosh
       {
         try
           {
-            std::size_t used  = 0;
+            std::size_t  used = 0;
             const double x    = std::stod(item, &used);
             if (used != item.size())
               throw std::invalid_argument(item);

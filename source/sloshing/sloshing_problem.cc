@@ -2,17 +2,17 @@
 
 #include <deal.II/base/quadrature_lib.h>
 
-#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+
 #include <deal.II/dofs/dof_renumbering.h>
+#include <deal.II/dofs/dof_tools.h>
 
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
-
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
-#include <deal.II/lac/sparsity_tools.h>
-#include <deal.II/lac/trilinos_solver.h>
-#include <deal.II/lac/trilinos_precondition.h>
 
 #include <deal.II/numerics/vector_tools.h>
 
@@ -64,9 +64,9 @@ namespace ferroslosh
     DoFTools::map_dofs_to_support_points(MappingQ1<dim>(),
                                          dof_handler,
                                          support_points);
-    const double top    = tank.box().upper_bound(1);
-    Point<dim>   target = tank.box().center();
-    target[1]           = top;
+    const double top           = tank.box().upper_bound(1);
+    Point<dim>   target        = tank.box().center();
+    target[1]                  = top;
     std::array<double, 3> best = {{std::numeric_limits<double>::max(),
                                    std::numeric_limits<double>::max(),
                                    -1.}};
@@ -152,14 +152,14 @@ namespace ferroslosh
   {
     system_matrix = 0;
     system_rhs    = 0;
-    const QGauss<dim>   quadrature(2);
-    FEValues<dim>       fe_values(fe,
+    const QGauss<dim>  quadrature(2);
+    FEValues<dim>      fe_values(fe,
                             quadrature,
                             update_values | update_gradients |
                               update_JxW_values);
-    const unsigned int  n_q      = quadrature.size();
-    const unsigned int  n_dofs   = fe.n_dofs_per_cell();
-    const double        beta_dt  = parameters.integration_parameter * time_step;
+    const unsigned int n_q     = quadrature.size();
+    const unsigned int n_dofs  = fe.n_dofs_per_cell();
+    const double       beta_dt = parameters.integration_parameter * time_step;
     const FEValuesExtractors::Vector velocities(0);
     const FEValuesExtractors::Scalar pressure(dim);
 
@@ -173,7 +173,7 @@ namespace ferroslosh
     std::vector<Tensor<2, dim>>          grad_phi_u(n_dofs);
     std::vector<SymmetricTensor<2, dim>> sym_grad_phi_u(n_dofs);
     std::vector<double>                  div_phi_u(n_dofs), phi_p(n_dofs);
-    std::vector<Tensor<1, dim>> d_inertia(n_dofs), d_strong(n_dofs),
+    std::vector<Tensor<1, dim>>          d_inertia(n_dofs), d_strong(n_dofs),
       supg_test(n_dofs), supg_linear(n_dofs);
     std::vector<double> d_div(n_dofs);
 
@@ -185,13 +185,13 @@ namespace ferroslosh
       if (cell->is_locally_owned())
         {
           fe_values.reinit(cell);
-          cell_matrix = 0;
-          cell_rhs    = 0;
+          cell_matrix          = 0;
+          cell_rhs             = 0;
           const unsigned int c = tank.index_of(cell->center());
           // (2.38)-(2.39): the cell's mixture density and viscosity.
-          const double f   = std::clamp(volume_fraction[c], 0., 1.);
-          const double rho = f * materials.ferrofluid_density +
-                             (1 - f) * materials.gas_density;
+          const double f = std::clamp(volume_fraction[c], 0., 1.);
+          const double rho =
+            f * materials.ferrofluid_density + (1 - f) * materials.gas_density;
           const double eta = f * materials.ferrofluid_viscosity +
                              (1 - f) * materials.gas_viscosity;
           const double   nu    = eta / rho;
@@ -212,12 +212,13 @@ namespace ferroslosh
             {
               for (unsigned int k = 0; k < n_dofs; ++k)
                 {
-                  phi_u[k]          = fe_values[velocities].value(k, q);
-                  grad_phi_u[k]     = fe_values[velocities].gradient(k, q);
-                  sym_grad_phi_u[k] = fe_values[velocities].symmetric_gradient(k, q);
-                  div_phi_u[k]      = fe_values[velocities].divergence(k, q);
-                  phi_p[k]          = fe_values[pressure].value(k, q);
-                  grad_phi_p[k]     = fe_values[pressure].gradient(k, q);
+                  phi_u[k]      = fe_values[velocities].value(k, q);
+                  grad_phi_u[k] = fe_values[velocities].gradient(k, q);
+                  sym_grad_phi_u[k] =
+                    fe_values[velocities].symmetric_gradient(k, q);
+                  div_phi_u[k]  = fe_values[velocities].divergence(k, q);
+                  phi_p[k]      = fe_values[pressure].value(k, q);
+                  grad_phi_p[k] = fe_values[pressure].gradient(k, q);
                 }
 
               // (2.40)-(2.45), with the element length (2.43) from the
@@ -233,10 +234,9 @@ namespace ferroslosh
                   if (sum > 0)
                     h = 2 * speed / sum;
                 }
-              const double tau =
-                1. / std::sqrt(std::pow(2. / time_step, 2) +
-                               std::pow(2. * speed / h, 2) +
-                               std::pow(4. * nu / (h * h), 2));
+              const double tau = 1. / std::sqrt(std::pow(2. / time_step, 2) +
+                                                std::pow(2. * speed / h, 2) +
+                                                std::pow(4. * nu / (h * h), 2));
               const double reynolds = speed * h / (2 * nu);
               const double tau_lsic =
                 0.5 * h * speed * (reynolds <= 3 ? reynolds / 3 : 1.);
@@ -252,15 +252,16 @@ namespace ferroslosh
               // (velocity DoFs, with dv = beta dt da) or the pressure.
               for (unsigned int j = 0; j < n_dofs; ++j)
                 {
-                  d_inertia[j] = rho * phi_u[j] +
-                                 rho * beta_dt *
-                                   (grad_phi_u[j] * V[q] + grad_V[q] * phi_u[j]);
-                  d_strong[j]   = d_inertia[j] + grad_phi_p[j];
-                  d_div[j]      = beta_dt * div_phi_u[j];
-                  supg_test[j]  = grad_phi_u[j] * V[q];
+                  d_inertia[j] = rho * phi_u[j] + rho * beta_dt *
+                                                    (grad_phi_u[j] * V[q] +
+                                                     grad_V[q] * phi_u[j]);
+                  d_strong[j]  = d_inertia[j] + grad_phi_p[j];
+                  d_div[j]     = beta_dt * div_phi_u[j];
+                  supg_test[j] = grad_phi_u[j] * V[q];
                   // tau ((grad w_i) dv_j) . r = (tau beta dt grad w_i^T r)
                   // . phi_j: the SUPG test function's own dependence on v.
-                  supg_linear[j] = tau * beta_dt * (transpose(grad_phi_u[j]) * strong);
+                  supg_linear[j] =
+                    tau * beta_dt * (transpose(grad_phi_u[j]) * strong);
                 }
               const double viscous = 2 * eta * beta_dt;
               const double lsic    = tau_lsic * rho;
@@ -292,8 +293,11 @@ namespace ferroslosh
                 }
             }
           cell->get_dof_indices(dof_indices);
-          constraints.distribute_local_to_global(
-            cell_matrix, cell_rhs, dof_indices, system_matrix, system_rhs);
+          constraints.distribute_local_to_global(cell_matrix,
+                                                 cell_rhs,
+                                                 dof_indices,
+                                                 system_matrix,
+                                                 system_rhs);
         }
     system_matrix.compress(VectorOperation::add);
     system_rhs.compress(VectorOperation::add);
@@ -303,9 +307,9 @@ namespace ferroslosh
 
   template <int dim>
   double
-  SloshingProblem<dim>::advance(const double                       time,
-                                const double                       time_step,
-                                const std::vector<double>         &volume_fraction,
+  SloshingProblem<dim>::advance(const double               time,
+                                const double               time_step,
+                                const std::vector<double> &volume_fraction,
                                 const std::vector<Tensor<1, dim>> &cell_force)
   {
     const double beta = parameters.integration_parameter;
@@ -320,7 +324,7 @@ namespace ferroslosh
 
     TrilinosWrappers::MPI::Vector increment(locally_owned_dofs,
                                             mpi_communicator);
-    double relative_correction = 0;
+    double                        relative_correction = 0;
     for (unsigned int iteration = 0;
          iteration < parameters.nonlinear_iterations;
          ++iteration)
@@ -336,9 +340,11 @@ namespace ferroslosh
             SolverControl control(1000, 1e-10 * system_rhs.l2_norm());
             TrilinosWrappers::PreconditionILU ilu;
             ilu.initialize(system_matrix,
-                           TrilinosWrappers::PreconditionILU::AdditionalData(2));
+                           TrilinosWrappers::PreconditionILU::AdditionalData(
+                             2));
             TrilinosWrappers::SolverGMRES gmres(
-              control, TrilinosWrappers::SolverGMRES::AdditionalData(false, 200));
+              control,
+              TrilinosWrappers::SolverGMRES::AdditionalData(false, 200));
             increment = 0;
             gmres.solve(system_matrix, increment, system_rhs, ilu);
           }
@@ -381,15 +387,15 @@ namespace ferroslosh
   std::vector<Tensor<1, dim>>
   SloshingProblem<dim>::vertex_velocities() const
   {
-    const unsigned int nx = tank.n_cells(0), ny = tank.n_cells(1);
-    const Point<dim>   lower = tank.box().get_boundary_points().first;
+    const unsigned int  nx = tank.n_cells(0), ny = tank.n_cells(1);
+    const Point<dim>    lower = tank.box().get_boundary_points().first;
     std::vector<double> values(dim * (nx + 1) * (ny + 1), 0.);
     std::vector<double> counts((nx + 1) * (ny + 1), 0.);
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         for (const unsigned int v : cell->vertex_indices())
           {
-            const Point<dim> x = cell->vertex(v);
+            const Point<dim>   x = cell->vertex(v);
             const unsigned int i = static_cast<unsigned int>(
               std::lround((x[0] - lower[0]) / tank.cell_size(0)));
             const unsigned int j = static_cast<unsigned int>(

@@ -232,14 +232,14 @@ namespace ferroslosh
     double                dx, dy;
     Tensor<1, 2>          origin;
 
-    std::vector<double>         volume_fraction;
-    std::vector<Tensor<1, dim>> normal;
-    std::vector<double>         line_constant;
-    std::vector<double>         curvature;
-    std::vector<Tensor<1, 2>>   curvature_location;
-    std::vector<double>         face_flux;
-    std::vector<unsigned char>  active;
-    unsigned int                step_parity;
+    std::vector<double>                  volume_fraction;
+    std::vector<Tensor<1, dim>>          normal;
+    std::vector<double>                  line_constant;
+    std::vector<double>                  curvature;
+    std::vector<Tensor<1, 2>>            curvature_location;
+    std::vector<double>                  face_flux;
+    std::vector<unsigned char>           active;
+    unsigned int                         step_parity;
     std::unique_ptr<SparseDirectUMFPACK> cell_laplacian;
   };
 } // namespace ferroslosh

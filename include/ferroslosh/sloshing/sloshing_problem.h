@@ -8,15 +8,15 @@
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/tensor.h>
 
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
 #include <deal.II/distributed/tria.h>
 
 #include <deal.II/dofs/dof_handler.h>
 
 #include <deal.II/fe/fe_system.h>
-
-#include <deal.II/lac/affine_constraints.h>
-#include <deal.II/lac/trilinos_sparse_matrix.h>
-#include <deal.II/lac/trilinos_vector.h>
 
 #include <deal.II/numerics/data_out.h>
 
@@ -46,11 +46,12 @@ namespace ferroslosh
   class SloshingProblem
   {
   public:
-    SloshingProblem(const MPI_Comm                             mpi_communicator,
-                    const parallel::distributed::Triangulation<dim> &triangulation,
-                    const TankBlock<dim>                      &tank,
-                    const MaterialParameters                  &materials,
-                    const SloshingParameters                  &parameters);
+    SloshingProblem(
+      const MPI_Comm                                   mpi_communicator,
+      const parallel::distributed::Triangulation<dim> &triangulation,
+      const TankBlock<dim>                            &tank,
+      const MaterialParameters                        &materials,
+      const SloshingParameters                        &parameters);
 
     void
     setup_dofs();

@@ -74,6 +74,7 @@ namespace ferroslosh
     const std::vector<std::string> combinations = {
       "magnetics",
       "interface",
+      "flow",
       "flow, interface",
       "flow, interface, surface tension"};
     if (scene.physics.empty())
@@ -107,6 +108,12 @@ namespace ferroslosh
     interface.parse_parameters(prm, scene.dimension);
     time.parse_parameters(prm);
     flow.parse_parameters(prm);
+    if (flow.periodic_x() && scene.has("interface"))
+      throw InputError("The entry <Flow/Boundary conditions> = <" +
+                       flow.boundary_conditions +
+                       "> is for scenes with <Scene/Physics> = flow (one "
+                       "fluid) in this version: the VOF tracker has closed "
+                       "walls.");
     for (const double x : flow.probe_positions())
       if (!(std::abs(x) <= 0.5 * geometry.tank_length))
         throw_out_of_range("Flow/Probe positions",

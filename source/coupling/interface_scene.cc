@@ -14,6 +14,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
 
 #include <deal.II/numerics/data_out.h>
 
@@ -73,11 +74,21 @@ namespace ferroslosh
     std::vector<unsigned int> repetitions(dim);
     for (unsigned int d = 0; d < dim; ++d)
       repetitions[d] = tank.n_cells(d);
+    // Colorized: boundary ids 0, 1 (x walls), 2, 3 (y walls).
     GridGenerator::subdivided_hyper_rectangle(
       triangulation,
       repetitions,
       tank.box().get_boundary_points().first,
-      tank.box().get_boundary_points().second);
+      tank.box().get_boundary_points().second,
+      true);
+    if (parameters.scene.has("flow") && parameters.flow.periodic_x())
+      {
+        std::vector<GridTools::PeriodicFacePair<
+          typename parallel::distributed::Triangulation<dim>::cell_iterator>>
+          pairs;
+        GridTools::collect_periodic_faces(triangulation, 0, 1, 0, pairs);
+        triangulation.add_periodicity(pairs);
+      }
     for (const auto &cell : triangulation.active_cell_iterators())
       cell->set_material_id(MaterialId::tank);
     pcout << "Mesh: the tank alone, " << triangulation.n_global_active_cells()
@@ -99,10 +110,20 @@ namespace ferroslosh
                                                   const double       time)
   {
     TimerOutput::Scope scope(timer, "output");
-    const auto        &f       = interface->get_volume_fractions();
-    const auto        &kappa   = interface->get_curvature();
-    const auto        &normals = interface->get_normals();
-    const auto         force =
+    if (!interface)
+      {
+        // A flow-only scene: velocity and pressure.
+        DataOut<dim> data_out;
+        data_out.attach_triangulation(triangulation);
+        sloshing->attach_output(data_out);
+        data_out.build_patches();
+        writer.write_solution(data_out, step, time);
+        return;
+      }
+    const auto &f       = interface->get_volume_fractions();
+    const auto &kappa   = interface->get_curvature();
+    const auto &normals = interface->get_normals();
+    const auto  force =
       interface->surface_tension_force(parameters.materials.surface_tension);
 
     const unsigned int n = triangulation.n_active_cells();

@@ -52,16 +52,22 @@ namespace ferroslosh
     const auto &tp          = parameters.time;
     const auto &materials   = parameters.materials;
     const bool  capillarity = parameters.scene.has("surface tension");
+    // Without the interface (Scene/Physics = flow) the tank is full of the
+    // ferrofluid: one fluid, f = 1 everywhere.
+    const bool has_interface = parameters.scene.has("interface");
 
-    std::vector<double> initial;
-    {
-      TimerOutput::Scope scope(timer, "initial fluid");
-      initial = initial_volume_fractions(tank, parameters.geometry);
-    }
-    interface =
-      std::make_unique<InterfaceTracker<dim>>(tank, ip.normal, ip.curvature);
-    interface->set_volume_fractions(initial);
-    const double initial_volume = interface->volume();
+    std::vector<double> initial(tank.n_cells(), 1.);
+    if (has_interface)
+      {
+        TimerOutput::Scope scope(timer, "initial fluid");
+        initial   = initial_volume_fractions(tank, parameters.geometry);
+        interface = std::make_unique<InterfaceTracker<dim>>(tank,
+                                                            ip.normal,
+                                                            ip.curvature);
+        interface->set_volume_fractions(initial);
+      }
+    const double initial_volume =
+      has_interface ? interface->volume() : tank.box().volume();
 
     sloshing = std::make_unique<SloshingProblem<dim>>(mpi_communicator,
                                                       triangulation,
@@ -84,7 +90,6 @@ namespace ferroslosh
     // Probes: the free-surface elevation from the column sums of f.
     const std::vector<double> probes = parameters.flow.probe_positions();
     const double              x0     = tank.box().lower_bound(0);
-    const double              y0     = tank.box().lower_bound(1);
     std::vector<unsigned int> columns;
     for (const double x : probes)
       columns.push_back(std::min<unsigned int>(static_cast<unsigned int>(
@@ -97,7 +102,7 @@ namespace ferroslosh
       probe_csv << ",x=" << x;
     probe_csv << '\n' << std::scientific << std::setprecision(10);
     const auto record_probes = [&](const double time) {
-      if (probes.empty())
+      if (probes.empty() || !has_interface)
         return;
       const auto &f = interface->get_volume_fractions();
       probe_csv << time;
@@ -124,6 +129,11 @@ namespace ferroslosh
     double       max_velocity_run = 0;
     unsigned int step             = 0;
     const auto   track            = [&]() {
+      if (!has_interface)
+        {
+          f_min = f_max = 1;
+          return;
+        }
       for (const double f : interface->get_volume_fractions())
         {
           f_min = std::min(f_min, f);
@@ -139,7 +149,9 @@ namespace ferroslosh
     if (graphics)
       write_interface_graphics(0, 0.);
 
-    auto                        faces       = interface->make_face_velocities();
+    auto                        faces       = has_interface ?
+                                                interface->make_face_velocities() :
+                                                typename InterfaceTracker<dim>::FaceVelocities();
     const double                end_time    = tp.end_time;
     double                      next_report = 0.1 * end_time;
     std::vector<Tensor<1, dim>> force;
@@ -158,15 +170,16 @@ namespace ferroslosh
 
         // Fig. 2.10: the interface moves with the last velocity, then the
         // surface tension of the new interface, then the flow.
-        {
-          TimerOutput::Scope scope(timer, "interface: advection");
-          transfer_velocity_to_interface<dim>(tank, vertex_velocity, faces);
-          interface->make_divergence_free(faces);
-          AssertThrow(interface->courant_number(faces, dt) <= 1.,
-                      ExcMessage("The VOF Courant number exceeds 1 at t = " +
-                                 number_to_string(time) + " s."));
-          interface->advance(faces, dt);
-        }
+        if (has_interface)
+          {
+            TimerOutput::Scope scope(timer, "interface: advection");
+            transfer_velocity_to_interface<dim>(tank, vertex_velocity, faces);
+            interface->make_divergence_free(faces);
+            AssertThrow(interface->courant_number(faces, dt) <= 1.,
+                        ExcMessage("The VOF Courant number exceeds 1 at t = " +
+                                   number_to_string(time) + " s."));
+            interface->advance(faces, dt);
+          }
         if (capillarity)
           {
             TimerOutput::Scope scope(timer, "interface: curvature");
@@ -175,7 +188,11 @@ namespace ferroslosh
           }
         {
           TimerOutput::Scope scope(timer, "flow: step");
-          sloshing->advance(time, dt, interface->get_volume_fractions(), force);
+          sloshing->advance(time,
+                            dt,
+                            has_interface ? interface->get_volume_fractions() :
+                                            initial,
+                            force);
         }
         time += dt;
         ++step;

@@ -27,6 +27,20 @@ namespace ferroslosh
                       "Solver of each Newton correction: direct (Trilinos "
                       "Amesos KLU) or gmres (ILU(2)-preconditioned, faster "
                       "on large tanks).");
+    prm.declare_entry("Boundary conditions",
+                      defaults.boundary_conditions,
+                      Patterns::Selection(
+                        "no-slip|periodic x, slip y|periodic x, no-slip y"),
+                      "no-slip: all walls (Eq. 2.23); periodic x, slip y: "
+                      "periodic in x, no penetration at the top and bottom "
+                      "(capillary wave); periodic x, no-slip y: a channel "
+                      "(Poiseuille). Periodic scenes are flow only for now.");
+    prm.declare_entry("Body acceleration",
+                      defaults.body_acceleration,
+                      Patterns::Anything(),
+                      "A constant acceleration 'ax, ay' (m/s^2) added to "
+                      "gravity, e.g. the pressure gradient of a channel "
+                      "flow divided by the density.");
     prm.declare_entry("Gravity",
                       number_to_string(defaults.gravity),
                       Patterns::Double(),
@@ -61,6 +75,8 @@ namespace ferroslosh
     integration_parameter = prm.get_double("Integration parameter");
     nonlinear_iterations  = prm.get_integer("Nonlinear iterations");
     linear_solver         = prm.get("Linear solver");
+    boundary_conditions   = prm.get("Boundary conditions");
+    body_acceleration     = prm.get("Body acceleration");
     gravity               = prm.get_double("Gravity");
     probes                = prm.get("Probe positions");
     prm.leave_subsection();
@@ -90,6 +106,44 @@ namespace ferroslosh
                          number_to_string(excitation_frequency),
                          "(0, inf) Hz");
     probe_positions();
+    body_acceleration_vector();
+  }
+
+
+
+  bool
+  SloshingParameters::periodic_x() const
+  {
+    return boundary_conditions != "no-slip";
+  }
+
+
+
+  std::vector<double>
+  SloshingParameters::body_acceleration_vector() const
+  {
+    const auto items = Utilities::split_string_list(body_acceleration, ',');
+    std::vector<double> values;
+    try
+      {
+        for (const auto &item : items)
+          {
+            std::size_t used = 0;
+            values.push_back(std::stod(item, &used));
+            if (used != item.size())
+              throw std::invalid_argument(item);
+          }
+      }
+    catch (const std::exception &)
+      {
+        values.clear();
+      }
+    if (values.size() != 2)
+      throw InputError("The entry <Flow/Body acceleration> = <" +
+                       body_acceleration +
+                       "> is not two comma-separated numbers 'ax, ay' "
+                       "(m/s^2).");
+    return values;
   }
 
 

@@ -10,6 +10,7 @@
 #include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
 
+#include <deal.II/fe/component_mask.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
@@ -88,13 +89,36 @@ namespace ferroslosh
     constraints.clear();
     constraints.reinit(locally_relevant_dofs);
     DoFTools::make_hanging_node_constraints(dof_handler, constraints);
-    for (const auto id : triangulation.get_boundary_ids())
-      VectorTools::interpolate_boundary_values(dof_handler,
-                                               id,
-                                               Functions::ZeroFunction<dim>(
-                                                 dim + 1),
-                                               constraints,
-                                               fe.component_mask(velocities));
+    if (parameters.periodic_x())
+      {
+        // Boundary ids of the colorized tank mesh: 0, 1 the x walls, 2, 3
+        // the y walls.
+        DoFTools::make_periodicity_constraints(dof_handler,
+                                               0,
+                                               1,
+                                               0,
+                                               constraints);
+        const FEValuesExtractors::Scalar normal_velocity(1);
+        const ComponentMask              mask =
+          parameters.boundary_conditions == "periodic x, slip y" ?
+                         fe.component_mask(normal_velocity) :
+                         fe.component_mask(velocities);
+        for (const types::boundary_id id : {2, 3})
+          VectorTools::interpolate_boundary_values(dof_handler,
+                                                   id,
+                                                   Functions::ZeroFunction<dim>(
+                                                     dim + 1),
+                                                   constraints,
+                                                   mask);
+      }
+    else
+      for (const auto id : triangulation.get_boundary_ids())
+        VectorTools::interpolate_boundary_values(dof_handler,
+                                                 id,
+                                                 Functions::ZeroFunction<dim>(
+                                                   dim + 1),
+                                                 constraints,
+                                                 fe.component_mask(velocities));
     if (locally_relevant_dofs.is_element(pinned))
       constraints.add_line(pinned);
     constraints.close();
@@ -178,8 +202,9 @@ namespace ferroslosh
     std::vector<double> d_div(n_dofs);
 
     Tensor<1, dim> acceleration_field;
-    acceleration_field[1] = -parameters.gravity;
-    acceleration_field[0] = -base_acceleration(time + time_step);
+    const auto     extra  = parameters.body_acceleration_vector();
+    acceleration_field[0] = extra[0] - base_acceleration(time + time_step);
+    acceleration_field[1] = extra[1] - parameters.gravity;
 
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -337,7 +362,10 @@ namespace ferroslosh
             // GMRES with ILU(2) on the Cuthill-McKee ordering: about 50
             // iterations at 100 x 80 cells, half the time of the direct
             // solver there.
-            SolverControl control(1000, 1e-10 * system_rhs.l2_norm());
+            SolverControl                     control(1000,
+                                  1e-10 * system_rhs.l2_norm(),
+                                  false,
+                                  false);
             TrilinosWrappers::PreconditionILU ilu;
             ilu.initialize(system_matrix,
                            TrilinosWrappers::PreconditionILU::AdditionalData(
@@ -350,7 +378,7 @@ namespace ferroslosh
           }
         else
           {
-            SolverControl                  control(1, 0);
+            SolverControl                  control(1, 0, false, false);
             TrilinosWrappers::SolverDirect solver(control);
             solver.solve(system_matrix, increment, system_rhs);
           }

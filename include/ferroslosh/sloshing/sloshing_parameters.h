@@ -20,6 +20,10 @@ namespace ferroslosh
     unsigned int nonlinear_iterations = 2;
     /** direct (Amesos KLU) or gmres (ILU(2) preconditioned). */
     std::string linear_solver = "direct";
+    /** no-slip, or periodic x with slip or no-slip walls in y. */
+    std::string boundary_conditions = "no-slip";
+    /** A constant body acceleration (m/s^2) added to gravity. */
+    std::string body_acceleration = "0, 0";
     /** Gravitational acceleration (m/s^2), along -y. */
     double gravity = 9.81;
     /** x positions (m) of the free-surface probes of probes.csv. */
@@ -32,6 +36,14 @@ namespace ferroslosh
     declare_parameters(ParameterHandler &prm);
     void
     parse_parameters(ParameterHandler &prm);
+
+    /** True for the periodic boundary conditions in x. */
+    bool
+    periodic_x() const;
+
+    /** The body acceleration, parsed. */
+    std::vector<double>
+    body_acceleration_vector() const;
 
     /** The probe positions, parsed. */
     std::vector<double>

@@ -1,3 +1,4 @@
+#include <ferroslosh/core/dof_selection.h>
 #include <ferroslosh/magnetic/magnetic_problem.h>
 
 #include <deal.II/base/quadrature_lib.h>
@@ -92,34 +93,12 @@ namespace ferroslosh
     locally_owned_dofs = dof_handler.locally_owned_dofs();
     DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant_dofs);
 
-    // Eq. (2.11): psi = 0 at the centre of the top boundary. The DoF chosen
-    // is the one on the top boundary nearest to that point (ties go to the
-    // smaller x), decided from coordinates so that every partition pins the
-    // same point.
-    std::map<types::global_dof_index, Point<dim>> support_points;
-    DoFTools::map_dofs_to_support_points(MappingQ1<dim>(),
-                                         dof_handler,
-                                         support_points);
-    const double top           = layout.domain.upper_bound(1);
-    const double height        = layout.domain.side_length(1);
-    Point<dim>   target        = layout.domain.center();
-    target[1]                  = top;
-    std::array<double, 3> best = {{std::numeric_limits<double>::max(),
-                                   std::numeric_limits<double>::max(),
-                                   -1.}};
-    for (const auto &[index, point] : support_points)
-      if (locally_owned_dofs.is_element(index) &&
-          std::abs(point[1] - top) < 1e-12 * height)
-        {
-          const double distance = point.distance(target);
-          if (distance < best[0] || (distance == best[0] && point[0] < best[1]))
-            best = {{distance, point[0], double(index)}};
-        }
-    const auto candidates = Utilities::MPI::all_gather(mpi_communicator, best);
-    for (const auto &c : candidates)
-      if (c[0] < best[0] || (c[0] == best[0] && c[1] < best[1]))
-        best = c;
-    const auto pinned_dof = static_cast<types::global_dof_index>(best[2]);
+    // Eq. (2.11): psi = 0 at the centre of the top boundary.
+    const auto pinned_dof = top_centre_dof(
+      dof_handler,
+      layout.domain,
+      [](const types::global_dof_index) { return true; },
+      mpi_communicator);
 
     constraints.clear();
     constraints.reinit(locally_relevant_dofs);

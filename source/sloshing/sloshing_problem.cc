@@ -1,3 +1,4 @@
+#include <ferroslosh/core/dof_selection.h>
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
 #include <deal.II/base/quadrature_lib.h>
@@ -61,28 +62,13 @@ namespace ferroslosh
     // (2.24): the pressure pinned at the top centre, the pressure DoF on
     // the top wall nearest to it (ties to the smaller x), chosen from
     // coordinates so that every partition pins the same one.
-    std::map<types::global_dof_index, Point<dim>> support_points;
-    DoFTools::map_dofs_to_support_points(MappingQ1<dim>(),
-                                         dof_handler,
-                                         support_points);
-    const double top           = tank.box().upper_bound(1);
-    Point<dim>   target        = tank.box().center();
-    target[1]                  = top;
-    std::array<double, 3> best = {{std::numeric_limits<double>::max(),
-                                   std::numeric_limits<double>::max(),
-                                   -1.}};
-    for (const auto &[index, point] : support_points)
-      if (locally_owned_dofs.is_element(index) && is_pressure_dof[index] &&
-          std::abs(point[1] - top) < 1e-9 * tank.box().side_length(1))
-        {
-          const double distance = point.distance(target);
-          if (distance < best[0] || (distance == best[0] && point[0] < best[1]))
-            best = {{distance, point[0], double(index)}};
-        }
-    for (const auto &c : Utilities::MPI::all_gather(mpi_communicator, best))
-      if (c[0] < best[0] || (c[0] == best[0] && c[1] < best[1]))
-        best = c;
-    const auto pinned = static_cast<types::global_dof_index>(best[2]);
+    const auto pinned = top_centre_dof(
+      dof_handler,
+      tank.box(),
+      [&](const types::global_dof_index index) {
+        return bool(is_pressure_dof[index]);
+      },
+      mpi_communicator);
 
     // (2.23): no-slip walls. The constraints hold for the Newton increments
     // (the acceleration and the pressure change), so they are homogeneous.

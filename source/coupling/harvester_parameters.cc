@@ -114,6 +114,13 @@ namespace ferroslosh
                        "> is for scenes with <Scene/Physics> = flow (one "
                        "fluid) in this version: the VOF tracker has closed "
                        "walls.");
+    if (flow.reference_solution == "linear sloshing" &&
+        (flow.probe_positions().empty() || geometry.initial_fluid != "flat" ||
+         !scene.has("interface")))
+      throw InputError("The entry <Flow/Reference solution> = <linear "
+                       "sloshing> needs <Scene/Physics> with interface, "
+                       "<Geometry/Initial fluid> = flat and at least one "
+                       "<Flow/Probe positions>.");
     for (const double x : flow.probe_positions())
       if (!(std::abs(x) <= 0.5 * geometry.tank_length))
         throw_out_of_range("Flow/Probe positions",

@@ -5,6 +5,7 @@
 #include <ferroslosh/core/initial_fluid.h>
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>
+#include <ferroslosh/sloshing/linear_sloshing.h>
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
 #include <deal.II/base/utilities.h>
@@ -101,7 +102,20 @@ namespace ferroslosh
     for (const double x : probes)
       probe_csv << ",x=" << x;
     probe_csv << '\n' << std::scientific << std::setprecision(10);
-    const auto record_probes = [&](const double time) {
+    // The linear reference at the first probe's column.
+    std::unique_ptr<LinearSloshing> reference;
+    if (parameters.flow.reference_solution == "linear sloshing")
+      reference =
+        std::make_unique<LinearSloshing>(parameters.geometry.tank_length,
+                                         parameters.geometry.fill_depth,
+                                         parameters.flow.excitation_amplitude,
+                                         parameters.flow.excitation_frequency,
+                                         parameters.flow.gravity,
+                                         columns[0] * tank.cell_size(0),
+                                         tank.cell_size(0));
+    double       reference_error2 = 0, reference_peak = 0;
+    unsigned int reference_samples = 0;
+    const auto   record_probes     = [&](const double time) {
       if (probes.empty() || !has_interface)
         return;
       const auto &f = interface->get_volume_fractions();
@@ -112,6 +126,14 @@ namespace ferroslosh
           for (unsigned int j = 0; j < tank.n_cells(1); ++j)
             height += f[i + tank.n_cells(0) * j] * tank.cell_size(1);
           probe_csv << ',' << height;
+          if (reference && i == columns[0])
+            {
+              const double exact = reference->elevation(time);
+              reference_error2 +=
+                std::pow(height - parameters.geometry.fill_depth - exact, 2);
+              reference_peak = std::max(reference_peak, std::abs(exact));
+              ++reference_samples;
+            }
         }
       probe_csv << '\n';
     };
@@ -235,6 +257,18 @@ namespace ferroslosh
           << "f_min = " << f_min << ", f_max = " << f_max << std::defaultfloat
           << std::endl;
 
+    if (reference)
+      {
+        const double error =
+          std::sqrt(reference_error2 / reference_samples) / reference_peak;
+        pcout << "elevation_error_rms_rel = " << std::scientific
+              << std::setprecision(4) << error
+              << " (first probe against linear sloshing, omega_1 = "
+              << std::defaultfloat << std::setprecision(8)
+              << reference->first_mode() << " rad/s)" << std::endl;
+        results.set("elevation_error_rms_rel", error)
+          .set("elevation_linear_max_m", reference_peak);
+      }
     JsonObject json;
     json.set("dofs", static_cast<unsigned long long>(sloshing->n_dofs()))
       .set("steps", step)

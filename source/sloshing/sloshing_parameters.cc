@@ -45,6 +45,14 @@ namespace ferroslosh
                       number_to_string(defaults.gravity),
                       Patterns::Double(),
                       "Gravitational acceleration (m/s^2) along -y, >= 0.");
+    prm.declare_entry("Reference solution",
+                      defaults.reference_solution,
+                      Patterns::Selection("none|linear sloshing"),
+                      "linear sloshing: compare the first probe with the "
+                      "linear solution for a flat initial layer shaken from "
+                      "rest in the tank frame (doc/sloshing.md) and report "
+                      "elevation_error_rms_rel = RMS over time of the "
+                      "difference / max |linear elevation|.");
     prm.declare_entry("Probe positions",
                       defaults.probes,
                       Patterns::Anything(),
@@ -79,6 +87,7 @@ namespace ferroslosh
     body_acceleration     = prm.get("Body acceleration");
     gravity               = prm.get_double("Gravity");
     probes                = prm.get("Probe positions");
+    reference_solution    = prm.get("Reference solution");
     prm.leave_subsection();
     prm.enter_subsection("Excitation");
     excitation_amplitude = prm.get_double("Amplitude");

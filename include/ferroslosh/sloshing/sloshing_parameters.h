@@ -26,6 +26,9 @@ namespace ferroslosh
     std::string body_acceleration = "0, 0";
     /** Gravitational acceleration (m/s^2), along -y. */
     double gravity = 9.81;
+    /** none, or linear sloshing: the first probe is compared with
+     * LinearSloshing (elevation_error_rms_rel in summary.json). */
+    std::string reference_solution = "none";
     /** x positions (m) of the free-surface probes of probes.csv. */
     std::string probes = "";
     /** Shaker amplitude A (m) and frequency f (Hz). */

@@ -206,7 +206,9 @@ namespace ferroslosh
           {
             TimerOutput::Scope scope(timer, "interface: curvature");
             interface->compute_curvature();
-            force = interface->surface_tension_force(materials.surface_tension);
+            sloshing->set_surface_tension(interface->nodal_heaviside(),
+                                          interface->force_curvature(),
+                                          materials.surface_tension);
           }
         {
           TimerOutput::Scope scope(timer, "flow: step");

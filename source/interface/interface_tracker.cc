@@ -1072,11 +1072,56 @@ namespace ferroslosh
 
 
   template <int dim>
+  std::vector<double>
+  InterfaceTracker<dim>::force_curvature() const
+  {
+    const std::vector<double> heaviside = nodal_heaviside();
+    std::vector<double>       kappa(volume_fraction.size(), 0.);
+    const auto H = [&](const unsigned int i, const unsigned int j) {
+      return heaviside[i + (nx + 1) * j];
+    };
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        {
+          const unsigned int c = i + nx * j;
+          if (is_partial(volume_fraction[c]))
+            {
+              kappa[c] = curvature[c];
+              continue;
+            }
+          // Only cells where H varies carry a force.
+          const double h00 = H(i, j), h10 = H(i + 1, j), h01 = H(i, j + 1),
+                       h11 = H(i + 1, j + 1);
+          if (h00 == h10 && h00 == h01 && h00 == h11)
+            continue;
+          double       sum = 0;
+          unsigned int n   = 0;
+          for (int b = -1; b <= 1; ++b)
+            for (int a = -1; a <= 1; ++a)
+              {
+                const int ia = i + a, jb = j + b;
+                if (ia >= 0 && ia < static_cast<int>(nx) && jb >= 0 &&
+                    jb < static_cast<int>(ny) &&
+                    is_partial(volume_fraction[ia + nx * jb]))
+                  {
+                    sum += curvature[ia + nx * jb];
+                    ++n;
+                  }
+              }
+          kappa[c] = n > 0 ? sum / n : 0.;
+        }
+    return kappa;
+  }
+
+
+
+  template <int dim>
   std::vector<Tensor<1, dim>>
   InterfaceTracker<dim>::surface_tension_force(
     const double surface_tension) const
   {
     const std::vector<double>   heaviside = nodal_heaviside();
+    const std::vector<double>   kappa     = force_curvature();
     std::vector<Tensor<1, dim>> force(volume_fraction.size());
     const auto H = [&](const unsigned int i, const unsigned int j) {
       return heaviside[i + (nx + 1) * j];
@@ -1090,29 +1135,8 @@ namespace ferroslosh
             (H(i + 1, j) + H(i + 1, j + 1) - H(i, j) - H(i, j + 1)) / (2 * dx);
           gradient[1] =
             (H(i, j + 1) + H(i + 1, j + 1) - H(i, j) - H(i + 1, j)) / (2 * dy);
-          if (gradient.norm_square() == 0)
-            continue;
-          const unsigned int c     = i + nx * j;
-          double             kappa = curvature[c];
-          if (!is_partial(volume_fraction[c]))
-            {
-              double       sum = 0;
-              unsigned int n   = 0;
-              for (int b = -1; b <= 1; ++b)
-                for (int a = -1; a <= 1; ++a)
-                  {
-                    const int ia = i + a, jb = j + b;
-                    if (ia >= 0 && ia < static_cast<int>(nx) && jb >= 0 &&
-                        jb < static_cast<int>(ny) &&
-                        is_partial(volume_fraction[ia + nx * jb]))
-                      {
-                        sum += curvature[ia + nx * jb];
-                        ++n;
-                      }
-                  }
-              kappa = n > 0 ? sum / n : 0.;
-            }
-          force[c] = surface_tension * kappa * gradient;
+          const unsigned int c = i + nx * j;
+          force[c]             = surface_tension * kappa[c] * gradient;
         }
     return force;
   }

@@ -133,6 +133,34 @@ namespace ferroslosh
 
 
   template <int dim>
+  unsigned int
+  SloshingProblem<dim>::vertex_index(const Point<dim> &x) const
+  {
+    const Point<dim>   lower = tank.box().get_boundary_points().first;
+    const unsigned int i     = static_cast<unsigned int>(
+      std::lround((x[0] - lower[0]) / tank.cell_size(0)));
+    const unsigned int j = static_cast<unsigned int>(
+      std::lround((x[1] - lower[1]) / tank.cell_size(1)));
+    return i + (tank.n_cells(0) + 1) * j;
+  }
+
+
+
+  template <int dim>
+  void
+  SloshingProblem<dim>::set_surface_tension(
+    const std::vector<double> &nodal_heaviside,
+    const std::vector<double> &cell_curvature,
+    const double               surface_tension)
+  {
+    heaviside = nodal_heaviside;
+    curvature = cell_curvature;
+    sigma     = surface_tension;
+  }
+
+
+
+  template <int dim>
   types::global_dof_index
   SloshingProblem<dim>::n_dofs() const
   {
@@ -205,10 +233,15 @@ namespace ferroslosh
             f * materials.ferrofluid_density + (1 - f) * materials.gas_density;
           const double eta = f * materials.ferrofluid_viscosity +
                              (1 - f) * materials.gas_viscosity;
-          const double   nu    = eta / rho;
-          Tensor<1, dim> force = rho * acceleration_field;
+          const double   nu         = eta / rho;
+          Tensor<1, dim> cell_total = rho * acceleration_field;
           if (!cell_force.empty())
-            force += cell_force[c];
+            cell_total += cell_force[c];
+          const bool capillary = !heaviside.empty() && curvature[c] != 0;
+          std::array<double, GeometryInfo<dim>::vertices_per_cell> H_vertex;
+          if (capillary)
+            for (const unsigned int v : cell->vertex_indices())
+              H_vertex[v] = heaviside[vertex_index(cell->vertex(v))];
 
           fe_values[velocities].get_function_values(ghosted_solution, V);
           fe_values[velocities].get_function_gradients(ghosted_solution,
@@ -221,6 +254,13 @@ namespace ferroslosh
 
           for (unsigned int q = 0; q < n_q; ++q)
             {
+              Tensor<1, dim> force = cell_total;
+              if (capillary)
+                for (const unsigned int v : cell->vertex_indices())
+                  force +=
+                    sigma * curvature[c] * H_vertex[v] *
+                    fe_values.shape_grad(fe.component_to_system_index(dim, v),
+                                         q);
               for (unsigned int k = 0; k < n_dofs; ++k)
                 {
                   phi_u[k]      = fe_values[velocities].value(k, q);

@@ -171,6 +171,12 @@ namespace ferroslosh
     std::vector<Tensor<1, dim>>
     surface_tension_force(const double surface_tension) const;
 
+    /** The curvature each cell's surface tension force uses: its own in
+     * the interface cells, the mean of the interface cells around in the
+     * other cells where H(f) varies, zero elsewhere. */
+    std::vector<double>
+    force_curvature() const;
+
     /** Fluid volume sum f |K| (compensated summation). */
     double
     volume() const;

@@ -69,6 +69,18 @@ namespace ferroslosh
             const std::vector<double>         &volume_fraction,
             const std::vector<Tensor<1, dim>> &cell_force);
 
+    /**
+     * The surface tension as sigma kappa_K grad H(x) at the quadrature
+     * points, with the nodal H(f) (tank vertices) and the curvature of
+     * each cell (InterfaceTracker::force_curvature()): grad H lies in the
+     * gradient space of the Q1 pressure, so a constant curvature is
+     * balanced exactly by the pressure (the balanced-force principle).
+     */
+    void
+    set_surface_tension(const std::vector<double> &nodal_heaviside,
+                        const std::vector<double> &cell_curvature,
+                        const double               surface_tension);
+
     /** Velocity at the (n_x + 1)(n_y + 1) tank vertices, replicated. */
     std::vector<Tensor<1, dim>>
     vertex_velocities() const;
@@ -88,6 +100,8 @@ namespace ferroslosh
     base_acceleration(const double time) const;
 
   private:
+    unsigned int
+    vertex_index(const Point<dim> &x) const;
     void
     assemble_system(const double                       time,
                     const double                       time_step,
@@ -112,6 +126,8 @@ namespace ferroslosh
     /** (v, p) and their rates (a, dp/dt), owned and ghosted. */
     TrilinosWrappers::MPI::Vector solution, rate;
     TrilinosWrappers::MPI::Vector ghosted_solution, ghosted_rate;
+    std::vector<double>           heaviside, curvature;
+    double                        sigma = 0;
   };
 } // namespace ferroslosh
 

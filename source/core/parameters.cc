@@ -45,6 +45,23 @@ namespace ferroslosh
 
 
 
+  void
+  require_above(const std::string &entry,
+                const double       value,
+                const double       lower,
+                const bool         open,
+                const std::string &unit)
+  {
+    if ((open && !(value > lower)) || (!open && !(value >= lower)))
+      throw_out_of_range(entry,
+                         number_to_string(value),
+                         std::string(open ? "(" : "[") +
+                           number_to_string(lower) + ", inf)" +
+                           (unit.empty() ? "" : " " + unit));
+  }
+
+
+
   std::string
   number_to_string(const double value)
   {
@@ -62,23 +79,6 @@ namespace ferroslosh
     to_string(const double value)
     {
       return number_to_string(value);
-    }
-
-
-
-    /** Require lower < value (open) or lower <= value (closed). */
-    void
-    require_above(const std::string &entry,
-                  const double       value,
-                  const double       lower,
-                  const bool         open,
-                  const std::string &unit = "")
-    {
-      if ((open && !(value > lower)) || (!open && !(value >= lower)))
-        throw_out_of_range(entry,
-                           to_string(value),
-                           std::string(open ? "(" : "[") + to_string(lower) +
-                             ", inf)" + (unit.empty() ? "" : " " + unit));
     }
 
 

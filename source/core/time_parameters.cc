@@ -42,17 +42,11 @@ namespace ferroslosh
     output_interval   = prm.get_integer("Output interval");
     prm.leave_subsection();
 
-    if (!(end_time >= 0))
-      throw_out_of_range("Time/End time",
-                         number_to_string(end_time),
-                         "[0, inf) s");
+    require_above("Time/End time", end_time, 0, false, "s");
     if (!(courant_number > 0 && courant_number <= 1))
       throw_out_of_range("Time/Courant number",
                          number_to_string(courant_number),
                          "(0, 1]");
-    if (!(maximum_time_step > 0))
-      throw_out_of_range("Time/Maximum time step",
-                         number_to_string(maximum_time_step),
-                         "(0, inf) s");
+    require_above("Time/Maximum time step", maximum_time_step, 0, true, "s");
   }
 } // namespace ferroslosh

@@ -102,18 +102,9 @@ namespace ferroslosh
       throw_out_of_range("Flow/Nonlinear iterations",
                          std::to_string(nonlinear_iterations),
                          "[2, inf)");
-    if (!(gravity >= 0))
-      throw_out_of_range("Flow/Gravity",
-                         number_to_string(gravity),
-                         "[0, inf) m/s^2");
-    if (!(excitation_amplitude >= 0))
-      throw_out_of_range("Excitation/Amplitude",
-                         number_to_string(excitation_amplitude),
-                         "[0, inf) m");
-    if (!(excitation_frequency > 0))
-      throw_out_of_range("Excitation/Frequency",
-                         number_to_string(excitation_frequency),
-                         "(0, inf) Hz");
+    require_above("Flow/Gravity", gravity, 0, false, "m/s^2");
+    require_above("Excitation/Amplitude", excitation_amplitude, 0, false, "m");
+    require_above("Excitation/Frequency", excitation_frequency, 0, true, "Hz");
     probe_positions();
     body_acceleration_vector();
   }

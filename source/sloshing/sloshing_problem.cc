@@ -38,6 +38,9 @@ namespace ferroslosh
     , fe(FE_Q<dim>(1), dim, FE_Q<dim>(1), 1)
     , dof_handler(triangulation)
   {
+    const auto extra = parameters.body_acceleration_vector();
+    for (unsigned int d = 0; d < std::min<unsigned int>(dim, 2); ++d)
+      body_acceleration[d] = extra[d];
   }
 
 
@@ -216,9 +219,9 @@ namespace ferroslosh
     std::vector<double> d_div(n_dofs);
 
     Tensor<1, dim> acceleration_field;
-    const auto     extra  = parameters.body_acceleration_vector();
-    acceleration_field[0] = extra[0] - base_acceleration(time + time_step);
-    acceleration_field[1] = extra[1] - parameters.gravity;
+    acceleration_field[0] =
+      body_acceleration[0] - base_acceleration(time + time_step);
+    acceleration_field[1] = body_acceleration[1] - parameters.gravity;
 
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())

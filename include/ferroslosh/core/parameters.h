@@ -199,6 +199,17 @@ namespace ferroslosh
   /** A number as text with 12 significant digits (std::to_string rounds
    * 1e-8 to "0.000000"). */
   /**
+   * Require lower < value (`open`) or lower <= value, else throw the
+   * InputError of throw_out_of_range() with the range "(lower, inf) unit".
+   */
+  void
+  require_above(const std::string &entry,
+                const double       value,
+                const double       lower,
+                const bool         open,
+                const std::string &unit = "");
+
+  /**
    * Silences std::cerr while alive: muParser's diagnostics, which deal.II
    * prints there before it throws, would otherwise precede the one-line
    * message naming the entry.

@@ -113,6 +113,8 @@ namespace ferroslosh
     const TankBlock<dim>                            &tank;
     const MaterialParameters                         materials;
     const SloshingParameters                         parameters;
+    /** Flow/Body acceleration, parsed once. */
+    Tensor<1, dim> body_acceleration;
 
     FESystem<dim>             fe;
     DoFHandler<dim>           dof_handler;

@@ -56,6 +56,8 @@ namespace ferroslosh
     // Without the interface (Scene/Physics = flow) the tank is full of the
     // ferrofluid: one fluid, f = 1 everywhere.
     const bool has_interface = parameters.scene.has("interface");
+    const bool interfacial_body_force =
+      has_interface && parameters.flow.body_force_form == "interface";
 
     std::vector<double> initial(tank.n_cells(), 1.);
     if (has_interface)
@@ -66,6 +68,24 @@ namespace ferroslosh
                                                             ip.normal,
                                                             ip.curvature);
         interface->set_volume_fractions(initial);
+      }
+    Tensor<1, dim> reference_position;
+    if (interfacial_body_force)
+      {
+        unsigned int n = 0;
+        for (unsigned int c = 0; c < tank.n_cells(); ++c)
+          {
+            const double f = interface->get_volume_fractions()[c];
+            if (f > 0 && f < 1)
+              {
+                const auto x = interface->segment_centre(c);
+                reference_position[0] += x[0];
+                reference_position[1] += x[1];
+                ++n;
+              }
+          }
+        if (n > 0)
+          reference_position /= n;
       }
     const double initial_volume =
       has_interface ? interface->volume() : tank.box().volume();
@@ -201,6 +221,17 @@ namespace ferroslosh
                         ExcMessage("The VOF Courant number exceeds 1 at t = " +
                                    number_to_string(time) + " s."));
             interface->advance(faces, dt);
+          }
+        if (interfacial_body_force)
+          {
+            // Positions relative to the initial mean interface: the shift
+            // only adds a multiple of H to the pressure, but it keeps the
+            // interfacial coefficient at the size of the dynamic pressure.
+            auto positions = interface->force_positions();
+            for (auto &x : positions)
+              x -= reference_position;
+            sloshing->set_interface_positions(interface->nodal_heaviside(),
+                                              positions);
           }
         if (capillarity)
           {

@@ -1117,6 +1117,68 @@ namespace ferroslosh
 
   template <int dim>
   std::vector<Tensor<1, dim>>
+  InterfaceTracker<dim>::force_positions() const
+  {
+    const std::vector<double>   heaviside = nodal_heaviside();
+    std::vector<Tensor<1, dim>> position(volume_fraction.size());
+    const auto H = [&](const unsigned int i, const unsigned int j) {
+      return heaviside[i + (nx + 1) * j];
+    };
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        {
+          const unsigned int c     = i + nx * j;
+          const auto         store = [&](const Tensor<1, 2> &x) {
+            position[c][0] = x[0];
+            position[c][1] = x[1];
+          };
+          if (is_partial(volume_fraction[c]))
+            {
+              store(segment_centre(c));
+              continue;
+            }
+          const double h00 = H(i, j), h10 = H(i + 1, j), h01 = H(i, j + 1),
+                       h11 = H(i + 1, j + 1);
+          if (h00 == h10 && h00 == h01 && h00 == h11)
+            continue;
+          Tensor<1, 2> sum;
+          unsigned int n = 0;
+          for (int b = -1; b <= 1; ++b)
+            for (int a = -1; a <= 1; ++a)
+              {
+                const int ia = i + a, jb = j + b;
+                if (ia >= 0 && ia < static_cast<int>(nx) && jb >= 0 &&
+                    jb < static_cast<int>(ny) &&
+                    is_partial(volume_fraction[ia + nx * jb]))
+                  {
+                    sum += segment_centre(ia + nx * jb);
+                    ++n;
+                  }
+              }
+          if (n > 0)
+            {
+              store(sum / n);
+              continue;
+            }
+          // No interface cell around: the interface lies on a cell face.
+          Tensor<1, 2> gradient, x;
+          gradient[0]            = (h10 + h11 - h00 - h01) / (2 * dx);
+          gradient[1]            = (h01 + h11 - h00 - h10) / (2 * dy);
+          const double centre_H  = 0.25 * (h00 + h10 + h01 + h11);
+          x[0]                   = origin[0] + (i + 0.5) * dx;
+          x[1]                   = origin[1] + (j + 0.5) * dy;
+          const double magnitude = gradient.norm_square();
+          if (magnitude > 0)
+            x += (0.5 - centre_H) / magnitude * gradient;
+          store(x);
+        }
+    return position;
+  }
+
+
+
+  template <int dim>
+  std::vector<Tensor<1, dim>>
   InterfaceTracker<dim>::surface_tension_force(
     const double surface_tension) const
   {

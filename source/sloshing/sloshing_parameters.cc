@@ -45,6 +45,18 @@ namespace ferroslosh
                       number_to_string(defaults.gravity),
                       Patterns::Double(),
                       "Gravitational acceleration (m/s^2) along -y, >= 0.");
+    prm.declare_entry("Body force form",
+                      defaults.body_force_form,
+                      Patterns::Selection("interface|volume"),
+                      "With an interface, how gravity and the shaker's "
+                      "acceleration a enter: volume: rho a in every cell "
+                      "(Eq. 2.37); interface: rho_gas a plus "
+                      "-(rho_fluid - rho_gas)(a . x_Gamma) grad H(f), with "
+                      "x_Gamma the PLIC interface position, which the "
+                      "pressure balances exactly at rest, and the inertia "
+                      "with the density of the same bilinear H(f) "
+                      "(doc/sloshing.md). "
+                      "Scenes without an interface always use volume.");
     prm.declare_entry("Reference solution",
                       defaults.reference_solution,
                       Patterns::Selection("none|linear sloshing"),
@@ -86,6 +98,7 @@ namespace ferroslosh
     boundary_conditions   = prm.get("Boundary conditions");
     body_acceleration     = prm.get("Body acceleration");
     gravity               = prm.get_double("Gravity");
+    body_force_form       = prm.get("Body force form");
     probes                = prm.get("Probe positions");
     reference_solution    = prm.get("Reference solution");
     prm.leave_subsection();

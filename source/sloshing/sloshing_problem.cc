@@ -164,6 +164,18 @@ namespace ferroslosh
 
 
   template <int dim>
+  void
+  SloshingProblem<dim>::set_interface_positions(
+    const std::vector<double>         &nodal_heaviside,
+    const std::vector<Tensor<1, dim>> &force_positions)
+  {
+    heaviside          = nodal_heaviside;
+    interface_position = force_positions;
+  }
+
+
+
+  template <int dim>
   types::global_dof_index
   SloshingProblem<dim>::n_dofs() const
   {
@@ -232,19 +244,40 @@ namespace ferroslosh
           const unsigned int c = tank.index_of(cell->center());
           // (2.38)-(2.39): the cell's mixture density and viscosity.
           const double f = std::clamp(volume_fraction[c], 0., 1.);
-          const double rho =
+          const double rho_cell =
             f * materials.ferrofluid_density + (1 - f) * materials.gas_density;
           const double eta = f * materials.ferrofluid_viscosity +
                              (1 - f) * materials.gas_viscosity;
-          const double   nu         = eta / rho;
-          Tensor<1, dim> cell_total = rho * acceleration_field;
+          // The interfacial forces are (coefficient) grad H(x): the
+          // surface tension sigma kappa_K and, in the interface form of
+          // the body force, -(rho_1 - rho_2)(a . x_Gamma).
+          const bool     interfacial_body_force = !interface_position.empty();
+          Tensor<1, dim> cell_total =
+            (interfacial_body_force ? materials.gas_density : rho_cell) *
+            acceleration_field;
           if (!cell_force.empty())
             cell_total += cell_force[c];
-          const bool capillary = !heaviside.empty() && curvature[c] != 0;
+          double interface_coefficient = 0;
+          if (!curvature.empty())
+            interface_coefficient += sigma * curvature[c];
+          if (interfacial_body_force)
+            interface_coefficient -=
+              (materials.ferrofluid_density - materials.gas_density) *
+              (acceleration_field * interface_position[c]);
           std::array<double, GeometryInfo<dim>::vertices_per_cell> H_vertex;
-          if (capillary)
+          bool capillary = false;
+          // With the interface form the inertia takes the density of the same
+          // bilinear H(x) the interfacial force uses: a gas cell next to
+          // the interface then never meets that force with the bare gas
+          // density.
+          const bool nodal_density = interfacial_body_force;
+          if (!heaviside.empty() &&
+              (interface_coefficient != 0 || nodal_density))
             for (const unsigned int v : cell->vertex_indices())
-              H_vertex[v] = heaviside[vertex_index(cell->vertex(v))];
+              {
+                H_vertex[v] = heaviside[vertex_index(cell->vertex(v))];
+                capillary   = capillary || H_vertex[v] != H_vertex[0];
+              }
 
           fe_values[velocities].get_function_values(ghosted_solution, V);
           fe_values[velocities].get_function_gradients(ghosted_solution,
@@ -257,11 +290,24 @@ namespace ferroslosh
 
           for (unsigned int q = 0; q < n_q; ++q)
             {
+              double rho = rho_cell;
+              if (nodal_density)
+                {
+                  double H_q = 0;
+                  for (const unsigned int v : cell->vertex_indices())
+                    H_q += H_vertex[v] * fe_values.shape_value(
+                                           fe.component_to_system_index(dim, v),
+                                           q);
+                  rho = materials.gas_density +
+                        (materials.ferrofluid_density - materials.gas_density) *
+                          H_q;
+                }
+              const double   nu    = eta / rho;
               Tensor<1, dim> force = cell_total;
               if (capillary)
                 for (const unsigned int v : cell->vertex_indices())
                   force +=
-                    sigma * curvature[c] * H_vertex[v] *
+                    interface_coefficient * H_vertex[v] *
                     fe_values.shape_grad(fe.component_to_system_index(dim, v),
                                          q);
               for (unsigned int k = 0; k < n_dofs; ++k)

@@ -177,6 +177,16 @@ namespace ferroslosh
     std::vector<double>
     force_curvature() const;
 
+    /** Where the interface is, as seen by each cell that carries an
+     * interfacial force (where H(f) varies): the PLIC segment centre in
+     * the interface cells, the mean of the segment centres of the
+     * interface cells around in the others, and where there are none
+     * (an interface on a cell face) the point where the bilinear H(f)
+     * crosses 1/2 along its gradient. Zero where H(f) is constant. In m.
+     */
+    std::vector<Tensor<1, dim>>
+    force_positions() const;
+
     /** Fluid volume sum f |K| (compensated summation). */
     double
     volume() const;

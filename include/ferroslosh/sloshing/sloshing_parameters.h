@@ -26,6 +26,12 @@ namespace ferroslosh
     std::string body_acceleration = "0, 0";
     /** Gravitational acceleration (m/s^2), along -y. */
     double gravity = 9.81;
+    /** How the body force (gravity and the shaker) enters with an
+     * interface: volume (rho a in every cell, Eq. 2.37) or interface
+     * (rho_2 a plus the interfacial force -(rho_1 - rho_2)(a . x_Gamma)
+     * grad H, balanced by the pressure like the surface tension, and
+     * the inertia with the density of the bilinear H(f)). */
+    std::string body_force_form = "interface";
     /** none, or linear sloshing: the first probe is compared with
      * LinearSloshing (elevation_error_rms_rel in summary.json). */
     std::string reference_solution = "none";

@@ -81,6 +81,18 @@ namespace ferroslosh
                         const std::vector<double> &cell_curvature,
                         const double               surface_tension);
 
+    /**
+     * The interface for `Flow/Body force form = interface`: the nodal H(f)
+     * and, per tank cell, the interface position x_Gamma its interfacial
+     * body force uses (InterfaceTracker::force_positions()). The body
+     * force becomes rho_2 a - (rho_1 - rho_2)(a . x_Gamma) grad H(x),
+     * which equals rho a up to a gradient, and which a Q1 pressure
+     * balances exactly for a level interface at rest.
+     */
+    void
+    set_interface_positions(const std::vector<double>         &nodal_heaviside,
+                            const std::vector<Tensor<1, dim>> &force_positions);
+
     /** Velocity at the (n_x + 1)(n_y + 1) tank vertices, replicated. */
     std::vector<Tensor<1, dim>>
     vertex_velocities() const;
@@ -129,6 +141,7 @@ namespace ferroslosh
     TrilinosWrappers::MPI::Vector solution, rate;
     TrilinosWrappers::MPI::Vector ghosted_solution, ghosted_rate;
     std::vector<double>           heaviside, curvature;
+    std::vector<Tensor<1, dim>>   interface_position;
     double                        sigma = 0;
   };
 } // namespace ferroslosh

@@ -302,7 +302,25 @@ namespace ferroslosh
         results.set("elevation_error_rms_rel", error)
           .set("elevation_linear_max_m", reference_peak);
       }
+    const auto &solver = sloshing->solver_statistics();
+    // Iteration counts depend on round-off: reported with the timing.
+    if (parameters.output.print_timing)
+      pcout << "Linear solver (" << parameters.flow.linear_solver
+            << "): " << solver.solves << " solves, " << solver.factorizations
+            << " factorisations, " << std::fixed << std::setprecision(1)
+            << (solver.solves > 0 ? double(solver.iterations) / solver.solves :
+                                    0.)
+            << " Krylov iterations per solve" << std::defaultfloat << std::endl;
+    if (parameters.output.print_timing)
+      pcout << "Flow wall time: assembly " << std::fixed << std::setprecision(2)
+            << solver.assembly_time << " s, solves " << solver.solve_time
+            << " s" << std::defaultfloat << std::endl;
     JsonObject json;
+    json.set("linear_solver", parameters.flow.linear_solver)
+      .set("solves", solver.solves)
+      .set("factorizations", solver.factorizations)
+      .set("krylov_iterations",
+           static_cast<unsigned long long>(solver.iterations));
     json.set("dofs", static_cast<unsigned long long>(sloshing->n_dofs()))
       .set("steps", step)
       .set("end_time_s", time)

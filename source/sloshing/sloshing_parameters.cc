@@ -23,10 +23,12 @@ namespace ferroslosh
                       "(the first one starts from a zero acceleration).");
     prm.declare_entry("Linear solver",
                       defaults.linear_solver,
-                      Patterns::Selection("direct|gmres"),
-                      "Solver of each Newton correction: direct (Trilinos "
-                      "Amesos KLU) or gmres (ILU(2)-preconditioned, faster "
-                      "on large tanks).");
+                      Patterns::Selection("lagged direct|direct|gmres"),
+                      "Solver of each Newton correction: lagged direct "
+                      "(GMRES preconditioned by the KLU factorisation of an "
+                      "earlier Jacobian, refactorised when GMRES needs more "
+                      "than 8 iterations), direct (Trilinos Amesos KLU every "
+                      "correction) or gmres (ILU(2)-preconditioned).");
     prm.declare_entry("Boundary conditions",
                       defaults.boundary_conditions,
                       Patterns::Selection(

@@ -2,8 +2,10 @@
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/timer.h>
 
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_solver.h>
@@ -205,194 +207,234 @@ namespace ferroslosh
   {
     system_matrix = 0;
     system_rhs    = 0;
-    const QGauss<dim>  quadrature(2);
-    FEValues<dim>      fe_values(fe,
-                            quadrature,
-                            update_values | update_gradients |
-                              update_JxW_values);
-    const unsigned int n_q     = quadrature.size();
-    const unsigned int n_dofs  = fe.n_dofs_per_cell();
-    const double       beta_dt = parameters.integration_parameter * time_step;
-    const FEValuesExtractors::Vector velocities(0);
-    const FEValuesExtractors::Scalar pressure(dim);
 
-    FullMatrix<double>                   cell_matrix(n_dofs, n_dofs);
-    Vector<double>                       cell_rhs(n_dofs);
-    std::vector<types::global_dof_index> dof_indices(n_dofs);
-    std::vector<Tensor<1, dim>>          V(n_q), A(n_q), grad_p(n_q);
-    std::vector<Tensor<2, dim>>          grad_V(n_q);
-    std::vector<double>                  p(n_q), div_V(n_q);
-    std::vector<Tensor<1, dim>>          phi_u(n_dofs), grad_phi_p(n_dofs);
-    std::vector<Tensor<2, dim>>          grad_phi_u(n_dofs);
-    std::vector<SymmetricTensor<2, dim>> sym_grad_phi_u(n_dofs);
-    std::vector<double>                  div_phi_u(n_dofs), phi_p(n_dofs);
-    std::vector<Tensor<1, dim>>          d_inertia(n_dofs), d_strong(n_dofs),
-      supg_test(n_dofs), supg_linear(n_dofs);
-    std::vector<double> d_div(n_dofs);
+    // Every tank cell is the same rectangle, so the shape functions of the
+    // first cell serve all of them: the scalar Q1 functions N_a (a = the
+    // cell's vertex), the same for each velocity component and the
+    // pressure. The weak form below is (2.35) with the consistent Newton
+    // terms (Eqs. 99-126) written per component, the test and trial
+    // functions being N_a e_c (velocity) and N_a (pressure).
+    constexpr unsigned int n_nodes = GeometryInfo<dim>::vertices_per_cell;
+    const QGauss<dim>      quadrature(2);
+    const unsigned int     n_q    = quadrature.size();
+    const unsigned int     n_dofs = fe.n_dofs_per_cell();
+    const double beta_dt = parameters.integration_parameter * time_step;
+    const double cell_h  = [&]() {
+      double volume = 1;
+      for (unsigned int d = 0; d < dim; ++d)
+        volume *= tank.cell_size(d);
+      // The length of (2.43) at rest: the diameter over sqrt(dim).
+      double diagonal = 0;
+      for (unsigned int d = 0; d < dim; ++d)
+        diagonal += tank.cell_size(d) * tank.cell_size(d);
+      (void)volume;
+      return std::sqrt(diagonal / dim);
+    }();
+    std::vector<std::array<double, n_nodes>>         N(n_q);
+    std::vector<std::array<Tensor<1, dim>, n_nodes>> G(n_q);
+    std::vector<double>                              JxW(n_q);
+    // Local DoF index of velocity component c at node a, and of the
+    // pressure at node a.
+    std::array<std::array<unsigned int, n_nodes>, dim> u_index;
+    std::array<unsigned int, n_nodes>                  p_index;
+    for (unsigned int a = 0; a < n_nodes; ++a)
+      {
+        for (unsigned int c = 0; c < dim; ++c)
+          u_index[c][a] = fe.component_to_system_index(c, a);
+        p_index[a] = fe.component_to_system_index(dim, a);
+      }
+    {
+      FEValues<dim> reference(fe,
+                              quadrature,
+                              update_values | update_gradients |
+                                update_JxW_values);
+      reference.reinit(dof_handler.begin_active());
+      for (unsigned int q = 0; q < n_q; ++q)
+        {
+          JxW[q] = reference.JxW(q);
+          for (unsigned int a = 0; a < n_nodes; ++a)
+            {
+              N[q][a] = reference.shape_value(p_index[a], q);
+              G[q][a] = reference.shape_grad(p_index[a], q);
+            }
+        }
+    }
 
+    const double rho_1 = materials.ferrofluid_density,
+                 rho_2 = materials.gas_density;
     Tensor<1, dim> acceleration_field;
     acceleration_field[0] =
       body_acceleration[0] - base_acceleration(time + time_step);
     acceleration_field[1] = body_acceleration[1] - parameters.gravity;
+    // The interface form of the body force (Flow/Body force form).
+    const bool interfacial_body_force = !interface_position.empty();
+
+    FullMatrix<double>                   cell_matrix(n_dofs, n_dofs);
+    Vector<double>                       cell_rhs(n_dofs);
+    std::vector<types::global_dof_index> dof_indices(n_dofs);
+    std::array<Tensor<1, dim>, n_nodes>  U, Udot;
+    std::array<double, n_nodes>          P, H_vertex, s;
 
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          fe_values.reinit(cell);
+          cell->get_dof_indices(dof_indices);
+          for (unsigned int a = 0; a < n_nodes; ++a)
+            {
+              for (unsigned int c = 0; c < dim; ++c)
+                {
+                  U[a][c]    = ghosted_solution(dof_indices[u_index[c][a]]);
+                  Udot[a][c] = ghosted_rate(dof_indices[u_index[c][a]]);
+                }
+              P[a] = ghosted_solution(dof_indices[p_index[a]]);
+            }
           cell_matrix          = 0;
           cell_rhs             = 0;
-          const unsigned int c = tank.index_of(cell->center());
+          const unsigned int k = tank.index_of(cell->center());
           // (2.38)-(2.39): the cell's mixture density and viscosity.
-          const double f = std::clamp(volume_fraction[c], 0., 1.);
-          const double rho_cell =
-            f * materials.ferrofluid_density + (1 - f) * materials.gas_density;
-          const double eta = f * materials.ferrofluid_viscosity +
+          const double f        = std::clamp(volume_fraction[k], 0., 1.);
+          const double rho_cell = f * rho_1 + (1 - f) * rho_2;
+          const double eta      = f * materials.ferrofluid_viscosity +
                              (1 - f) * materials.gas_viscosity;
           // The interfacial forces are (coefficient) grad H(x): the
           // surface tension sigma kappa_K and, in the interface form of
           // the body force, -(rho_1 - rho_2)(a . x_Gamma).
-          const bool     interfacial_body_force = !interface_position.empty();
           Tensor<1, dim> cell_total =
-            (interfacial_body_force ? materials.gas_density : rho_cell) *
-            acceleration_field;
+            (interfacial_body_force ? rho_2 : rho_cell) * acceleration_field;
           if (!cell_force.empty())
-            cell_total += cell_force[c];
-          double interface_coefficient = 0;
+            cell_total += cell_force[k];
+          double coefficient = 0;
           if (!curvature.empty())
-            interface_coefficient += sigma * curvature[c];
+            coefficient += sigma * curvature[k];
           if (interfacial_body_force)
-            interface_coefficient -=
-              (materials.ferrofluid_density - materials.gas_density) *
-              (acceleration_field * interface_position[c]);
-          std::array<double, GeometryInfo<dim>::vertices_per_cell> H_vertex;
-          bool capillary = false;
-          // With the interface form the inertia takes the density of the same
-          // bilinear H(x) the interfacial force uses: a gas cell next to
-          // the interface then never meets that force with the bare gas
+            coefficient -=
+              (rho_1 - rho_2) * (acceleration_field * interface_position[k]);
+          // With the interface form the inertia takes the density of the
+          // same bilinear H(x) the interfacial force uses: a gas cell next
+          // to the interface then never meets that force with the bare gas
           // density.
-          const bool nodal_density = interfacial_body_force;
-          if (!heaviside.empty() &&
-              (interface_coefficient != 0 || nodal_density))
+          const bool need_H =
+            !heaviside.empty() && (coefficient != 0 || interfacial_body_force);
+          bool H_varies = false;
+          if (need_H)
             for (const unsigned int v : cell->vertex_indices())
               {
                 H_vertex[v] = heaviside[vertex_index(cell->vertex(v))];
-                capillary   = capillary || H_vertex[v] != H_vertex[0];
+                H_varies    = H_varies || H_vertex[v] != H_vertex[0];
               }
-
-          fe_values[velocities].get_function_values(ghosted_solution, V);
-          fe_values[velocities].get_function_gradients(ghosted_solution,
-                                                       grad_V);
-          fe_values[velocities].get_function_divergences(ghosted_solution,
-                                                         div_V);
-          fe_values[velocities].get_function_values(ghosted_rate, A);
-          fe_values[pressure].get_function_values(ghosted_solution, p);
-          fe_values[pressure].get_function_gradients(ghosted_solution, grad_p);
 
           for (unsigned int q = 0; q < n_q; ++q)
             {
-              double rho = rho_cell;
-              if (nodal_density)
+              const auto    &Nq = N[q];
+              const auto    &Gq = G[q];
+              Tensor<1, dim> V, A, grad_p;
+              Tensor<2, dim> grad_V;
+              double         p = 0, H_q = 0;
+              Tensor<1, dim> grad_H;
+              for (unsigned int a = 0; a < n_nodes; ++a)
                 {
-                  double H_q = 0;
-                  for (const unsigned int v : cell->vertex_indices())
-                    H_q += H_vertex[v] * fe_values.shape_value(
-                                           fe.component_to_system_index(dim, v),
-                                           q);
-                  rho = materials.gas_density +
-                        (materials.ferrofluid_density - materials.gas_density) *
-                          H_q;
+                  V += Nq[a] * U[a];
+                  A += Nq[a] * Udot[a];
+                  p += Nq[a] * P[a];
+                  grad_p += P[a] * Gq[a];
+                  grad_V += outer_product(U[a], Gq[a]);
+                  if (need_H)
+                    {
+                      H_q += Nq[a] * H_vertex[a];
+                      grad_H += H_vertex[a] * Gq[a];
+                    }
                 }
+              const double   div_V = trace(grad_V);
+              const double   rho   = interfacial_body_force ?
+                                       rho_2 + (rho_1 - rho_2) * H_q :
+                                       rho_cell;
               const double   nu    = eta / rho;
               Tensor<1, dim> force = cell_total;
-              if (capillary)
-                for (const unsigned int v : cell->vertex_indices())
-                  force +=
-                    interface_coefficient * H_vertex[v] *
-                    fe_values.shape_grad(fe.component_to_system_index(dim, v),
-                                         q);
-              for (unsigned int k = 0; k < n_dofs; ++k)
-                {
-                  phi_u[k]      = fe_values[velocities].value(k, q);
-                  grad_phi_u[k] = fe_values[velocities].gradient(k, q);
-                  sym_grad_phi_u[k] =
-                    fe_values[velocities].symmetric_gradient(k, q);
-                  div_phi_u[k]  = fe_values[velocities].divergence(k, q);
-                  phi_p[k]      = fe_values[pressure].value(k, q);
-                  grad_phi_p[k] = fe_values[pressure].gradient(k, q);
-                }
+              if (H_varies)
+                force += coefficient * grad_H;
 
               // (2.40)-(2.45), with the element length (2.43) from the
-              // scalar shape functions of one velocity component.
-              const double speed = V[q].norm();
-              double       h     = cell->diameter() / std::sqrt(double(dim));
-              if (speed > 1e-12)
+              // scalar shape functions.
+              const double speed = V.norm();
+              double       sum   = 0;
+              for (unsigned int a = 0; a < n_nodes; ++a)
                 {
-                  double sum = 0;
-                  for (unsigned int k = 0; k < n_dofs; ++k)
-                    if (fe.system_to_component_index(k).first == 0)
-                      sum += std::abs(V[q] * fe_values.shape_grad(k, q));
-                  if (sum > 0)
-                    h = 2 * speed / sum;
+                  s[a] = V * Gq[a];
+                  sum += std::abs(s[a]);
                 }
+              const double h =
+                speed > 1e-12 && sum > 0 ? 2 * speed / sum : cell_h;
               const double tau = 1. / std::sqrt(std::pow(2. / time_step, 2) +
                                                 std::pow(2. * speed / h, 2) +
                                                 std::pow(4. * nu / (h * h), 2));
               const double reynolds = speed * h / (2 * nu);
-              const double tau_lsic =
-                0.5 * h * speed * (reynolds <= 3 ? reynolds / 3 : 1.);
+              const double lsic =
+                0.5 * h * speed * (reynolds <= 3 ? reynolds / 3 : 1.) * rho;
 
-              const Tensor<1, dim> convection = grad_V[q] * V[q];
-              const Tensor<1, dim> inertia    = rho * (A[q] + convection);
+              const Tensor<1, dim> inertia = rho * (A + grad_V * V);
               // Strong momentum residual; the viscous term vanishes for Q1.
-              const Tensor<1, dim> strong = inertia + grad_p[q] - force;
-              const SymmetricTensor<2, dim> strain = symmetrize(grad_V[q]);
-              const double                  JxW    = fe_values.JxW(q);
+              const Tensor<1, dim> strong  = inertia + grad_p - force;
+              const double         w       = JxW[q];
+              const double         tau_rho = tau / rho;
 
-              // What the increment of DoF j changes: the acceleration
-              // (velocity DoFs, with dv = beta dt da) or the pressure.
-              for (unsigned int j = 0; j < n_dofs; ++j)
+              for (unsigned int a = 0; a < n_nodes; ++a)
                 {
-                  d_inertia[j] = rho * phi_u[j] + rho * beta_dt *
-                                                    (grad_phi_u[j] * V[q] +
-                                                     grad_V[q] * phi_u[j]);
-                  d_strong[j]  = d_inertia[j] + grad_phi_p[j];
-                  d_div[j]     = beta_dt * div_phi_u[j];
-                  supg_test[j] = grad_phi_u[j] * V[q];
-                  // tau ((grad w_i) dv_j) . r = (tau beta dt grad w_i^T r)
-                  // . phi_j: the SUPG test function's own dependence on v.
-                  supg_linear[j] =
-                    tau * beta_dt * (transpose(grad_phi_u[j]) * strong);
-                }
-              const double viscous = 2 * eta * beta_dt;
-              const double lsic    = tau_lsic * rho;
-
-              for (unsigned int i = 0; i < n_dofs; ++i)
-                {
-                  const double residual =
-                    phi_u[i] * (inertia - force) - p[q] * div_phi_u[i] +
-                    2 * eta * (sym_grad_phi_u[i] * strain) +
-                    phi_p[i] * div_V[q] + tau * (supg_test[i] * strong) +
-                    tau / rho * (grad_phi_p[i] * strong) +
-                    lsic * div_phi_u[i] * div_V[q];
-                  cell_rhs(i) -= residual * JxW;
-
-                  const Tensor<1, dim> test =
-                    phi_u[i] + tau * supg_test[i] + tau / rho * grad_phi_p[i];
-                  for (unsigned int j = 0; j < n_dofs; ++j)
+                  const double supg = Nq[a] + tau * s[a];
+                  // Momentum residual, test N_a e_c (with SUPG).
+                  for (unsigned int c = 0; c < dim; ++c)
                     {
-                      const double entry =
-                        test * d_inertia[j] +
-                        (tau * supg_test[i] + tau / rho * grad_phi_p[i]) *
-                          grad_phi_p[j] -
-                        phi_p[j] * div_phi_u[i] +
-                        viscous * (sym_grad_phi_u[i] * sym_grad_phi_u[j]) +
-                        (phi_p[i] + lsic * div_phi_u[i]) * d_div[j] +
-                        supg_linear[i] * phi_u[j];
-                      cell_matrix(i, j) += entry * JxW;
+                      double viscous = 0;
+                      for (unsigned int n = 0; n < dim; ++n)
+                        viscous += Gq[a][n] * (grad_V[c][n] + grad_V[n][c]);
+                      const double residual = Nq[a] * (inertia[c] - force[c]) -
+                                              p * Gq[a][c] + eta * viscous +
+                                              tau * s[a] * strong[c] +
+                                              lsic * Gq[a][c] * div_V;
+                      cell_rhs(u_index[c][a]) -= residual * w;
+                    }
+                  // Continuity with PSPG, test N_a.
+                  cell_rhs(p_index[a]) -=
+                    (Nq[a] * div_V + tau_rho * (Gq[a] * strong)) * w;
+
+                  for (unsigned int b = 0; b < n_nodes; ++b)
+                    {
+                      const double transport = Nq[b] + beta_dt * s[b];
+                      const double GaGb      = Gq[a] * Gq[b];
+                      for (unsigned int c = 0; c < dim; ++c)
+                        {
+                          const unsigned int i = u_index[c][a];
+                          for (unsigned int d = 0; d < dim; ++d)
+                            {
+                              double entry =
+                                supg * rho *
+                                  ((c == d ? transport : 0.) +
+                                   beta_dt * grad_V[c][d] * Nq[b]) +
+                                eta * beta_dt *
+                                  ((c == d ? GaGb : 0.) + Gq[a][d] * Gq[b][c]) +
+                                lsic * beta_dt * Gq[a][c] * Gq[b][d] +
+                                tau * beta_dt * Gq[a][d] * strong[c] * Nq[b];
+                              cell_matrix(i, u_index[d][b]) += entry * w;
+                            }
+                          // Velocity test, pressure trial.
+                          cell_matrix(i, p_index[b]) +=
+                            (tau * s[a] * Gq[b][c] - Nq[b] * Gq[a][c]) * w;
+                        }
+                      // Pressure test (PSPG and continuity), velocity trial.
+                      for (unsigned int d = 0; d < dim; ++d)
+                        {
+                          double dV = 0;
+                          for (unsigned int m = 0; m < dim; ++m)
+                            dV += Gq[a][m] * grad_V[m][d];
+                          cell_matrix(p_index[a], u_index[d][b]) +=
+                            (tau *
+                               (Gq[a][d] * transport + beta_dt * Nq[b] * dV) +
+                             Nq[a] * beta_dt * Gq[b][d]) *
+                            w;
+                        }
+                      cell_matrix(p_index[a], p_index[b]) += tau_rho * GaGb * w;
                     }
                 }
             }
-          cell->get_dof_indices(dof_indices);
           constraints.distribute_local_to_global(cell_matrix,
                                                  cell_rhs,
                                                  dof_indices,
@@ -431,32 +473,12 @@ namespace ferroslosh
       {
         ghosted_solution = solution;
         ghosted_rate     = rate;
+        Timer timer;
         assemble_system(time, time_step, volume_fraction, cell_force);
-        if (parameters.linear_solver == "gmres")
-          {
-            // GMRES with ILU(2) on the Cuthill-McKee ordering: about 50
-            // iterations at 100 x 80 cells, half the time of the direct
-            // solver there.
-            SolverControl                     control(1000,
-                                  1e-10 * system_rhs.l2_norm(),
-                                  false,
-                                  false);
-            TrilinosWrappers::PreconditionILU ilu;
-            ilu.initialize(system_matrix,
-                           TrilinosWrappers::PreconditionILU::AdditionalData(
-                             2));
-            TrilinosWrappers::SolverGMRES gmres(
-              control,
-              TrilinosWrappers::SolverGMRES::AdditionalData(false, 200));
-            increment = 0;
-            gmres.solve(system_matrix, increment, system_rhs, ilu);
-          }
-        else
-          {
-            SolverControl                  control(1, 0, false, false);
-            TrilinosWrappers::SolverDirect solver(control);
-            solver.solve(system_matrix, increment, system_rhs);
-          }
+        statistics.assembly_time += timer.wall_time();
+        timer.restart();
+        solve_linear_system(increment);
+        statistics.solve_time += timer.wall_time();
         constraints.distribute(increment);
         // Correctors (91)-(94).
         double correction = 0, size = 0;
@@ -482,6 +504,128 @@ namespace ferroslosh
     ghosted_solution = solution;
     ghosted_rate     = rate;
     return relative_correction;
+  }
+
+
+
+  template <int dim>
+  struct SloshingProblem<dim>::Factorization
+  {
+    Factorization()
+      : control(1, 0, false, false)
+      , solver(control)
+    {
+    }
+    /** A copy of the factorised Jacobian (the system matrix is
+     * reassembled in place). */
+    TrilinosWrappers::SparseMatrix matrix;
+    SolverControl                  control;
+    TrilinosWrappers::SolverDirect solver;
+    /** Krylov iterations of the last solve with it. */
+    unsigned int last_iterations = 0;
+    bool         valid           = false;
+
+    void
+    factorize(const TrilinosWrappers::SparseMatrix &jacobian)
+    {
+      matrix.copy_from(jacobian);
+      solver.initialize(matrix);
+      valid = true;
+    }
+
+    /** The factorisation as a preconditioner: one forward and backward
+     * substitution. */
+    void
+    vmult(TrilinosWrappers::MPI::Vector       &dst,
+          const TrilinosWrappers::MPI::Vector &src) const
+    {
+      const_cast<TrilinosWrappers::SolverDirect &>(solver).solve(dst, src);
+    }
+  };
+
+
+
+  template <int dim>
+  SloshingProblem<dim>::~SloshingProblem() = default;
+
+
+
+  template <int dim>
+  const typename SloshingProblem<dim>::SolverStatistics &
+  SloshingProblem<dim>::solver_statistics() const
+  {
+    return statistics;
+  }
+
+
+
+  template <int dim>
+  void
+  SloshingProblem<dim>::solve_linear_system(
+    TrilinosWrappers::MPI::Vector &increment)
+  {
+    ++statistics.solves;
+    const double tolerance = 1e-10 * system_rhs.l2_norm();
+    if (parameters.linear_solver == "direct")
+      {
+        SolverControl                  control(1, 0, false, false);
+        TrilinosWrappers::SolverDirect solver(control);
+        solver.solve(system_matrix, increment, system_rhs);
+        ++statistics.factorizations;
+        return;
+      }
+    if (parameters.linear_solver == "gmres")
+      {
+        // GMRES with ILU(2) on the Cuthill-McKee ordering: about 50
+        // iterations at 100 x 80 cells.
+        SolverControl control(1000, tolerance, false, false);
+        TrilinosWrappers::PreconditionILU ilu;
+        ilu.initialize(system_matrix,
+                       TrilinosWrappers::PreconditionILU::AdditionalData(2));
+        TrilinosWrappers::SolverGMRES gmres(
+          control,
+          TrilinosWrappers::SolverGMRES::AdditionalData(false, 200));
+        increment = 0;
+        gmres.solve(system_matrix, increment, system_rhs, ilu);
+        statistics.iterations += control.last_step();
+        return;
+      }
+    // lagged direct: GMRES preconditioned by the factorisation of an
+    // earlier Jacobian. The Jacobian drifts slowly from step to step
+    // (density, convection, tau), so a few iterations suffice; it is
+    // refactorised when they exceed `refactor_after` or GMRES fails.
+    constexpr unsigned int refactor_after = 8, limit = 60;
+    if (!factorization)
+      factorization = std::make_unique<Factorization>();
+    for (unsigned int attempt = 0; attempt < 2; ++attempt)
+      {
+        if (!factorization->valid ||
+            factorization->last_iterations > refactor_after || attempt > 0)
+          {
+            factorization->factorize(system_matrix);
+            ++statistics.factorizations;
+          }
+        SolverControl control(limit, tolerance, false, false);
+        SolverGMRES<TrilinosWrappers::MPI::Vector> gmres(
+          control,
+          SolverGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(limit +
+                                                                     2));
+        increment = 0;
+        try
+          {
+            gmres.solve(system_matrix, increment, system_rhs, *factorization);
+            factorization->last_iterations = control.last_step();
+            statistics.iterations += control.last_step();
+            return;
+          }
+        catch (const SolverControl::NoConvergence &)
+          {
+            statistics.iterations += control.last_step();
+            AssertThrow(attempt == 0,
+                        ExcMessage("GMRES preconditioned by a fresh "
+                                   "factorisation did not converge."));
+          }
+      }
   }
 
 

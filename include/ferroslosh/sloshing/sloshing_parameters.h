@@ -18,8 +18,9 @@ namespace ferroslosh
     double integration_parameter = 0.5;
     /** Newton iterations per step (Eqs. 99-100), >= 2. */
     unsigned int nonlinear_iterations = 2;
-    /** direct (Amesos KLU) or gmres (ILU(2) preconditioned). */
-    std::string linear_solver = "direct";
+    /** lagged direct (GMRES with an earlier step's KLU factorisation),
+     * direct (Amesos KLU) or gmres (ILU(2) preconditioned). */
+    std::string linear_solver = "lagged direct";
     /** no-slip, or periodic x with slip or no-slip walls in y. */
     std::string boundary_conditions = "no-slip";
     /** A constant body acceleration (m/s^2) added to gravity. */

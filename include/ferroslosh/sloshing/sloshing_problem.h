@@ -20,6 +20,7 @@
 
 #include <deal.II/numerics/data_out.h>
 
+#include <memory>
 #include <vector>
 
 namespace ferroslosh
@@ -53,8 +54,23 @@ namespace ferroslosh
       const MaterialParameters                        &materials,
       const SloshingParameters                        &parameters);
 
+    ~SloshingProblem();
+
     void
     setup_dofs();
+
+    /** What the linear solves cost so far. */
+    struct SolverStatistics
+    {
+      unsigned int solves         = 0;
+      unsigned int factorizations = 0;
+      /** Krylov iterations summed over all solves. */
+      unsigned long long iterations = 0;
+      /** Wall time (s) in assembly and in the linear solves. */
+      double assembly_time = 0, solve_time = 0;
+    };
+    const SolverStatistics &
+    solver_statistics() const;
 
     /**
      * Advance from t to t + dt with the cell-wise volume fraction
@@ -140,9 +156,16 @@ namespace ferroslosh
     /** (v, p) and their rates (a, dp/dt), owned and ghosted. */
     TrilinosWrappers::MPI::Vector solution, rate;
     TrilinosWrappers::MPI::Vector ghosted_solution, ghosted_rate;
-    std::vector<double>           heaviside, curvature;
-    std::vector<Tensor<1, dim>>   interface_position;
-    double                        sigma = 0;
+    /** The lagged factorisation (Linear solver = lagged direct). */
+    struct Factorization;
+    std::unique_ptr<Factorization> factorization;
+    SolverStatistics               statistics;
+    void
+    solve_linear_system(TrilinosWrappers::MPI::Vector &increment);
+
+    std::vector<double>         heaviside, curvature;
+    std::vector<Tensor<1, dim>> interface_position;
+    double                      sigma = 0;
   };
 } // namespace ferroslosh
 

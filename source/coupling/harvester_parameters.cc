@@ -108,12 +108,6 @@ namespace ferroslosh
     interface.parse_parameters(prm, scene.dimension);
     time.parse_parameters(prm);
     flow.parse_parameters(prm);
-    if (flow.periodic_x() && scene.has("interface"))
-      throw InputError("The entry <Flow/Boundary conditions> = <" +
-                       flow.boundary_conditions +
-                       "> is for scenes with <Scene/Physics> = flow (one "
-                       "fluid) in this version: the VOF tracker has closed "
-                       "walls.");
     if (flow.reference_solution == "linear sloshing" &&
         (flow.probe_positions().empty() || geometry.initial_fluid != "flat" ||
          !scene.has("interface")))
@@ -121,6 +115,22 @@ namespace ferroslosh
                        "sloshing> needs <Scene/Physics> with interface, "
                        "<Geometry/Initial fluid> = flat and at least one "
                        "<Flow/Probe positions>.");
+    if (flow.reference_solution == "capillary wave")
+      {
+        const double nu_1 = materials.ferrofluid_viscosity /
+                            materials.ferrofluid_density,
+                     nu_2 = materials.gas_viscosity / materials.gas_density;
+        if (flow.probe_positions().empty() || !flow.periodic_x() ||
+            !scene.has("surface tension") || flow.gravity != 0 ||
+            !(std::abs(nu_1 - nu_2) <= 1e-12 * nu_1))
+          throw InputError(
+            "The entry <Flow/Reference solution> = <capillary wave> "
+            "(Prosperetti's solution) needs <Scene/Physics> with surface "
+            "tension, periodic <Flow/Boundary conditions>, <Flow/Gravity> = "
+            "0, the same kinematic viscosity in both fluids (now " +
+            number_to_string(nu_1) + " and " + number_to_string(nu_2) +
+            " m^2/s) and at least one <Flow/Probe positions>.");
+      }
     for (const double x : flow.probe_positions())
       if (!(std::abs(x) <= 0.5 * geometry.tank_length))
         throw_out_of_range("Flow/Probe positions",

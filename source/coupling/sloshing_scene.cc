@@ -5,6 +5,7 @@
 #include <ferroslosh/core/initial_fluid.h>
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>
+#include <ferroslosh/sloshing/capillary_wave.h>
 #include <ferroslosh/sloshing/linear_sloshing.h>
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
@@ -67,6 +68,7 @@ namespace ferroslosh
         interface = std::make_unique<InterfaceTracker<dim>>(tank,
                                                             ip.normal,
                                                             ip.curvature);
+        interface->set_periodic_x(parameters.flow.periodic_x());
         interface->set_volume_fractions(initial);
       }
     Tensor<1, dim> reference_position;
@@ -121,18 +123,58 @@ namespace ferroslosh
                  "probe x positions (m), from the column sums of f\nt";
     for (const double x : probes)
       probe_csv << ",x=" << x;
+    // The reference solution at the first probe's column, as the
+    // elevation above the mean level averaged over the column.
+    const std::string &reference_name = parameters.flow.reference_solution;
+    std::unique_ptr<LinearSloshing> linear_reference;
+    std::unique_ptr<CapillaryWave>  capillary_reference;
+    double                          mean_level = 0, column_factor = 1;
+    if (reference_name == "linear sloshing")
+      {
+        linear_reference =
+          std::make_unique<LinearSloshing>(parameters.geometry.tank_length,
+                                           parameters.geometry.fill_depth,
+                                           parameters.flow.excitation_amplitude,
+                                           parameters.flow.excitation_frequency,
+                                           parameters.flow.gravity,
+                                           columns[0] * tank.cell_size(0),
+                                           tank.cell_size(0));
+        mean_level = parameters.geometry.fill_depth;
+      }
+    else if (reference_name == "capillary wave")
+      {
+        // A0 cos(k x), k = 2 pi / L: one wavelength across the periodic
+        // tank. The mean level is the initial volume over L; A0 is read
+        // from the initial column sum, divided by the column mean of
+        // cos(k x), so the initialisation's own error is not counted.
+        const double L  = tank.box().side_length(0);
+        const double k  = 2 * numbers::PI / L;
+        const double xa = x0 + columns[0] * tank.cell_size(0),
+                     xb = xa + tank.cell_size(0);
+        column_factor =
+          (std::sin(k * xb) - std::sin(k * xa)) / (k * tank.cell_size(0));
+        mean_level    = initial_volume / L;
+        double height = 0;
+        for (unsigned int j = 0; j < tank.n_cells(1); ++j)
+          height +=
+            initial[columns[0] + tank.n_cells(0) * j] * tank.cell_size(1);
+        capillary_reference = std::make_unique<CapillaryWave>(
+          materials.ferrofluid_density,
+          materials.gas_density,
+          materials.ferrofluid_viscosity / materials.ferrofluid_density,
+          materials.surface_tension,
+          k,
+          (height - mean_level) / column_factor);
+      }
+    const auto reference_elevation = [&](const double time) {
+      return linear_reference ?
+               linear_reference->elevation(time) :
+               capillary_reference->amplitude(time) * column_factor;
+    };
+    const bool has_reference = linear_reference || capillary_reference;
+    if (has_reference)
+      probe_csv << ",reference (first probe)";
     probe_csv << '\n' << std::scientific << std::setprecision(10);
-    // The linear reference at the first probe's column.
-    std::unique_ptr<LinearSloshing> reference;
-    if (parameters.flow.reference_solution == "linear sloshing")
-      reference =
-        std::make_unique<LinearSloshing>(parameters.geometry.tank_length,
-                                         parameters.geometry.fill_depth,
-                                         parameters.flow.excitation_amplitude,
-                                         parameters.flow.excitation_frequency,
-                                         parameters.flow.gravity,
-                                         columns[0] * tank.cell_size(0),
-                                         tank.cell_size(0));
     double       reference_error2 = 0, reference_peak = 0;
     unsigned int reference_samples = 0;
     const auto   record_probes     = [&](const double time) {
@@ -140,20 +182,23 @@ namespace ferroslosh
         return;
       const auto &f = interface->get_volume_fractions();
       probe_csv << time;
-      for (const unsigned int i : columns)
+      double first = 0;
+      for (unsigned int p = 0; p < columns.size(); ++p)
         {
           double height = 0;
           for (unsigned int j = 0; j < tank.n_cells(1); ++j)
-            height += f[i + tank.n_cells(0) * j] * tank.cell_size(1);
+            height += f[columns[p] + tank.n_cells(0) * j] * tank.cell_size(1);
           probe_csv << ',' << height;
-          if (reference && i == columns[0])
-            {
-              const double exact = reference->elevation(time);
-              reference_error2 +=
-                std::pow(height - parameters.geometry.fill_depth - exact, 2);
-              reference_peak = std::max(reference_peak, std::abs(exact));
-              ++reference_samples;
-            }
+          if (p == 0)
+            first = height;
+        }
+      if (has_reference)
+        {
+          const double exact = reference_elevation(time);
+          probe_csv << ',' << mean_level + exact;
+          reference_error2 += std::pow(first - mean_level - exact, 2);
+          reference_peak = std::max(reference_peak, std::abs(exact));
+          ++reference_samples;
         }
       probe_csv << '\n';
     };
@@ -290,17 +335,20 @@ namespace ferroslosh
           << "f_min = " << f_min << ", f_max = " << f_max << std::defaultfloat
           << std::endl;
 
-    if (reference)
+    if (has_reference)
       {
         const double error =
           std::sqrt(reference_error2 / reference_samples) / reference_peak;
-        pcout << "elevation_error_rms_rel = " << std::scientific
-              << std::setprecision(4) << error
-              << " (first probe against linear sloshing, omega_1 = "
+        const std::string key = linear_reference ? "elevation_error_rms_rel" :
+                                                   "amplitude_error_rms_rel";
+        pcout << key << " = " << std::scientific << std::setprecision(4)
+              << error << " (first probe against " << reference_name << ", "
               << std::defaultfloat << std::setprecision(8)
-              << reference->first_mode() << " rad/s)" << std::endl;
-        results.set("elevation_error_rms_rel", error)
-          .set("elevation_linear_max_m", reference_peak);
+              << (linear_reference ? "omega_1 = " : "omega_0 = ")
+              << (linear_reference ? linear_reference->first_mode() :
+                                     capillary_reference->inviscid_frequency())
+              << " rad/s)" << std::endl;
+        results.set(key, error).set("reference_max_m", reference_peak);
       }
     const auto &solver = sloshing->solver_statistics();
     // Iteration counts depend on round-off: reported with the timing.
@@ -310,9 +358,8 @@ namespace ferroslosh
             << " factorisations, " << std::fixed << std::setprecision(1)
             << (solver.solves > 0 ? double(solver.iterations) / solver.solves :
                                     0.)
-            << " Krylov iterations per solve" << std::defaultfloat << std::endl;
-    if (parameters.output.print_timing)
-      pcout << "Flow wall time: assembly " << std::fixed << std::setprecision(2)
+            << " Krylov iterations per solve" << std::endl
+            << "Flow wall time: assembly " << std::setprecision(2)
             << solver.assembly_time << " s, solves " << solver.solve_time
             << " s" << std::defaultfloat << std::endl;
     JsonObject json;

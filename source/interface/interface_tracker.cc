@@ -87,10 +87,10 @@ namespace ferroslosh
             const unsigned int i = c % nx, j = c / nx;
             if (c == 0)
               continue;
-            if (i > 0)
-              dsp.add(c, c - 1);
-            if (i + 1 < nx)
-              dsp.add(c, c + 1);
+            if (i > 0 || periodic)
+              dsp.add(c, column_index(i - 1) + nx * j);
+            if (i + 1 < nx || periodic)
+              dsp.add(c, column_index(i + 1) + nx * j);
             if (j > 0)
               dsp.add(c, c - nx);
             if (j + 1 < ny)
@@ -112,10 +112,10 @@ namespace ferroslosh
               matrix.add(c, c, w);
               matrix.add(c, k, -w);
             };
-            if (i > 0)
-              link(c - 1, wx);
-            if (i + 1 < nx)
-              link(c + 1, wx);
+            if (i > 0 || periodic)
+              link(column_index(i - 1) + nx * j, wx);
+            if (i + 1 < nx || periodic)
+              link(column_index(i + 1) + nx * j, wx);
             if (j > 0)
               link(c - nx, wy);
             if (j + 1 < ny)
@@ -142,6 +142,14 @@ namespace ferroslosh
     for (unsigned int j = 0; j < ny; ++j)
       for (unsigned int i = 1; i < nx; ++i)
         u[i + (nx + 1) * j] -= (phi[i + nx * j] - phi[i - 1 + nx * j]) / dx;
+    if (periodic)
+      // The seam x_min = x_max is one face.
+      for (unsigned int j = 0; j < ny; ++j)
+        {
+          double &seam = u[(nx + 1) * j];
+          seam -= (phi[nx * j] - phi[nx - 1 + nx * j]) / dx;
+          u[nx + (nx + 1) * j] = seam;
+        }
     for (unsigned int j = 1; j < ny; ++j)
       for (unsigned int i = 0; i < nx; ++i)
         v[i + nx * j] -= (phi[i + nx * j] - phi[i + nx * (j - 1)]) / dy;
@@ -211,12 +219,45 @@ namespace ferroslosh
 
 
   template <int dim>
+  void
+  InterfaceTracker<dim>::set_periodic_x(const bool periodic_x)
+  {
+    periodic = periodic_x;
+    cell_laplacian.reset();
+  }
+
+
+
+  template <int dim>
+  inline int
+  InterfaceTracker<dim>::column_index(const int i) const
+  {
+    const int n = static_cast<int>(nx);
+    if (periodic)
+      return ((i % n) + n) % n;
+    return i >= 0 && i < n ? i : -1;
+  }
+
+
+
+  template <int dim>
+  inline double
+  InterfaceTracker<dim>::image_shift(const int i) const
+  {
+    return periodic ? (i - column_index(i)) * dx : 0.;
+  }
+
+
+
+  template <int dim>
   inline double
   InterfaceTracker<dim>::value(const int i, const int j) const
   {
     // Outside the tank the mirrored neighbour: the stencils of (2.52)-(2.54)
     // shrink to 2x3, 3x2 or 2x2 blocks with no difference across a wall.
-    const int ic = std::clamp(i, 0, static_cast<int>(nx) - 1);
+    // Periodic in x: the image column.
+    const int ic =
+      periodic ? column_index(i) : std::clamp(i, 0, static_cast<int>(nx) - 1);
     const int jc = std::clamp(j, 0, static_cast<int>(ny) - 1);
     return volume_fraction[ic + nx * jc];
   }
@@ -378,7 +419,7 @@ namespace ferroslosh
         for (int b = -1; b <= 1; ++b)
           for (int a = -1; a <= 1; ++a)
             {
-              if (i + a < 0 || i + a >= static_cast<int>(nx) || j + b < 0 ||
+              if (column_index(i + a) < 0 || j + b < 0 ||
                   j + b >= static_cast<int>(ny))
                 continue;
               const double predicted =
@@ -485,9 +526,11 @@ namespace ferroslosh
           Assert(width <= h_along * (1 + 1e-12),
                  ExcMessage("VOF strip wider than a cell: Courant > 1."));
           double volume = 0;
-          if (speed > 0 && p > 0)
+          // Periodic in x: the seam's donor is the cell on the other side.
+          const bool seam = periodic && direction == 0;
+          if (speed > 0 && (p > 0 || seam))
             {
-              const unsigned int donor = cell(p - 1, q);
+              const unsigned int donor = cell(p > 0 ? p - 1 : n_along - 1, q);
               const double       f     = volume_fraction[donor];
               if (f >= 1)
                 volume = width * h_across;
@@ -511,9 +554,9 @@ namespace ferroslosh
                                                       dy);
                 }
             }
-          else if (speed < 0 && p < n_along)
+          else if (speed < 0 && (p < n_along || seam))
             {
-              const unsigned int donor = cell(p, q);
+              const unsigned int donor = cell(p < n_along ? p : 0, q);
               const double       f     = volume_fraction[donor];
               if (f >= 1)
                 volume = -width * h_across;
@@ -553,8 +596,10 @@ namespace ferroslosh
           const int          s = state(volume_fraction[c]);
           bool               a = (s == 1);
           if (!a)
-            a = (i > 0 && state(volume_fraction[c - 1]) != s) ||
-                (i + 1 < nx && state(volume_fraction[c + 1]) != s) ||
+            a = (column_index(i - 1) >= 0 &&
+                 state(volume_fraction[column_index(i - 1) + nx * j]) != s) ||
+                (column_index(i + 1) >= 0 &&
+                 state(volume_fraction[column_index(i + 1) + nx * j]) != s) ||
                 (j > 0 && state(volume_fraction[c - nx]) != s) ||
                 (j + 1 < ny && state(volume_fraction[c + nx]) != s);
           active[c] = a;
@@ -645,9 +690,15 @@ namespace ferroslosh
               for (int b = -ring; b <= ring; ++b)
                 for (int a = -ring; a <= ring; ++a)
                   if ((std::abs(a) == ring || std::abs(b) == ring) &&
-                      i + a >= 0 && i + a < static_cast<int>(nx) &&
-                      j + b >= 0 && j + b < static_cast<int>(ny))
-                    neighbours.push_back((i + a) + nx * (j + b));
+                      column_index(i + a) >= 0 && j + b >= 0 &&
+                      j + b < static_cast<int>(ny) &&
+                      column_index(i + a) + nx * (j + b) != c)
+                    neighbours.push_back(column_index(i + a) + nx * (j + b));
+              // A periodic ring wider than the tank meets cells twice.
+              std::sort(neighbours.begin(), neighbours.end());
+              neighbours.erase(std::unique(neighbours.begin(),
+                                           neighbours.end()),
+                               neighbours.end());
               spread(neighbours, any);
             }
         if (rest != 0)
@@ -701,11 +752,14 @@ namespace ferroslosh
     const int    n_along  = direction == 0 ? nx : ny;
     const int    n_across = direction == 0 ? ny : nx;
     const double h        = direction == 0 ? dx : dy;
-    if (across < 0 || across >= n_across)
+    // Vertical columns run across x, which may be periodic; horizontal
+    // ones stop at the seam (the other fits take over).
+    const int across_index = direction == 1 ? column_index(across) : across;
+    if (across_index < 0 || across_index >= n_across)
       return false;
     const auto f = [&](const int p) {
-      return direction == 0 ? volume_fraction[p + nx * across] :
-                              volume_fraction[across + nx * p];
+      return direction == 0 ? volume_fraction[p + nx * across_index] :
+                              volume_fraction[across_index + nx * p];
     };
     const double f0  = f(along);
     double       sum = f0;
@@ -972,9 +1026,9 @@ namespace ferroslosh
           for (int b = -1; b <= 1; ++b)
             for (int a = -1; a <= 1; ++a)
               {
-                const int ia = i + a, jb = j + b;
-                if (ia >= 0 && ia < static_cast<int>(nx) && jb >= 0 &&
-                    jb < static_cast<int>(ny) && from_heights[ia + nx * jb])
+                const int ia = column_index(i + a), jb = j + b;
+                if (ia >= 0 && jb >= 0 && jb < static_cast<int>(ny) &&
+                    from_heights[ia + nx * jb])
                   {
                     sum += curvature[ia + nx * jb];
                     ++n_neighbours;
@@ -1025,11 +1079,14 @@ namespace ferroslosh
           for (int b = -1; b <= 1; ++b)
             for (int a = -1; a <= 1; ++a)
               {
-                const int ia = i + a, jb = j + b;
-                if (ia >= 0 && ia < static_cast<int>(nx) && jb >= 0 &&
-                    jb < static_cast<int>(ny) &&
+                const int ia = column_index(i + a), jb = j + b;
+                if (ia >= 0 && jb >= 0 && jb < static_cast<int>(ny) &&
                     is_partial(volume_fraction[ia + nx * jb]))
-                  points.push_back(segment_centre(ia + nx * jb));
+                  {
+                    Tensor<1, 2> x = segment_centre(ia + nx * jb);
+                    x[0] += image_shift(i + a);
+                    points.push_back(x);
+                  }
               }
           if (fit_parabola(c, points, kappa))
             {
@@ -1058,12 +1115,12 @@ namespace ferroslosh
           unsigned int n   = 0;
           for (unsigned int b = (j > 0 ? j - 1 : 0); b <= std::min(j, ny - 1);
                ++b)
-            for (unsigned int a = (i > 0 ? i - 1 : 0); a <= std::min(i, nx - 1);
-                 ++a)
-              {
-                sum += volume_fraction[a + nx * b];
-                ++n;
-              }
+            for (const int a : {static_cast<int>(i) - 1, static_cast<int>(i)})
+              if (column_index(a) >= 0)
+                {
+                  sum += volume_fraction[column_index(a) + nx * b];
+                  ++n;
+                }
           heaviside[i + (nx + 1) * j] = sum / n;
         }
     return heaviside;
@@ -1099,9 +1156,8 @@ namespace ferroslosh
           for (int b = -1; b <= 1; ++b)
             for (int a = -1; a <= 1; ++a)
               {
-                const int ia = i + a, jb = j + b;
-                if (ia >= 0 && ia < static_cast<int>(nx) && jb >= 0 &&
-                    jb < static_cast<int>(ny) &&
+                const int ia = column_index(i + a), jb = j + b;
+                if (ia >= 0 && jb >= 0 && jb < static_cast<int>(ny) &&
                     is_partial(volume_fraction[ia + nx * jb]))
                   {
                     sum += curvature[ia + nx * jb];
@@ -1146,12 +1202,13 @@ namespace ferroslosh
           for (int b = -1; b <= 1; ++b)
             for (int a = -1; a <= 1; ++a)
               {
-                const int ia = i + a, jb = j + b;
-                if (ia >= 0 && ia < static_cast<int>(nx) && jb >= 0 &&
-                    jb < static_cast<int>(ny) &&
+                const int ia = column_index(i + a), jb = j + b;
+                if (ia >= 0 && jb >= 0 && jb < static_cast<int>(ny) &&
                     is_partial(volume_fraction[ia + nx * jb]))
                   {
-                    sum += segment_centre(ia + nx * jb);
+                    Tensor<1, 2> x = segment_centre(ia + nx * jb);
+                    x[0] += image_shift(i + a);
+                    sum += x;
                     ++n;
                   }
               }

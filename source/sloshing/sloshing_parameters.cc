@@ -61,12 +61,16 @@ namespace ferroslosh
                       "Scenes without an interface always use volume.");
     prm.declare_entry("Reference solution",
                       defaults.reference_solution,
-                      Patterns::Selection("none|linear sloshing"),
-                      "linear sloshing: compare the first probe with the "
-                      "linear solution for a flat initial layer shaken from "
-                      "rest in the tank frame (doc/sloshing.md) and report "
-                      "elevation_error_rms_rel = RMS over time of the "
-                      "difference / max |linear elevation|.");
+                      Patterns::Selection(
+                        "none|linear sloshing|capillary wave"),
+                      "Compare the first probe with an analytical solution "
+                      "and report its RMS over time, divided by the "
+                      "reference's maximum, in summary.json. linear "
+                      "sloshing: a flat layer shaken from rest in the tank "
+                      "frame (elevation_error_rms_rel, doc/sloshing.md); "
+                      "capillary wave: Prosperetti's solution (2.91)-(2.93) "
+                      "for a disturbance A0 cos(2 pi x / L) of the periodic "
+                      "tank (amplitude_error_rms_rel).");
     prm.declare_entry("Probe positions",
                       defaults.probes,
                       Patterns::Anything(),

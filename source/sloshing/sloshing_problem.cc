@@ -466,7 +466,7 @@ namespace ferroslosh
 
     TrilinosWrappers::MPI::Vector increment(locally_owned_dofs,
                                             mpi_communicator);
-    double                        relative_correction = 0;
+    double                        relative_correction = 0, first_residual = 0;
     for (unsigned int iteration = 0;
          iteration < parameters.nonlinear_iterations;
          ++iteration)
@@ -477,7 +477,11 @@ namespace ferroslosh
         assemble_system(time, time_step, volume_fraction, cell_force);
         statistics.assembly_time += timer.wall_time();
         timer.restart();
-        solve_linear_system(increment);
+        // Each correction to 1e-10 of the step's first residual: the later
+        // ones start near round-off and need no more.
+        if (iteration == 0)
+          first_residual = system_rhs.l2_norm();
+        solve_linear_system(increment, 1e-10 * first_residual);
         statistics.solve_time += timer.wall_time();
         constraints.distribute(increment);
         // Correctors (91)-(94).
@@ -511,30 +515,33 @@ namespace ferroslosh
   template <int dim>
   struct SloshingProblem<dim>::Factorization
   {
+    // Amesos KLU. (UMFPACK on a serial copy was tried: with Debian's
+    // reference BLAS it factorises 7x slower than KLU at 24 000 DoFs.)
     Factorization()
       : control(1, 0, false, false)
       , solver(control)
     {
     }
+
+    /** Krylov iterations of the last solve with it. */
+    unsigned int last_iterations = 0;
+    bool         valid           = false;
     /** A copy of the factorised Jacobian (the system matrix is
      * reassembled in place). */
     TrilinosWrappers::SparseMatrix matrix;
     SolverControl                  control;
     TrilinosWrappers::SolverDirect solver;
-    /** Krylov iterations of the last solve with it. */
-    unsigned int last_iterations = 0;
-    bool         valid           = false;
 
     void
     factorize(const TrilinosWrappers::SparseMatrix &jacobian)
     {
+      valid = true;
       matrix.copy_from(jacobian);
       solver.initialize(matrix);
-      valid = true;
     }
 
-    /** The factorisation as a preconditioner: one forward and backward
-     * substitution. */
+    /** dst = A^-1 src with the factors (also the preconditioner of the
+     * lagged solver). */
     void
     vmult(TrilinosWrappers::MPI::Vector       &dst,
           const TrilinosWrappers::MPI::Vector &src) const
@@ -562,16 +569,18 @@ namespace ferroslosh
   template <int dim>
   void
   SloshingProblem<dim>::solve_linear_system(
-    TrilinosWrappers::MPI::Vector &increment)
+    TrilinosWrappers::MPI::Vector &increment,
+    const double                   tolerance)
   {
     ++statistics.solves;
-    const double tolerance = 1e-10 * system_rhs.l2_norm();
+
+    if (!factorization)
+      factorization = std::make_unique<Factorization>();
     if (parameters.linear_solver == "direct")
       {
-        SolverControl                  control(1, 0, false, false);
-        TrilinosWrappers::SolverDirect solver(control);
-        solver.solve(system_matrix, increment, system_rhs);
+        factorization->factorize(system_matrix);
         ++statistics.factorizations;
+        factorization->vmult(increment, system_rhs);
         return;
       }
     if (parameters.linear_solver == "gmres")
@@ -595,8 +604,6 @@ namespace ferroslosh
     // (density, convection, tau), so a few iterations suffice; it is
     // refactorised when they exceed `refactor_after` or GMRES fails.
     constexpr unsigned int refactor_after = 8, limit = 60;
-    if (!factorization)
-      factorization = std::make_unique<Factorization>();
     for (unsigned int attempt = 0; attempt < 2; ++attempt)
       {
         if (!factorization->valid ||

@@ -91,6 +91,12 @@ namespace ferroslosh
                      const std::string &curvature_method = "height function");
     ~InterfaceTracker();
 
+    /** Periodic in x (the capillary wave): the columns i = 0 and n_x - 1
+     * are neighbours, the faces x = x_min and x_max are one face. Call
+     * before the first make_divergence_free(). */
+    void
+    set_periodic_x(const bool periodic);
+
     void
     set_volume_fractions(const std::vector<double> &volume_fraction);
     const std::vector<double> &
@@ -208,6 +214,13 @@ namespace ferroslosh
     segment_centre(const unsigned int cell) const;
 
   private:
+    /** Column i wrapped into [0, n_x) when periodic in x; -1 outside a
+     * walled tank. */
+    int
+    column_index(const int i) const;
+    /** The x offset (m) of the periodic image holding column i. */
+    double
+    image_shift(const int i) const;
     double
     value(const int i, const int j) const;
     void
@@ -244,6 +257,7 @@ namespace ferroslosh
     const TankBlock<dim> &tank;
     const bool            use_elvira;
     const bool            corrected_heights;
+    bool                  periodic = false;
     unsigned int          nx, ny;
     double                dx, dy;
     Tensor<1, 2>          origin;

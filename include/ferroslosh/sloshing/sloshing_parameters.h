@@ -20,7 +20,7 @@ namespace ferroslosh
     unsigned int nonlinear_iterations = 2;
     /** lagged direct (GMRES with an earlier step's KLU factorisation),
      * direct (Amesos KLU) or gmres (ILU(2) preconditioned). */
-    std::string linear_solver = "lagged direct";
+    std::string linear_solver = "gmres";
     /** no-slip, or periodic x with slip or no-slip walls in y. */
     std::string boundary_conditions = "no-slip";
     /** A constant body acceleration (m/s^2) added to gravity. */
@@ -33,8 +33,9 @@ namespace ferroslosh
      * grad H, balanced by the pressure like the surface tension, and
      * the inertia with the density of the bilinear H(f)). */
     std::string body_force_form = "interface";
-    /** none, or linear sloshing: the first probe is compared with
-     * LinearSloshing (elevation_error_rms_rel in summary.json). */
+    /** none, linear sloshing (LinearSloshing, elevation_error_rms_rel)
+     * or capillary wave (CapillaryWave, amplitude_error_rms_rel): the
+     * first probe against the analytical solution. */
     std::string reference_solution = "none";
     /** x positions (m) of the free-surface probes of probes.csv. */
     std::string probes = "";

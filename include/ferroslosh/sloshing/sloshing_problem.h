@@ -161,7 +161,8 @@ namespace ferroslosh
     std::unique_ptr<Factorization> factorization;
     SolverStatistics               statistics;
     void
-    solve_linear_system(TrilinosWrappers::MPI::Vector &increment);
+    solve_linear_system(TrilinosWrappers::MPI::Vector &increment,
+                        const double                   tolerance);
 
     std::vector<double>         heaviside, curvature;
     std::vector<Tensor<1, dim>> interface_position;

@@ -9,6 +9,7 @@
 #include <ferroslosh/sloshing/linear_sloshing.h>
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
+#include <deal.II/base/function_parser.h>
 #include <deal.II/base/utilities.h>
 
 #include <cmath>
@@ -350,6 +351,64 @@ namespace ferroslosh
               << " rad/s)" << std::endl;
         results.set(key, error).set("reference_max_m", reference_peak);
       }
+    if (capillarity && !ip.exact_curvature.empty())
+      {
+        // The Laplace pressure jump: the mean pressure of the fluid cells
+        // whose 5 x 5 block (clipped at the walls) is all fluid minus that
+        // of the gas cells whose block is all gas, against sigma times the mean
+        // exact curvature at the interface cells' curvature locations.
+        const auto        &f  = interface->get_volume_fractions();
+        const auto         p  = sloshing->cell_mean_pressure();
+        const unsigned int nx = tank.n_cells(0), ny = tank.n_cells(1);
+        double             inside = 0, outside = 0;
+        unsigned int       n_inside = 0, n_outside = 0;
+        for (unsigned int j = 0; j < ny; ++j)
+          for (unsigned int i = 0; i < nx; ++i)
+            {
+              bool full = true, empty = true;
+              for (unsigned int b = (j > 1 ? j - 2 : 0);
+                   b <= std::min(j + 2, ny - 1);
+                   ++b)
+                for (unsigned int a = (i > 1 ? i - 2 : 0);
+                     a <= std::min(i + 2, nx - 1);
+                     ++a)
+                  {
+                    full  = full && f[a + nx * b] >= 1;
+                    empty = empty && f[a + nx * b] <= 0;
+                  }
+              if (full)
+                inside += p[i + nx * j], ++n_inside;
+              if (empty)
+                outside += p[i + nx * j], ++n_outside;
+            }
+        FunctionParser<dim> exact_curvature(1);
+        exact_curvature.initialize(dim == 2 ? "x,y" : "x,y,z",
+                                   ip.exact_curvature,
+                                   {{"pi", numbers::PI}});
+        double       kappa = 0;
+        unsigned int n     = 0;
+        for (unsigned int c = 0; c < f.size(); ++c)
+          if (f[c] > 0 && f[c] < 1)
+            {
+              Point<dim> x;
+              x[0] = interface->get_curvature_locations()[c][0];
+              x[1] = interface->get_curvature_locations()[c][1];
+              kappa += exact_curvature.value(x);
+              ++n;
+            }
+        if (n_inside > 0 && n_outside > 0 && n > 0)
+          {
+            const double jump  = inside / n_inside - outside / n_outside;
+            const double exact = materials.surface_tension * kappa / n;
+            pcout << "pressure_jump = " << std::setprecision(6) << jump
+                  << " Pa, sigma kappa = " << exact << ", relative error "
+                  << std::scientific << std::setprecision(3)
+                  << (jump - exact) / exact << std::defaultfloat << std::endl;
+            results.set("pressure_jump", jump)
+              .set("pressure_jump_exact", exact)
+              .set("pressure_jump_error_rel", (jump - exact) / exact);
+          }
+      }
     const auto &solver = sloshing->solver_statistics();
     // Iteration counts depend on round-off: reported with the timing.
     if (parameters.output.print_timing)
@@ -358,7 +417,8 @@ namespace ferroslosh
             << " factorisations, " << std::fixed << std::setprecision(1)
             << (solver.solves > 0 ? double(solver.iterations) / solver.solves :
                                     0.)
-            << " Krylov iterations per solve" << std::endl
+            << " Krylov iterations per solve, " << solver.fallbacks
+            << " direct fallbacks" << std::endl
             << "Flow wall time: assembly " << std::setprecision(2)
             << solver.assembly_time << " s, solves " << solver.solve_time
             << " s" << std::defaultfloat << std::endl;
@@ -366,6 +426,7 @@ namespace ferroslosh
     json.set("linear_solver", parameters.flow.linear_solver)
       .set("solves", solver.solves)
       .set("factorizations", solver.factorizations)
+      .set("direct_fallbacks", solver.fallbacks)
       .set("krylov_iterations",
            static_cast<unsigned long long>(solver.iterations));
     json.set("dofs", static_cast<unsigned long long>(sloshing->n_dofs()))

@@ -585,9 +585,10 @@ namespace ferroslosh
       }
     if (parameters.linear_solver == "gmres")
       {
-        // GMRES with ILU(2) on the Cuthill-McKee ordering: about 50
-        // iterations at 100 x 80 cells.
-        SolverControl control(1000, tolerance, false, false);
+        // GMRES with ILU(2) on the Cuthill-McKee ordering: about 30
+        // iterations at 100 x 80 cells. Where it stalls (breaking waves at
+        // a large density ratio) the correction is solved directly.
+        SolverControl                     control(400, tolerance, false, false);
         TrilinosWrappers::PreconditionILU ilu;
         ilu.initialize(system_matrix,
                        TrilinosWrappers::PreconditionILU::AdditionalData(2));
@@ -595,8 +596,23 @@ namespace ferroslosh
           control,
           TrilinosWrappers::SolverGMRES::AdditionalData(false, 200));
         increment = 0;
-        gmres.solve(system_matrix, increment, system_rhs, ilu);
-        statistics.iterations += control.last_step();
+        try
+          {
+            gmres.solve(system_matrix, increment, system_rhs, ilu);
+            statistics.iterations += control.last_step();
+            return;
+          }
+        catch (const std::exception &)
+          {
+            // No convergence, or AztecOO's "GMRES Hessenberg
+            // ill-conditioned" when the residual is already near
+            // round-off.
+            statistics.iterations += control.last_step();
+            ++statistics.fallbacks;
+          }
+        factorization->factorize(system_matrix);
+        ++statistics.factorizations;
+        factorization->vmult(increment, system_rhs);
         return;
       }
     // lagged direct: GMRES preconditioned by the factorisation of an
@@ -667,6 +683,25 @@ namespace ferroslosh
       for (unsigned int d = 0; d < dim; ++d)
         velocity[k][d] = counts[k] > 0 ? values[dim * k + d] / counts[k] : 0.;
     return velocity;
+  }
+
+
+
+  template <int dim>
+  std::vector<double>
+  SloshingProblem<dim>::cell_mean_pressure() const
+  {
+    std::vector<double> pressure(tank.n_cells(), 0.);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          double sum = 0;
+          for (const unsigned int v : cell->vertex_indices())
+            sum += ghosted_solution[cell->vertex_dof_index(v, dim)];
+          pressure[tank.index_of(cell->center())] = sum / cell->n_vertices();
+        }
+    Utilities::MPI::sum(pressure, mpi_communicator, pressure);
+    return pressure;
   }
 
 

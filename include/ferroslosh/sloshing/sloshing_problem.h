@@ -66,6 +66,8 @@ namespace ferroslosh
       unsigned int factorizations = 0;
       /** Krylov iterations summed over all solves. */
       unsigned long long iterations = 0;
+      /** gmres solves that did not converge and were solved directly. */
+      unsigned int fallbacks = 0;
       /** Wall time (s) in assembly and in the linear solves. */
       double assembly_time = 0, solve_time = 0;
     };
@@ -112,6 +114,11 @@ namespace ferroslosh
     /** Velocity at the (n_x + 1)(n_y + 1) tank vertices, replicated. */
     std::vector<Tensor<1, dim>>
     vertex_velocities() const;
+
+    /** The mean of the pressure over each tank cell (its vertex values),
+     * replicated. */
+    std::vector<double>
+    cell_mean_pressure() const;
 
     /** max |V| over the vertices. */
     double

@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# The sloshing ladders of issue 4: every scene over meshes (and, for the
+# Faltinsen case, time steps), the error measure the scene reports against
+# its reference, the steps and the wall time, with the observed order
+# between successive levels. Results: benchmarks/results/sloshing.txt.
+#
+#   benchmarks/sloshing/run.sh [build] [quick|full]
+#
+# quick (default, about 30 minutes on one free core): the coarse levels
+# that fit a session; full adds the finest level of each ladder (100 x 80
+# Faltinsen over 10 s alone takes about 40 minutes, the 128^2 capillary
+# wave about 30).
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+root=$here/../..
+build=${1:-$root/build}
+mode=${2:-quick}
+cmake --build "$build" --target harvester -j2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+# run SCENE NX NY MAX_DT END [extra prm lines]: prints one table row.
+run() {
+  local scene=$1 nx=$2 ny=$3 dt=$4 end=$5 extra=${6:-}
+  cat > "$work/run.prm" <<PRM
+include $root/prm/$scene.prm
+subsection Mesh
+  set Tank cells = $nx, $ny
+end
+subsection Time
+  set End time          = $end
+  set Maximum time step = $dt
+end
+subsection Output
+  set Write graphics   = false
+  set Output directory = $work/out
+end
+$extra
+PRM
+  "$build/harvester" "$work/run.prm" > "$work/log.txt"
+  /usr/bin/python3 - "$work/out" "$scene" "$nx" "$ny" "$dt" "$end" "$here" <<'PY'
+import json, os, subprocess, sys
+out, scene, nx, ny, dt, end, here = sys.argv[1:]
+s = json.load(open(os.path.join(out, "summary.json")))
+if "elevation_error_rms_rel" in s:
+    name, value = "elevation_error_rms_rel", s["elevation_error_rms_rel"]
+elif "amplitude_error_rms_rel" in s:
+    name, value = "amplitude_error_rms_rel", s["amplitude_error_rms_rel"]
+elif scene == "free_oscillation":
+    r = subprocess.run([sys.executable, os.path.join(here, "frequency.py"),
+                        os.path.join(out, "probes.csv")], capture_output=True,
+                       text=True).stdout.split()
+    name, value = "frequency_Hz", float(r[-2])
+elif scene == "laplace_droplet":
+    name, value = "spurious_velocity", s["max_velocity"] * 0.8 ** 0.5
+else:
+    name, value = "max_velocity", s["max_velocity"]
+print(f"{scene:17s} {nx:>4s} x {ny:<4s} {dt:>8s} {end:>6s} {name:24s} {value:12.5e} "
+      f"{s['flow']['steps']:7d} {s['wall_time_s']['total']:9.1f}", flush=True)
+PY
+}
+
+mkdir -p "$here/../results"
+{
+  echo "# benchmarks/sloshing ($mode), $(date -u +%Y-%m-%d), $(git -C "$here" rev-parse --short HEAD)"
+  echo "# $(lscpu | grep 'Model name' | sed 's/  */ /g'), $(nproc) cores, load $(cut -d' ' -f1 /proc/loadavg)"
+  printf "%-17s %11s %8s %6s %-24s %12s %7s %9s\n" scene cells max_dt end measure value steps wall_s
+  for n in 20 40; do run hydrostatic $n $n 5e-3 2; done
+  for n in 16 32; do run laplace_droplet $n $n 0.01 2; done
+  for n in 32 64; do run capillary_wave $n $n 0.01 25; done
+  for n in 20 40; do run free_oscillation $n $n 2e-3 3; done
+  run free_oscillation 40 40 2e-3 3 "subsection Scene
+  set Physics = flow, interface, surface tension
+end"
+  for n in 25x20 50x40; do run faltinsen ${n%x*} ${n#*x} 2e-3 10; done
+  run faltinsen 50 40 1e-3 10
+  run faltinsen 50 40 4e-3 10
+  if [ "$mode" = full ]; then
+    run hydrostatic 80 80 5e-3 2
+    run laplace_droplet 64 64 0.01 2
+    run capillary_wave 128 128 0.01 25
+    run free_oscillation 80 80 2e-3 3
+    run free_oscillation 80 80 2e-3 3 "subsection Scene
+  set Physics = flow, interface, surface tension
+end"
+    run faltinsen 100 80 2e-3 10
+    run large_sloshing 57 35 2e-3 10
+    run large_sloshing 114 70 2e-3 10
+  fi
+} | tee "$here/../results/sloshing_$mode.txt"

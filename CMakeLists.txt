@@ -24,8 +24,20 @@ file(GLOB_RECURSE FERROSLOSH_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/source/*.cc)
 list(REMOVE_ITEM FERROSLOSH_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc)
 
+# The particle scenes (chapter 4) run Debian's LAMMPS in-process through its
+# C library interface (library.h; LAMMPS::lammps brings its include directory
+# and LAMMPS_SMALLBIG; LAMMPS_LIB_MPI declares lammps_open on a communicator).
+find_package(LAMMPS QUIET)
+if(NOT TARGET LAMMPS::lammps)
+  message(FATAL_ERROR
+    "ferroslosh needs LAMMPS' C library (Debian: lammps liblammps-dev; "
+    "contrib/setup installs them).")
+endif()
+
 add_library(ferroslosh-lib STATIC ${FERROSLOSH_SOURCES})
 target_include_directories(ferroslosh-lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_compile_definitions(ferroslosh-lib PRIVATE LAMMPS_LIB_MPI)
+target_link_libraries(ferroslosh-lib LAMMPS::lammps)
 deal_ii_setup_target(ferroslosh-lib)
 
 add_executable(harvester ${CMAKE_SOURCE_DIR}/source/main.cc)

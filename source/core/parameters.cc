@@ -297,12 +297,14 @@ namespace ferroslosh
     prm.declare_entry(
       "Physics",
       join(defaults.physics, ", "),
-      Patterns::MultipleSelection("magnetics|flow|interface|surface tension"),
+      Patterns::MultipleSelection(
+        "magnetics|flow|interface|surface tension|particles"),
       "The physics this scene builds (nothing else is assembled or stored): "
       "magnetics (the scalar potential of Eq. 2.9), flow (Navier-Stokes in the "
       "tank), interface (VOF; alone, advected by <Interface/Prescribed "
-      "velocity>), surface tension. This version runs magnetics or "
-      "interface, one at a time.");
+      "velocity>), surface tension; particles (alone: the molecular dynamics "
+      "of the nanoparticles, chapter 4, section <Particles>). This version "
+      "runs magnetics or interface, one at a time.");
     prm.declare_entry("Coupling",
                       defaults.coupling,
                       Patterns::Selection("two-way|one-way|none"),

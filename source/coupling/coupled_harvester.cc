@@ -2,6 +2,7 @@
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>
 #include <ferroslosh/magnetic/magnetic_problem.h>
+#include <ferroslosh/particles/particle_study.h>
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
 #include <deal.II/base/utilities.h>
@@ -277,6 +278,15 @@ namespace ferroslosh
           << "-D, physics: " << join(parameters.scene.physics, ", ") << ", on "
           << Utilities::MPI::n_mpi_processes(mpi_communicator) << " MPI rank(s)"
           << std::endl;
+    if (parameters.scene.has("particles"))
+      {
+        ParticleStudy(mpi_communicator,
+                      parameters.particles,
+                      parameters.scene.name,
+                      parameters.output)
+          .run();
+        return;
+      }
     writer.create_directory();
     if (parameters.scene.has("flow"))
       {

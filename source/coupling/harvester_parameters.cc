@@ -20,6 +20,7 @@ namespace ferroslosh
     SloshingParameters::declare_parameters(prm);
     TimeParameters::declare_parameters(prm);
     OutputParameters::declare_parameters(prm);
+    ParticleParameters::declare_parameters(prm);
   }
 
 
@@ -70,13 +71,15 @@ namespace ferroslosh
     const std::vector<std::string> available    = {"magnetics",
                                                    "flow",
                                                    "interface",
-                                                   "surface tension"};
+                                                   "surface tension",
+                                                   "particles"};
     const std::vector<std::string> combinations = {
       "magnetics",
       "interface",
       "flow",
       "flow, interface",
-      "flow, interface, surface tension"};
+      "flow, interface, surface tension",
+      "particles"};
     if (scene.physics.empty())
       throw InputError("The entry <Scene/Physics> is empty; name one of: " +
                        join(combinations, " | ") + ".");
@@ -105,6 +108,7 @@ namespace ferroslosh
                            "set.");
       }
 
+    particles.parse_parameters(prm);
     interface.parse_parameters(prm, scene.dimension);
     time.parse_parameters(prm);
     flow.parse_parameters(prm);

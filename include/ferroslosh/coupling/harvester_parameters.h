@@ -5,6 +5,7 @@
 #include <ferroslosh/core/time_parameters.h>
 #include <ferroslosh/interface/interface_parameters.h>
 #include <ferroslosh/magnetic/magnetic_parameters.h>
+#include <ferroslosh/particles/particle_parameters.h>
 #include <ferroslosh/sloshing/sloshing_parameters.h>
 
 #include <string>
@@ -30,6 +31,7 @@ namespace ferroslosh
     SloshingParameters                    flow;
     TimeParameters                        time;
     OutputParameters                      output;
+    ParticleParameters                    particles;
     std::vector<MagnetParameters::Magnet> magnets;
 
     static void

@@ -1,0 +1,952 @@
+#include <ferroslosh/core/output_writer.h>
+#include <ferroslosh/particles/cluster_analysis.h>
+#include <ferroslosh/particles/magnetization_theory.h>
+#include <ferroslosh/particles/particle_study.h>
+
+#include <deal.II/base/timer.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <iomanip>
+#include <iostream>
+#include <library.h>
+#include <random>
+#include <sstream>
+
+namespace ferroslosh
+{
+  namespace
+  {
+    const double pi         = 3.14159265358979323846;
+    const double wca_factor = 1.12246204830937298; // 2^(1/6)
+
+    /**
+     * The rotational Langevin bath, Eq. (4.11): every step, after the forces
+     * (LAMMPS zeroed the torques in this step's force_clear() and
+     * nve/sphere integrates them in final_integrate()), add
+     * -Gamma_R (omega - Omega) + xi_R to each particle's torque.
+     */
+    struct RotationalBath
+    {
+      void                            *lammps      = nullptr;
+      double                           vorticity_z = 0;
+      std::array<double, 3>            friction    = {{0, 0, 0}}; // by type
+      std::array<double, 3>            noise       = {{0, 0, 0}}; // by type
+      std::mt19937_64                  generator;
+      std::normal_distribution<double> normal;
+    };
+
+    // The signature of FixExternalFnPtr in the LAMMPS_SMALLBIG build
+    // Debian ships (bigint = int64_t, tagint = int); the assignment in
+    // ParticleStudy::run() checks it at compile time.
+    void
+    rotational_bath_callback(void *context,
+                             int64_t /*step*/,
+                             int nlocal,
+                             int * /*ids*/,
+                             double ** /*x*/,
+                             double **external_force)
+    {
+      auto &bath = *static_cast<RotationalBath *>(context);
+      // fix external keeps its force array between calls: no extra force.
+      for (int i = 0; i < nlocal; ++i)
+        external_force[i][0] = external_force[i][1] = external_force[i][2] = 0.;
+      auto **torque =
+        static_cast<double **>(lammps_extract_atom(bath.lammps, "torque"));
+      auto **omega =
+        static_cast<double **>(lammps_extract_atom(bath.lammps, "omega"));
+      auto *type = static_cast<int *>(lammps_extract_atom(bath.lammps, "type"));
+      const std::array<double, 3> vorticity = {{0., 0., bath.vorticity_z}};
+      for (int i = 0; i < nlocal; ++i)
+        {
+          const double gamma = bath.friction[type[i]];
+          const double sigma = bath.noise[type[i]];
+          for (unsigned int d = 0; d < 3; ++d)
+            torque[i][d] += -gamma * (omega[i][d] - vorticity[d]) +
+                            sigma * bath.normal(bath.generator);
+        }
+    }
+
+    ParticleStudy::Estimate
+    block_estimate(const std::vector<double> &blocks)
+    {
+      ParticleStudy::Estimate e;
+      const unsigned int      n = blocks.size();
+      if (n == 0)
+        return e;
+      for (const double b : blocks)
+        e.mean += b;
+      e.mean /= n;
+      if (n < 2)
+        return e;
+      double variance = 0;
+      for (const double b : blocks)
+        variance += (b - e.mean) * (b - e.mean);
+      e.standard_error = std::sqrt(variance / (n - 1) / n);
+      return e;
+    }
+
+    std::string
+    fixed(const double value, const unsigned int digits = 4)
+    {
+      std::ostringstream s;
+      s << std::fixed << std::setprecision(digits) << value;
+      return s.str();
+    }
+
+    std::string
+    with_error(const ParticleStudy::Estimate &e, const unsigned int digits = 4)
+    {
+      return fixed(e.mean, digits) + " +- " + fixed(e.standard_error, digits);
+    }
+  } // namespace
+
+
+
+  /** What the study holds: LAMMPS, the bath, the samples, the outputs. */
+  struct ParticleStudy::Implementation
+  {
+    Implementation(const MPI_Comm            mpi_communicator,
+                   const ParticleParameters &parameters,
+                   const std::string        &scene_name,
+                   const OutputParameters   &output);
+    ~Implementation();
+
+    void
+    open_lammps();
+    void
+    command(const std::string &text);
+    void
+    set_up_system();
+    void
+    run_steps(const unsigned int n_steps);
+    void
+    sample();
+    void
+    analyse_clusters();
+    void
+    write_snapshot();
+    void
+    gather(std::vector<std::array<double, 3>> &positions,
+           std::vector<std::array<double, 3>> &dipoles,
+           std::vector<std::array<double, 3>> &velocities,
+           std::vector<int>                   &types);
+    PeriodicBox
+    box() const;
+    void
+    report();
+
+    const MPI_Comm           mpi_communicator;
+    const ParticleParameters p;
+    const std::string        scene_name;
+    const OutputParameters   output;
+    const bool               root;
+    std::ostream            &out;
+    OutputWriter             writer;
+    void                    *lammps = nullptr;
+    RotationalBath           bath;
+    uint64_t                 step           = 0;
+    uint64_t                 total_steps    = 0;
+    bool                     first_run      = true;
+    double                   saturation_sum = 0; // sum_i |m_i|
+    double                   volume         = 0;
+    std::array<double, 2>    direction      = {{0, 1}};
+
+    // Per-sample observables: M_x, M_y, M_z (over M_sat), <omega_z>,
+    // d<v_x>/dy, T_trans, T_rot.
+    static constexpr unsigned int                  n_observables = 7;
+    std::vector<std::array<double, n_observables>> samples;
+    static constexpr unsigned int                  n_bins = 10;
+    std::array<double, n_bins>         bin_velocity = {}, bin_count = {};
+    std::vector<std::array<double, 4>> cluster_rows; // step, N_c, C_avg, bonds
+    std::vector<double>                size_histogram; // summed over analyses
+    unsigned int                       n_snapshots = 0;
+    std::vector<std::pair<double, std::string>> snapshot_records;
+    std::ostringstream                          magnetization_csv;
+    double wall_equilibration = 0, wall_sampling = 0, wall_analysis = 0;
+  };
+
+
+
+  ParticleStudy::Implementation::Implementation(
+    const MPI_Comm            mpi_communicator,
+    const ParticleParameters &parameters,
+    const std::string        &scene_name,
+    const OutputParameters   &output)
+    : mpi_communicator(mpi_communicator)
+    , p(parameters)
+    , scene_name(scene_name)
+    , output(output)
+    , root(Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+    , out(std::cout)
+    , writer(mpi_communicator, output.directory)
+  {
+    const double theta = p.field_angle * pi / 180.;
+    direction          = {{std::cos(theta), std::sin(theta)}};
+    // Round-off in cos(90 deg) would print as -0.0000 in the tables.
+    for (double &c : direction)
+      if (std::abs(c) < 1e-14)
+        c = 0;
+  }
+
+
+
+  ParticleStudy::Implementation::~Implementation()
+  {
+    if (lammps != nullptr)
+      lammps_close(lammps);
+  }
+
+
+
+  void
+  ParticleStudy::Implementation::command(const std::string &text)
+  {
+    lammps_command(lammps, text.c_str());
+  }
+
+
+
+  void
+  ParticleStudy::Implementation::open_lammps()
+  {
+    // LAMMPS' messages (and, as this build has no exceptions, the message
+    // of any error it stops on) go to log.lammps in the output directory.
+    const std::string        log = writer.directory() + "/log.lammps";
+    std::vector<std::string> arguments =
+      {"ferroslosh", "-log", log, "-screen", "none", "-nocite"};
+    std::vector<char *> argv;
+    for (auto &a : arguments)
+      argv.push_back(a.data());
+    lammps = lammps_open(argv.size(), argv.data(), mpi_communicator, nullptr);
+    AssertThrow(lammps != nullptr,
+                ExcMessage("LAMMPS could not be opened (lammps_open)."));
+    if (root)
+      out << "LAMMPS " << lammps_version(lammps) << " in-process on "
+          << Utilities::MPI::n_mpi_processes(mpi_communicator)
+          << " rank(s); its log: " << log << std::endl;
+  }
+
+
+
+  void
+  ParticleStudy::Implementation::set_up_system()
+  {
+    const bool   sheared = p.shear_rate > 0;
+    const double n       = p.lattice_cells;
+    const double a       = p.box_length / n;
+    const double sigma   = p.size_ratio;
+    const double T       = p.temperature;
+    const auto   num     = [](const double x) { return number_to_string(x); };
+
+    command("units lj");
+    command("dimension 3");
+    command("atom_style hybrid sphere dipole");
+    command("atom_modify map array");
+    command("boundary p p p");
+    // Simple cubic start: density 1/a^3 gives the lattice spacing a.
+    command("lattice sc " + num(1. / (a * a * a)));
+    const std::string cells = "0 " + std::to_string(p.lattice_cells);
+    command(sheared ? "region box prism " + cells + " " + cells + " " + cells +
+                        " 0 0 0" :
+                      "region box block " + cells + " " + cells + " " + cells);
+    command("create_box 2 box");
+    command("create_atoms 1 box");
+    const std::string seed = std::to_string(p.random_seed);
+    if (p.n_large > 0)
+      command("set type 1 type/subset 2 " + std::to_string(p.n_large) + " " +
+              seed);
+    for (unsigned int species = 0; species < 2; ++species)
+      {
+        const std::string t = std::to_string(species + 1);
+        command("mass " + t + " " + num(p.mass(species)));
+        if ((species == 0 ? p.n_small : p.n_large) == 0)
+          continue;
+        command("set type " + t + " diameter " + num(p.diameter(species)));
+        command("set type " + t + " mass " + num(p.mass(species)));
+        command("set type " + t + " dipole/random " +
+                std::to_string(p.random_seed + 17 * (species + 1)) + " " +
+                num(p.dipole(species)));
+      }
+
+    // WCA (4.3) between all pairs, plus the real-space part of the dipolar
+    // sums; the reciprocal part from the kspace style (metallic boundaries:
+    // LAMMPS' dipolar Ewald/PPPM have no surface term).
+    const std::string rc = num(p.real_space_cutoff);
+    if (p.dipolar_solver == "pppm/dipole")
+      command("pair_style lj/cut/dipole/long " + num(wca_factor) + " " + rc);
+    else if (p.dipolar_solver == "ewald/disp")
+      command("pair_style lj/long/dipole/long cut long " + num(wca_factor) +
+              " " + rc);
+    else
+      command("pair_style lj/cut " + num(wca_factor * sigma));
+    for (unsigned int i = 0; i < 2; ++i)
+      for (unsigned int j = i; j < 2; ++j)
+        {
+          const double contact = 0.5 * (p.diameter(i) + p.diameter(j));
+          command("pair_coeff " + std::to_string(i + 1) + " " +
+                  std::to_string(j + 1) + " 1.0 " + num(contact) + " " +
+                  num(wca_factor * contact));
+        }
+    command("pair_modify shift yes");
+    if (p.dipolar_solver == "pppm/dipole")
+      command("kspace_style pppm/dipole " + num(p.solver_accuracy));
+    else if (p.dipolar_solver == "ewald/disp")
+      command("kspace_style ewald/disp " + num(p.solver_accuracy));
+    command("neighbor 0.3 bin");
+    command("neigh_modify delay 0 every 1 check yes");
+    command("timestep " + num(p.time_step));
+
+    command("velocity all create " + num(T) + " " + seed +
+            " mom yes rot yes dist gaussian");
+    if (sheared)
+      command("velocity all ramp vx 0.0 " + num(p.shear_rate * p.box_length) +
+              " y 0.0 " + num(p.box_length) + " sum yes units box");
+
+    command("fix integrate all nve/sphere update dipole");
+    // Translational bath: Gamma_T = M / (damp ratio_type) in LAMMPS.
+    const double damp = p.mass(0) / p.translational(0);
+    const double ratio_large =
+      p.mass(1) / (damp * p.translational(1)); // Gamma_Tl = M_l/(damp r)
+    command("fix translational_bath all langevin " + num(T) + " " + num(T) +
+            " " + num(damp) + " " + std::to_string(p.random_seed + 1) +
+            " scale 2 " + num(ratio_large));
+    if (p.langevin_parameter > 0)
+      command("fix field all efield " + num(p.field_strength * direction[0]) +
+              " " + num(p.field_strength * direction[1]) + " 0.0");
+    command("fix rotational_bath all external pf/callback 1 1");
+    if (sheared)
+      {
+        command("fix shear all deform 1 xy erate " + num(p.shear_rate) +
+                " remap v flip yes");
+        command("compute peculiar all temp/deform");
+        command("fix_modify translational_bath temp peculiar");
+        command("thermo_modify temp peculiar");
+      }
+    command("thermo_style custom step temp pe xy cpu");
+    command("thermo_modify norm yes flush yes");
+    command("thermo 1000");
+
+    bath.lammps      = lammps;
+    bath.vorticity_z = -0.5 * p.shear_rate;
+    for (unsigned int species = 0; species < 2; ++species)
+      {
+        bath.friction[species + 1] = p.rotational(species);
+        bath.noise[species + 1] =
+          std::sqrt(2. * p.rotational(species) * T / p.time_step);
+      }
+    bath.generator.seed(p.random_seed +
+                        1000003ull *
+                          Utilities::MPI::this_mpi_process(mpi_communicator));
+    const FixExternalFnPtr callback = &rotational_bath_callback;
+    lammps_set_fix_external_callback(lammps,
+                                     "rotational_bath",
+                                     callback,
+                                     &bath);
+
+    saturation_sum      = p.n_small * p.dipole(0) + p.n_large * p.dipole(1);
+    const PeriodicBox b = box();
+    volume              = b.lengths[0] * b.lengths[1] * b.lengths[2];
+  }
+
+
+
+  PeriodicBox
+  ParticleStudy::Implementation::box() const
+  {
+    double lo[3], hi[3], xy, yz, xz;
+    int    periodic[3], changed;
+    lammps_extract_box(lammps, lo, hi, &xy, &yz, &xz, periodic, &changed);
+    PeriodicBox b;
+    for (unsigned int d = 0; d < 3; ++d)
+      {
+        b.lower[d]   = lo[d];
+        b.lengths[d] = hi[d] - lo[d];
+      }
+    b.xy = xy;
+    b.xz = xz;
+    b.yz = yz;
+    return b;
+  }
+
+
+
+  void
+  ParticleStudy::Implementation::run_steps(const unsigned int n_steps)
+  {
+    // One run from step 0 to the end, in pieces: `start/stop` keep fix
+    // deform's strain continuous, and `pre yes` on the first piece
+    // initialises every fix (doc/particles_research.md).
+    std::ostringstream c;
+    c << "run " << n_steps << " start 0 stop " << total_steps << " pre "
+      << (first_run ? "yes" : "no") << " post no";
+    command(c.str());
+    first_run = false;
+    step += n_steps;
+  }
+
+
+
+  void
+  ParticleStudy::Implementation::sample()
+  {
+    const int nlocal =
+      *static_cast<int *>(lammps_extract_global(lammps, "nlocal"));
+    auto **x    = static_cast<double **>(lammps_extract_atom(lammps, "x"));
+    auto **v    = static_cast<double **>(lammps_extract_atom(lammps, "v"));
+    auto **mu   = static_cast<double **>(lammps_extract_atom(lammps, "mu"));
+    auto **om   = static_cast<double **>(lammps_extract_atom(lammps, "omega"));
+    auto  *type = static_cast<int *>(lammps_extract_atom(lammps, "type"));
+    const PeriodicBox b     = box();
+    const double      gamma = p.shear_rate;
+
+    // Local sums: m (3), omega_z, y, y^2, v_x, y v_x, peculiar kinetic
+    // energy 2x, rotational 2x, count; then the velocity bins.
+    std::vector<double> s(11 + 2 * n_bins, 0.);
+    for (int i = 0; i < nlocal; ++i)
+      {
+        const unsigned int species = type[i] - 1;
+        const double       y       = x[i][1] - b.lower[1];
+        for (unsigned int d = 0; d < 3; ++d)
+          s[d] += mu[i][d];
+        s[3] += om[i][2];
+        s[4] += y;
+        s[5] += y * y;
+        s[6] += v[i][0];
+        s[7] += y * v[i][0];
+        const double u[3] = {v[i][0] - gamma * y, v[i][1], v[i][2]};
+        s[8] += p.mass(species) * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        const double w[3] = {om[i][0], om[i][1], om[i][2] + 0.5 * gamma};
+        s[9] += p.moment_of_inertia(species) *
+                (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+        s[10] += 1;
+        const unsigned int bin =
+          std::min<unsigned int>(n_bins - 1,
+                                 static_cast<unsigned int>(
+                                   std::max(0., y / b.lengths[1] * n_bins)));
+        s[11 + bin] += v[i][0];
+        s[11 + n_bins + bin] += 1;
+      }
+    std::vector<double> t(s.size());
+    MPI_Allreduce(s.data(),
+                  t.data(),
+                  s.size(),
+                  MPI_DOUBLE,
+                  MPI_SUM,
+                  mpi_communicator);
+    const double N = t[10];
+    const double slope =
+      (t[7] / N - t[4] / N * t[6] / N) / (t[5] / N - t[4] / N * t[4] / N);
+    std::array<double, n_observables> o = {{t[0] / saturation_sum,
+                                            t[1] / saturation_sum,
+                                            t[2] / saturation_sum,
+                                            t[3] / N,
+                                            slope,
+                                            t[8] / (3. * N),
+                                            t[9] / (3. * N)}};
+    samples.push_back(o);
+    for (unsigned int k = 0; k < n_bins; ++k)
+      {
+        bin_velocity[k] += t[11 + k];
+        bin_count[k] += t[11 + n_bins + k];
+      }
+    magnetization_csv << step << ',' << std::fixed << std::setprecision(4)
+                      << step * p.time_step << std::setprecision(6) << ','
+                      << o[0] << ',' << o[1] << ',' << o[2] << ','
+                      << o[0] * direction[0] + o[1] * direction[1] << ','
+                      << o[0] * direction[1] - o[1] * direction[0] << ','
+                      << o[3] << '\n';
+  }
+
+
+
+  void
+  ParticleStudy::Implementation::gather(
+    std::vector<std::array<double, 3>> &positions,
+    std::vector<std::array<double, 3>> &dipoles,
+    std::vector<std::array<double, 3>> &velocities,
+    std::vector<int>                   &types)
+  {
+    const unsigned int  n = p.n_particles;
+    std::vector<double> buffer(3 * n);
+    char x_name[] = "x", mu_name[] = "mu", v_name[] = "v", type_name[] = "type";
+    const auto unpack = [&](std::vector<std::array<double, 3>> &to) {
+      to.resize(n);
+      for (unsigned int i = 0; i < n; ++i)
+        to[i] = {{buffer[3 * i], buffer[3 * i + 1], buffer[3 * i + 2]}};
+    };
+    lammps_gather_atoms(lammps, x_name, 1, 3, buffer.data());
+    unpack(positions);
+    lammps_gather_atoms(lammps, mu_name, 1, 3, buffer.data());
+    unpack(dipoles);
+    lammps_gather_atoms(lammps, v_name, 1, 3, buffer.data());
+    unpack(velocities);
+    types.resize(n);
+    lammps_gather_atoms(lammps, type_name, 0, 1, types.data());
+  }
+
+
+
+  void
+  ParticleStudy::Implementation::analyse_clusters()
+  {
+    const auto                         start = std::chrono::steady_clock::now();
+    std::vector<std::array<double, 3>> x, mu, v;
+    std::vector<int>                   type;
+    gather(x, mu, v, type);
+    std::vector<double> diameter(type.size());
+    for (unsigned int i = 0; i < type.size(); ++i)
+      diameter[i] = p.diameter(type[i] - 1);
+    const ClusterAnalysis clusters(x, mu, diameter, box());
+    cluster_rows.push_back({{double(step),
+                             double(clusters.n_clusters()),
+                             clusters.average_size(),
+                             double(clusters.n_bonds())}});
+    const auto distribution = clusters.size_distribution();
+    if (size_histogram.size() < distribution.size())
+      size_histogram.resize(distribution.size(), 0.);
+    for (unsigned int s = 0; s < distribution.size(); ++s)
+      size_histogram[s] += distribution[s];
+    wall_analysis +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+        .count();
+  }
+
+
+
+  void
+  ParticleStudy::Implementation::write_snapshot()
+  {
+    if (!output.write_graphics)
+      return;
+    std::vector<std::array<double, 3>> x, mu, v;
+    std::vector<int>                   type;
+    gather(x, mu, v, type);
+    std::vector<double> diameter(type.size());
+    for (unsigned int i = 0; i < type.size(); ++i)
+      diameter[i] = p.diameter(type[i] - 1);
+    const PeriodicBox     b = box();
+    const ClusterAnalysis clusters(x, mu, diameter, b);
+    if (!root)
+      return;
+
+    // VTK XML polydata: one vertex per particle; ParaView's Glyph filter
+    // shows the dipoles as arrows and the diameters as sphere sizes.
+    const unsigned int n = x.size();
+    std::ostringstream f;
+    f << std::setprecision(8);
+    f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" "
+         "version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
+      << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
+      << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+      << "<PointData Scalars=\"species\" Vectors=\"dipole\">\n";
+    const auto vectors = [&](const char                               *name,
+                             const std::vector<std::array<double, 3>> &data) {
+      f << "<DataArray type=\"Float64\" Name=\"" << name
+        << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+      for (const auto &a : data)
+        f << a[0] << ' ' << a[1] << ' ' << a[2] << '\n';
+      f << "</DataArray>\n";
+    };
+    vectors("dipole", mu);
+    vectors("velocity", v);
+    f << "<DataArray type=\"Int32\" Name=\"species\" format=\"ascii\">\n";
+    for (const int t : type)
+      f << t - 1 << '\n';
+    f << "</DataArray>\n<DataArray type=\"Float64\" Name=\"diameter\" "
+         "format=\"ascii\">\n";
+    for (const double d : diameter)
+      f << d << '\n';
+    f << "</DataArray>\n<DataArray type=\"Int32\" Name=\"cluster_size\" "
+         "format=\"ascii\">\n";
+    for (unsigned int i = 0; i < n; ++i)
+      f << clusters.cluster_sizes()[clusters.cluster_of_particle()[i]] << '\n';
+    f << "</DataArray>\n</PointData>\n<Points>\n";
+    // Positions wrapped into the (possibly tilted) box.
+    std::vector<std::array<double, 3>> wrapped(n);
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        std::array<double, 3> d = {{x[i][0] - b.lower[0] - 0.5 * b.lengths[0],
+                                    x[i][1] - b.lower[1] - 0.5 * b.lengths[1],
+                                    x[i][2] - b.lower[2] - 0.5 * b.lengths[2]}};
+        d                       = b.minimum_image(d);
+        for (unsigned int c = 0; c < 3; ++c)
+          wrapped[i][c] = d[c] + b.lower[c] + 0.5 * b.lengths[c];
+      }
+    vectors("positions", wrapped);
+    f << "</Points>\n<Verts>\n<DataArray type=\"Int32\" "
+         "Name=\"connectivity\" format=\"ascii\">\n";
+    for (unsigned int i = 0; i < n; ++i)
+      f << i << '\n';
+    f << "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" "
+         "format=\"ascii\">\n";
+    for (unsigned int i = 0; i < n; ++i)
+      f << i + 1 << '\n';
+    f << "</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+
+    std::ostringstream name;
+    name << "particles-" << std::setw(4) << std::setfill('0') << n_snapshots++
+         << ".vtp";
+    writer.write_text_file(name.str(), f.str());
+    snapshot_records.emplace_back(step * p.time_step, name.str());
+    std::ostringstream pvd;
+    pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" "
+           "version=\"0.1\">\n<Collection>\n";
+    for (const auto &[time, file] : snapshot_records)
+      pvd << "<DataSet timestep=\"" << time << "\" file=\"" << file << "\"/>\n";
+    pvd << "</Collection>\n</VTKFile>\n";
+    writer.write_text_file("particles.pvd", pvd.str());
+  }
+
+
+
+  void
+  ParticleStudy::Implementation::report()
+  {
+    // Block means of every observable over the sampling phase.
+    const unsigned int               n_samples  = samples.size();
+    const unsigned int               block_size = n_samples / p.n_blocks;
+    std::vector<std::vector<double>> blocks(n_observables + 3);
+    for (unsigned int b = 0; b < p.n_blocks; ++b)
+      {
+        std::array<double, n_observables> mean = {};
+        for (unsigned int k = b * block_size; k < (b + 1) * block_size; ++k)
+          for (unsigned int o = 0; o < n_observables; ++o)
+            mean[o] += samples[k][o] / block_size;
+        for (unsigned int o = 0; o < n_observables; ++o)
+          blocks[o].push_back(mean[o]);
+        blocks[n_observables].push_back(mean[0] * direction[0] +
+                                        mean[1] * direction[1]);
+        blocks[n_observables + 1].push_back(mean[0] * direction[1] -
+                                            mean[1] * direction[0]);
+        blocks[n_observables + 2].push_back(
+          std::sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]));
+      }
+    std::vector<Estimate> e;
+    for (const auto &b : blocks)
+      e.push_back(block_estimate(b));
+    const Estimate &mx = e[0], &my = e[1], &mz = e[2], &spin = e[3],
+                   &slope = e[4], &t_trans = e[5], &t_rot = e[6],
+                   &m_theta = e[7], &m_perp = e[8], &m_abs = e[9];
+
+    // Theory for the same system: ideal dipoles (Langevin) and MMF2.
+    using namespace MagnetizationTheory;
+    const std::vector<Species> species = {{p.n_small / volume, p.dipole(0)},
+                                          {p.n_large / volume, p.dipole(1)}};
+    const double               m_sat   = saturation_magnetization(species);
+    const double               langevin_law =
+      langevin_magnetization(species, p.field_strength, p.temperature) / m_sat;
+    const double mmf2 =
+      mmf2_magnetization(species, p.field_strength, p.temperature) / m_sat;
+    const bool ideal   = p.dipolar_solver == "none";
+    const bool sheared = p.shear_rate > 0;
+
+    // Clusters: C_avg (4.15) over the analyses, blocked like M.
+    std::vector<double> c_avg;
+    for (const auto &row : cluster_rows)
+      c_avg.push_back(row[2]);
+    std::vector<double> c_blocks;
+    if (c_avg.size() >= 2 * p.n_blocks)
+      {
+        const unsigned int cb = c_avg.size() / p.n_blocks;
+        for (unsigned int b = 0; b < p.n_blocks; ++b)
+          {
+            double m = 0;
+            for (unsigned int k = b * cb; k < (b + 1) * cb; ++k)
+              m += c_avg[k] / cb;
+            c_blocks.push_back(m);
+          }
+      }
+    else
+      c_blocks = c_avg;
+    const Estimate cluster_size = block_estimate(c_blocks);
+    double         bonds        = 0;
+    for (const auto &row : cluster_rows)
+      bonds += row[3] / cluster_rows.size();
+
+    if (root)
+      {
+        const double t_block = block_size * p.sample_interval * p.time_step;
+        out << "Sampled " << n_samples
+            << " states over t* = " << fixed(p.sampling_steps * p.time_step, 2)
+            << " in " << p.n_blocks << " blocks of t* = " << fixed(t_block, 2)
+            << " (errors: standard errors of the block means)" << std::endl
+            << "Magnetization over M_sat = " << fixed(m_sat, 6)
+            << " (M* = M/M_sat x M_sat*):" << std::endl
+            << "  M_x = " << with_error(mx) << ", M_y = " << with_error(my)
+            << ", M_z = " << with_error(mz) << std::endl
+            << "  M_theta = " << with_error(m_theta)
+            << ", M_(theta-pi/2) = " << with_error(m_perp)
+            << ", |M| = " << with_error(m_abs) << std::endl
+            << "  Langevin law (ideal dipoles) " << fixed(langevin_law)
+            << ", MMF2 " << fixed(mmf2) << std::endl;
+        const auto verdict = [&](const std::string &what,
+                                 const Estimate    &measured,
+                                 const double       expected) {
+          const double deviation = (measured.mean - expected) /
+                                   std::max(measured.standard_error, 1e-300);
+          out << "  " << what << ": expected " << fixed(expected)
+              << ", measured " << with_error(measured) << ", "
+              << fixed(deviation, 1) << " standard errors: "
+              << (std::abs(deviation) <= 3 ? "within" : "NOT within")
+              << " 3 standard errors" << std::endl;
+        };
+        if (ideal && !sheared)
+          verdict("M_theta against the Langevin law L(alpha)",
+                  m_theta,
+                  langevin_law);
+        if (!ideal && !sheared)
+          out << "  M_theta against MMF2: "
+              << fixed(100. * (m_theta.mean - mmf2) / mmf2, 2) << " % ("
+              << (std::abs(m_theta.mean - mmf2) <= 0.03 * mmf2 ? "within" :
+                                                                 "NOT within")
+              << " 3%)" << std::endl;
+        if (ideal && sheared && p.n_large == 0)
+          {
+            // A sheared paramagnet in linear response: dM/dt = Omega x M -
+            // (M - chi H)/tau with tau = Gamma_R/(2T) (rotational diffusion),
+            // chi H = alpha/3 M_sat; steady state with w = Omega_z tau.
+            const double w =
+              -0.5 * p.shear_rate * p.rotational(0) / (2. * p.temperature);
+            const double m0  = p.langevin_parameter / 3.;
+            const double det = 1. + w * w;
+            out << "  Linear response of ideal dipoles in shear (Omega_z tau "
+                << "= " << fixed(w) << ", alpha/3 = " << fixed(m0)
+                << "):" << std::endl;
+            verdict("M_x", mx, m0 * (direction[0] - w * direction[1]) / det);
+            verdict("M_y", my, m0 * (direction[1] + w * direction[0]) / det);
+          }
+        out << "Spin <omega_z> = " << with_error(spin)
+            << " (flow vorticity Omega_z = -gamma/2 = "
+            << fixed(-0.5 * p.shear_rate) << ")" << std::endl;
+        if (ideal && p.n_large == 0)
+          {
+            // Steady state of free dipoles: Gamma_R <omega - Omega> is the
+            // mean field torque m x H = alpha T (M x h)/M_sat along z.
+            const double field_torque =
+              p.langevin_parameter * p.temperature *
+              (mx.mean * direction[1] - my.mean * direction[0]);
+            verdict("<omega_z> against Omega_z + <m x H>_z / Gamma_R",
+                    spin,
+                    -0.5 * p.shear_rate + field_torque / p.rotational(0));
+          }
+        out << "Streaming profile d<v_x>/dy = " << with_error(slope)
+            << " (gamma = " << fixed(p.shear_rate) << ")" << std::endl;
+        if (sheared)
+          verdict("d<v_x>/dy against gamma", slope, p.shear_rate);
+        out << "Temperatures: translational (peculiar) " << with_error(t_trans)
+            << ", rotational (relative to Omega) " << with_error(t_rot)
+            << " (T* = " << fixed(p.temperature) << ")" << std::endl
+            << "Clusters (" << cluster_rows.size()
+            << " analyses): C_avg = " << with_error(cluster_size)
+            << ", bonds per particle " << fixed(bonds / p.n_particles)
+            << std::endl;
+        if (output.print_timing)
+          out << "Wall time: equilibration " << fixed(wall_equilibration, 1)
+              << " s, sampling " << fixed(wall_sampling, 1)
+              << " s (cluster analysis " << fixed(wall_analysis, 1) << " s); "
+              << fixed(1e3 * (wall_equilibration + wall_sampling) /
+                         std::max<uint64_t>(total_steps, 1),
+                       3)
+              << " ms per step" << std::endl;
+      }
+
+    // Files.
+    writer.write_text_file("magnetization.csv", magnetization_csv.str());
+    std::ostringstream c;
+    c << "# cluster analysis (energy criterion of Sec. 4.1) every <Cluster "
+         "interval> steps\nstep,t,n_clusters,C_avg,bonds\n"
+      << std::fixed << std::setprecision(6);
+    for (const auto &row : cluster_rows)
+      c << uint64_t(row[0]) << ',' << row[0] * p.time_step << ','
+        << uint64_t(row[1]) << ',' << row[2] << ',' << uint64_t(row[3]) << '\n';
+    writer.write_text_file("clusters.csv", c.str());
+    std::ostringstream d;
+    d << "# size distribution averaged over the analyses: clusters of size "
+         "s per analysis, and the fraction of particles in them\n"
+         "size,clusters,particle_fraction\n"
+      << std::fixed << std::setprecision(6);
+    for (unsigned int k = 0; k < size_histogram.size(); ++k)
+      d << k + 1 << ',' << size_histogram[k] / cluster_rows.size() << ','
+        << (k + 1) * size_histogram[k] / cluster_rows.size() / p.n_particles
+        << '\n';
+    writer.write_text_file("cluster_sizes.csv", d.str());
+    std::ostringstream v;
+    v << "# streaming velocity profile: y* (bin centre from the box bottom), "
+         "<v_x>, gamma y\ny,vx,gamma_y\n"
+      << std::fixed << std::setprecision(6);
+    const double ly = box().lengths[1];
+    for (unsigned int k = 0; k < n_bins; ++k)
+      {
+        const double y = (k + 0.5) * ly / n_bins;
+        v << y << ','
+          << (bin_count[k] > 0 ? bin_velocity[k] / bin_count[k] : 0.) << ','
+          << p.shear_rate * y << '\n';
+      }
+    writer.write_text_file("velocity_profile.csv", v.str());
+
+    const auto json = [](const Estimate &x) {
+      return JsonObject()
+        .set("mean", x.mean)
+        .set("standard_error", x.standard_error);
+    };
+    JsonObject system;
+    system.set("n_particles", p.n_particles)
+      .set("n_small", p.n_small)
+      .set("n_large", p.n_large)
+      .set("box_length", p.box_length)
+      .set("volume_fraction", p.volume_fraction)
+      .set("large_volume_fraction_actual",
+           p.n_large * std::pow(p.size_ratio, 3) * pi / 6. / volume)
+      .set("lambda_s", p.dipolar_coupling)
+      .set("lambda_l", p.dipolar_coupling * std::pow(p.size_ratio, 3))
+      .set("alpha", p.langevin_parameter)
+      .set("field_strength_H", p.field_strength)
+      .set("field_angle_deg", p.field_angle)
+      .set("shear_rate", p.shear_rate)
+      .set("dipolar_solver", p.dipolar_solver)
+      .set("time_step", p.time_step)
+      .set("equilibration_steps", p.equilibration_steps)
+      .set("sampling_steps", p.sampling_steps);
+    JsonObject magnetization;
+    magnetization.set("M_sat_reduced", m_sat)
+      .set("Mx", json(mx))
+      .set("My", json(my))
+      .set("Mz", json(mz))
+      .set("M_theta", json(m_theta))
+      .set("M_theta_minus_pi_half", json(m_perp))
+      .set("M_magnitude", json(m_abs))
+      .set("langevin_law", langevin_law)
+      .set("mmf2", mmf2);
+    JsonObject summary;
+    summary.set("scene", scene_name)
+      .set("physics", "particles")
+      .set("mpi_ranks", Utilities::MPI::n_mpi_processes(mpi_communicator))
+      .set("system", system)
+      .set("magnetization_over_M_sat", magnetization)
+      .set("spin_omega_z", json(spin))
+      .set("velocity_slope", json(slope))
+      .set("temperature_translational", json(t_trans))
+      .set("temperature_rotational", json(t_rot))
+      .set("cluster_average_size", json(cluster_size))
+      .set("cluster_analyses", static_cast<unsigned int>(cluster_rows.size()))
+      .set("wall_time_s",
+           JsonObject()
+             .set("equilibration", wall_equilibration)
+             .set("sampling", wall_sampling)
+             .set("cluster_analysis", wall_analysis))
+      .set("ms_per_step",
+           1e3 * (wall_equilibration + wall_sampling) /
+             std::max<uint64_t>(total_steps, 1));
+    writer.write_text_file("summary.json", summary.str() + "\n");
+    if (root)
+      out << "Wrote " << writer.directory()
+          << "/{magnetization,clusters,cluster_sizes,velocity_profile}.csv, "
+             "summary.json"
+          << (output.write_graphics ? ", particles.pvd" : "") << std::endl;
+  }
+
+
+
+  ParticleStudy::ParticleStudy(const MPI_Comm            mpi_communicator,
+                               const ParticleParameters &parameters,
+                               const std::string        &scene_name,
+                               const OutputParameters   &output)
+    : implementation(std::make_unique<Implementation>(mpi_communicator,
+                                                      parameters,
+                                                      scene_name,
+                                                      output))
+  {
+  }
+
+
+
+  ParticleStudy::~ParticleStudy() = default;
+
+
+
+  void
+  ParticleStudy::run()
+  {
+    Implementation &s = *implementation;
+    const auto     &p = s.p;
+    if (s.root)
+      {
+        s.out << "Particles: N = " << p.n_particles << " (small " << p.n_small
+              << ", large " << p.n_large << ", size ratio "
+              << (p.n_large > 0 ? number_to_string(p.size_ratio) : "-")
+              << ") in a cubic box L* = " << fixed(p.box_length) << std::endl
+              << "  phi = " << p.volume_fraction
+              << ", lambda_s = " << p.dipolar_coupling
+              << ", alpha = " << p.langevin_parameter
+              << " (H* = " << fixed(p.field_strength)
+              << "), theta = " << p.field_angle
+              << " deg, gamma* = " << p.shear_rate << ", T* = " << p.temperature
+              << std::endl
+              << "  Gamma_T* = " << p.translational_friction
+              << ", Gamma_R* = " << fixed(p.rotational_friction);
+        if (p.n_large > 0)
+          s.out << "; large: Gamma_T* = " << p.large_translational_friction
+                << ", Gamma_R* = " << fixed(p.large_rotational_friction);
+        s.out << std::endl << "  dipolar solver " << p.dipolar_solver;
+        if (p.dipolar_solver != "none")
+          s.out << " (accuracy " << p.solver_accuracy << ", real-space cutoff "
+                << p.real_space_cutoff << ")";
+        s.out << ", dt* = " << p.time_step << ", " << p.equilibration_steps
+              << " + " << p.sampling_steps << " steps" << std::endl;
+      }
+    s.writer.create_directory();
+    s.open_lammps();
+    s.total_steps = uint64_t(p.equilibration_steps) + p.sampling_steps;
+    s.set_up_system();
+    s.magnetization_csv
+      << "# M (over M_sat = sum |m_i|) along x, y, z, theta, theta - pi/2 "
+         "and the mean spin omega_z, every <Sample interval> steps\n"
+      << "step,t,Mx,My,Mz,M_theta,M_theta_minus_pi_half,omega_z\n";
+
+    s.write_snapshot();
+    const auto clock   = [] { return std::chrono::steady_clock::now(); };
+    const auto seconds = [](const auto a, const auto b) {
+      return std::chrono::duration<double>(b - a).count();
+    };
+    const uint64_t neq = p.equilibration_steps;
+    const auto     t0  = clock();
+    while (s.step < s.total_steps)
+      {
+        uint64_t next = s.total_steps;
+        if (s.step < neq)
+          next = std::min(next, neq);
+        else
+          {
+            const uint64_t since = s.step - neq;
+            next                 = std::min(
+              {next,
+                               s.step + p.sample_interval - since % p.sample_interval,
+                               s.step + p.cluster_interval - since % p.cluster_interval});
+          }
+        if (p.snapshot_interval > 0)
+          next = std::min<uint64_t>(next,
+                                    s.step + p.snapshot_interval -
+                                      s.step % p.snapshot_interval);
+        s.run_steps(next - s.step);
+        if (s.step == neq)
+          s.wall_equilibration = seconds(t0, clock());
+        if (s.step > neq)
+          {
+            const uint64_t since = s.step - neq;
+            if (since % p.sample_interval == 0)
+              s.sample();
+            if (since % p.cluster_interval == 0)
+              s.analyse_clusters();
+          }
+        if (p.snapshot_interval > 0 && s.step % p.snapshot_interval == 0 &&
+            s.step < s.total_steps)
+          s.write_snapshot();
+      }
+    s.wall_sampling = seconds(t0, clock()) - s.wall_equilibration;
+    s.write_snapshot();
+    s.report();
+  }
+} // namespace ferroslosh

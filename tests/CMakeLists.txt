@@ -14,7 +14,7 @@ set(DEAL_II_MPIEXEC_PREFLAGS --allow-run-as-root --oversubscribe)
 set(TEST_TARGET harvester)
 include_directories(${CMAKE_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
 
-foreach(_area harvester core magnetic interface sloshing)
+foreach(_area harvester core magnetic interface sloshing particles)
   add_subdirectory(${_area})
 endforeach()
 

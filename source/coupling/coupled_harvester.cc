@@ -274,10 +274,6 @@ namespace ferroslosh
   CoupledHarvester<dim>::run()
   {
     wall_clock.restart();
-    pcout << "ferroslosh: scene <" << parameters.scene.name << ">, " << dim
-          << "-D, physics: " << join(parameters.scene.physics, ", ") << ", on "
-          << Utilities::MPI::n_mpi_processes(mpi_communicator) << " MPI rank(s)"
-          << std::endl;
     if (parameters.scene.has("particles"))
       {
         ParticleStudy(mpi_communicator,
@@ -287,6 +283,10 @@ namespace ferroslosh
           .run();
         return;
       }
+    pcout << "ferroslosh: scene <" << parameters.scene.name << ">, " << dim
+          << "-D, physics: " << join(parameters.scene.physics, ", ") << ", on "
+          << Utilities::MPI::n_mpi_processes(mpi_communicator) << " MPI rank(s)"
+          << std::endl;
     writer.create_directory();
     if (parameters.scene.has("flow"))
       {

@@ -317,6 +317,9 @@ namespace ferroslosh
       command("fix field all efield " + num(p.field_strength * direction[0]) +
               " " + num(p.field_strength * direction[1]) + " 0.0");
     command("fix rotational_bath all external pf/callback 1 1");
+    command("thermo_style custom step temp pe xy cpu");
+    command("thermo_modify norm yes flush yes");
+    command("thermo 1000");
     if (sheared)
       {
         command("fix shear all deform 1 xy erate " + num(p.shear_rate) +
@@ -325,9 +328,6 @@ namespace ferroslosh
         command("fix_modify translational_bath temp peculiar");
         command("thermo_modify temp peculiar");
       }
-    command("thermo_style custom step temp pe xy cpu");
-    command("thermo_modify norm yes flush yes");
-    command("thermo 1000");
 
     bath.lammps      = lammps;
     bath.vorticity_z = -0.5 * p.shear_rate;
@@ -874,6 +874,10 @@ namespace ferroslosh
     const auto     &p = s.p;
     if (s.root)
       {
+        s.out << "ferroslosh: scene <" << s.scene_name
+              << ">, physics: particles (3-D molecular dynamics), on "
+              << Utilities::MPI::n_mpi_processes(s.mpi_communicator)
+              << " MPI rank(s)" << std::endl;
         s.out << "Particles: N = " << p.n_particles << " (small " << p.n_small
               << ", large " << p.n_large << ", size ratio "
               << (p.n_large > 0 ? number_to_string(p.size_ratio) : "-")

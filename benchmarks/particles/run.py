@@ -1,0 +1,156 @@
+#!/usr/bin/env python3
+"""Particle-scale benchmarks (chapter 4); see README.md in this folder.
+
+  run.py equilibrium HARVESTER [--alphas 1,2,3,4,5] [--eq 7500] [--samp 15000]
+      Fig. 4.2 at lambda = 3, phi = 0.1 (prm/md_equilibrium_mono.prm with
+      shorter runs): M_theta/M_sat against MMF2 and the Langevin law.
+  run.py timing HARVESTER [--sizes 1000,2197,5832] [--solvers pppm/dipole,ewald/disp]
+                [--ranks 1,2] [--steps 200]
+      Wall time per 1000 steps (the first 20% of the steps excluded).
+  run.py error RUN_DIR [--blocks 10]
+      Standard error of M_theta against the length of the sampled run, from
+      one run's magnetization.csv.
+Tables go to stdout and to benchmarks/results/particles_*.txt.
+"""
+import argparse, json, math, os, subprocess, sys, time
+
+here = os.path.dirname(os.path.abspath(__file__))
+root = os.path.dirname(os.path.dirname(here))
+results = os.path.join(root, 'benchmarks', 'results')
+
+
+def langevin(a):
+    return a / 3 - a**3 / 45 if abs(a) < 1e-3 else 1 / math.tanh(a) - 1 / a
+
+
+def scene(work, name, base, settings):
+    os.makedirs(work, exist_ok=True)
+    path = os.path.join(work, name + '.prm')
+    with open(path, 'w') as f:
+        f.write('include %s\n' % os.path.join(root, 'prm', base))
+        f.write('subsection Scene\n  set Name = %s\nend\n' % name)
+        f.write('subsection Particles\n')
+        for k, v in settings.items():
+            f.write('  set %s = %s\n' % (k, v))
+        f.write('end\nsubsection Output\n  set Output directory = %s\n'
+                '  set Write graphics = false\nend\n' % os.path.join(work, name))
+    return path
+
+
+def run(harvester, prm, ranks=1):
+    cmd = [harvester, prm]
+    if ranks > 1:
+        cmd = ['mpirun', '--allow-run-as-root', '--oversubscribe', '-np',
+               str(ranks)] + cmd
+    start = time.time()
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    return time.time() - start
+
+
+def write(name, lines):
+    os.makedirs(results, exist_ok=True)
+    text = '\n'.join(lines) + '\n'
+    with open(os.path.join(results, name), 'w') as f:
+        f.write(text)
+    print(text)
+
+
+def equilibrium(a):
+    work = os.path.abspath(a.work)
+    lines = ['# Fig. 4.2 point set: lambda = 3, phi = 0.1, N = 1000, pppm/dipole '
+             'acc 1e-4 rc 7, dt* = 0.002, %d + %d steps (t* = %g + %g), 10 blocks'
+             % (a.eq, a.samp, 0.002 * a.eq, 0.002 * a.samp),
+             '# alpha  M_theta/M_sat  SE  MMF2  (M-MMF2)/MMF2[%]  Langevin  '
+             'C_avg  ms/step']
+    for alpha in [float(x) for x in a.alphas.split(',')]:
+        name = 'eq_alpha_%g' % alpha
+        prm = scene(work, name, 'md_equilibrium_mono.prm',
+                    {'Langevin parameter': alpha, 'Equilibration steps': a.eq,
+                     'Sampling steps': a.samp, 'Cluster interval': 500,
+                     'Snapshot interval': 0})
+        run(a.harvester, prm)
+        s = json.load(open(os.path.join(work, name, 'summary.json')))
+        m = s['magnetization_over_M_sat']
+        mt, mmf2 = m['M_theta'], m['mmf2']
+        lines.append('%5.2f  %.4f  %.4f  %.4f  %+6.2f  %.4f  %.4f  %.2f' % (
+            alpha, mt['mean'], mt['standard_error'], mmf2,
+            100 * (mt['mean'] - mmf2) / mmf2, m['langevin_law'],
+            s['cluster_average_size']['mean'], s['ms_per_step']))
+        write('particles_equilibrium.txt', lines)
+
+
+def timing(a):
+    work = os.path.abspath(a.work)
+    lines = ['# wall time per 1000 steps (s), alpha = 1, lambda = 3, phi = 0.1, '
+             'acc 1e-4; pppm rc 7, ewald/disp rc 8 (10 at N >= 2197); %d steps, '
+             'setup and the first 20%% excluded' % a.steps,
+             '# N  solver  ranks  s_per_1000_steps']
+    for n in [int(x) for x in a.sizes.split(',')]:
+        for solver in a.solvers.split(','):
+            for ranks in [int(x) for x in a.ranks.split(',')]:
+                cutoff = 7 if solver == 'pppm/dipole' else (8 if n < 2197 else 10)
+                seconds = []
+                for steps in (a.steps // 5, a.steps):
+                    name = 'time_%d_%s_%d_%d' % (n, solver.replace('/', '_'),
+                                                 ranks, steps)
+                    prm = scene(work, name, 'md_equilibrium_mono.prm',
+                                {'Number of particles': n,
+                                 'Dipolar solver': solver,
+                                 'Real-space cutoff': cutoff,
+                                 'Equilibration steps': 0,
+                                 'Sampling steps': steps,
+                                 'Cluster interval': steps,
+                                 'Snapshot interval': 0})
+                    run(a.harvester, prm, ranks)
+                    s = json.load(open(os.path.join(work, name, 'summary.json')))
+                    w = s['wall_time_s']
+                    seconds.append(w['equilibration'] + w['sampling'])
+                per_1000 = (seconds[1] - seconds[0]) / (0.8 * a.steps) * 1000
+                lines.append('%5d  %-11s  %d  %.2f' % (n, solver, ranks, per_1000))
+                write('particles_timing.txt', lines)
+
+
+def error(a):
+    rows = [l.split(',') for l in open(os.path.join(a.run_dir, 'magnetization.csv'))
+            if l[0].isdigit()]
+    m = [float(r[5]) for r in rows]
+    t = [float(r[1]) for r in rows]
+    dt = t[1] - t[0]
+    lines = ['# standard error of M_theta/M_sat (%d blocks) against the sampled '
+             'length, from %s' % (a.blocks, a.run_dir), '# t*  mean  SE']
+    n = len(m)
+    length = n
+    sizes = []
+    while length >= 10 * a.blocks:
+        sizes.append(length)
+        length //= 2
+    for length in reversed(sizes):
+        b = length // a.blocks
+        means = [sum(m[k * b:(k + 1) * b]) / b for k in range(a.blocks)]
+        mu = sum(means) / a.blocks
+        se = math.sqrt(sum((x - mu)**2 for x in means) / (a.blocks - 1) / a.blocks)
+        lines.append('%8.1f  %.4f  %.4f' % (length * dt, mu, se))
+    write('particles_error_vs_length.txt', lines)
+
+
+p = argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter)
+sub = p.add_subparsers(dest='what', required=True)
+e = sub.add_parser('equilibrium')
+e.add_argument('harvester')
+e.add_argument('--alphas', default='1,2,3,4,5')
+e.add_argument('--eq', type=int, default=7500)
+e.add_argument('--samp', type=int, default=15000)
+e.add_argument('--work', default='particles_benchmark')
+t = sub.add_parser('timing')
+t.add_argument('harvester')
+t.add_argument('--sizes', default='1000,2197,5832')
+t.add_argument('--solvers', default='pppm/dipole,ewald/disp')
+t.add_argument('--ranks', default='1,2')
+t.add_argument('--steps', type=int, default=200)
+t.add_argument('--work', default='particles_benchmark')
+r = sub.add_parser('error')
+r.add_argument('run_dir')
+r.add_argument('--blocks', type=int, default=10)
+a = p.parse_args()
+{'equilibrium': equilibrium, 'timing': timing, 'error': error}[a.what](a)

@@ -7,6 +7,9 @@
   run.py timing HARVESTER [--sizes 1000,2197,5832] [--solvers pppm/dipole,ewald/disp]
                 [--ranks 1,2] [--steps 200]
       Wall time per 1000 steps (the first 20% of the steps excluded).
+  run.py plot
+      Fig. 4.2 from particles_equilibrium.txt with MMF2 and the Langevin law
+      (particles_fig42.png).
   run.py error RUN_DIR [--blocks 10]
       Standard error of M_theta against the length of the sampled run, from
       one run's magnetization.csv.
@@ -133,6 +136,35 @@ def error(a):
     write('particles_error_vs_length.txt', lines)
 
 
+def mmf2(alpha, lam=3.0, phi=0.1):
+    chi = 8 * lam * phi
+    l = langevin(alpha)
+    dl = 1 / alpha**2 - 1 / math.sinh(alpha)**2
+    return langevin(alpha + chi * l + chi**2 / 16 * l * dl)
+
+
+def plot(a):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    rows = [l.split() for l in open(os.path.join(results, 'particles_equilibrium.txt'))
+            if not l.startswith('#')]
+    al = [float(r[0]) for r in rows]
+    m = [float(r[1]) for r in rows]
+    se = [float(r[2]) for r in rows]
+    x = [0.05 * k for k in range(1, 161)]
+    plt.figure(figsize=(5, 3.6))
+    plt.plot(x, [mmf2(v) for v in x], '-', label='MMF2 (lambda = 3, phi = 0.1)')
+    plt.plot(x, [langevin(v) for v in x], '--', label='Langevin (ideal)')
+    plt.errorbar(al, m, yerr=[3 * s for s in se], fmt='o', capsize=3,
+                 label='MD, N = 1000, PPPM (3 SE bars)')
+    plt.xlabel('alpha')
+    plt.ylabel('M / M_sat')
+    plt.legend(loc='lower right')
+    plt.tight_layout()
+    plt.savefig(os.path.join(results, 'particles_fig42.png'), dpi=120)
+
+
 p = argparse.ArgumentParser(description=__doc__,
                             formatter_class=argparse.RawDescriptionHelpFormatter)
 sub = p.add_subparsers(dest='what', required=True)
@@ -149,8 +181,10 @@ t.add_argument('--solvers', default='pppm/dipole,ewald/disp')
 t.add_argument('--ranks', default='1,2')
 t.add_argument('--steps', type=int, default=200)
 t.add_argument('--work', default='particles_benchmark')
+sub.add_parser('plot')
 r = sub.add_parser('error')
 r.add_argument('run_dir')
 r.add_argument('--blocks', type=int, default=10)
 a = p.parse_args()
-{'equilibrium': equilibrium, 'timing': timing, 'error': error}[a.what](a)
+{'equilibrium': equilibrium, 'timing': timing, 'error': error,
+ 'plot': plot}[a.what](a)

@@ -127,21 +127,40 @@ namespace ferroslosh
     }
     pcout << "Magnetic problem: " << magnetics->n_dofs() << " DoFs (Q2)"
           << std::endl;
-    {
-      TimerOutput::Scope scope(timer, "magnetics: assembly");
-      magnetics->assemble_system(volume_fraction);
-    }
-    {
-      TimerOutput::Scope scope(timer, "magnetics: preconditioner");
-      magnetics->build_preconditioner();
-    }
     typename MagneticProblem<dim>::SolverReport report;
-    {
-      TimerOutput::Scope scope(timer, "magnetics: solve");
-      report = magnetics->solve();
-    }
-    pcout << "Magnetic solve: " << report.iterations << " CG iterations"
-          << std::endl;
+    JsonObject                                  picard_json;
+    if (parameters.magnetics.magnetization_law != "linear")
+      {
+        TimerOutput::Scope scope(timer, "magnetics: nonlinear solve");
+        const auto         picard = magnetics->solve_nonlinear(volume_fraction);
+        report = {picard.cg_iterations, 0., picard.final_residual, true};
+        pcout << "Magnetic solve (" << parameters.magnetics.magnetization_law
+              << " law): " << picard.iterations
+              << " Picard iterations, last relative change of chi "
+              << std::scientific << std::setprecision(1) << picard.change
+              << std::defaultfloat << ", " << picard.cg_iterations
+              << " CG iterations" << std::endl;
+        picard_json.set("law", parameters.magnetics.magnetization_law)
+          .set("picard_iterations", picard.iterations)
+          .set("picard_last_change", picard.change);
+      }
+    else
+      {
+        {
+          TimerOutput::Scope scope(timer, "magnetics: assembly");
+          magnetics->assemble_system(volume_fraction);
+        }
+        {
+          TimerOutput::Scope scope(timer, "magnetics: preconditioner");
+          magnetics->build_preconditioner();
+        }
+        {
+          TimerOutput::Scope scope(timer, "magnetics: solve");
+          report = magnetics->solve();
+        }
+        pcout << "Magnetic solve: " << report.iterations << " CG iterations"
+              << std::endl;
+      }
 
     // Eqs. (2.13)-(2.17): the flux integrals over the coil region and the
     // flux linked by each winding, N W_t / H_t int B_y (horizontal) and
@@ -182,6 +201,8 @@ namespace ferroslosh
       .set("flux_linkage_horizontal_Wb", linkage_horizontal)
       .set("flux_linkage_vertical_Wb", linkage_vertical)
       .set("kelvin_force_N_per_m", to_vector(kelvin));
+    if (parameters.magnetics.magnetization_law != "linear")
+      magnetic.set("magnetization_law", picard_json);
     results.set("magnetics", magnetic);
   }
 

@@ -109,6 +109,12 @@ namespace ferroslosh
       }
 
     particles.parse_parameters(prm);
+    if (magnetics.magnetization_law != "linear" &&
+        join(sorted, ", ") != "magnetics")
+      throw InputError("The entry <Magnetics/Magnetization law> = " +
+                       magnetics.magnetization_law +
+                       " (a nonlinear magnetic solve) is for scenes with "
+                       "<Scene/Physics> = magnetics in this version.");
     interface.parse_parameters(prm, scene.dimension);
     time.parse_parameters(prm);
     flow.parse_parameters(prm);

@@ -3,6 +3,11 @@
 
 #include <deal.II/base/utilities.h>
 
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
 namespace ferroslosh
 {
   void
@@ -41,6 +46,41 @@ namespace ferroslosh
                       Patterns::Integer(1),
                       "Most CG iterations before the solve is declared "
                       "failed, >= 1.");
+    prm.declare_entry("Magnetization law",
+                      defaults.magnetization_law,
+                      Patterns::Selection("linear|langevin|table"),
+                      "linear: M = chi H with chi = <Ferrofluid/"
+                      "Susceptibility>; langevin: M = M_sat L(alpha), "
+                      "appendix A.1 Eqs. (2)-(4), alpha = 3 chi |H| / M_sat "
+                      "(chi is then the small-field susceptibility); table: "
+                      "M/M_sat as a function of alpha from <Magnetization "
+                      "table>. The last two make the magnetic solve "
+                      "nonlinear (Picard iterations on chi(H)); magnetics "
+                      "scenes only in this version.");
+    prm.declare_entry("Saturation magnetization",
+                      number_to_string(defaults.saturation_magnetization),
+                      Patterns::Double(),
+                      "M_sat = phi M_d (A/m), > 0, of the langevin and table "
+                      "laws.");
+    prm.declare_entry("Magnetization table",
+                      defaults.magnetization_table,
+                      Patterns::Anything(),
+                      "CSV file of the table law: lines 'alpha, M/M_sat' "
+                      "with alpha increasing from > 0 and M/M_sat in (0, 1] "
+                      "increasing ('#' lines and a header are skipped); (0, "
+                      "0) is added, the value is interpolated linearly and "
+                      "held beyond the last alpha.");
+    prm.declare_entry("Picard tolerance",
+                      number_to_string(defaults.picard_tolerance),
+                      Patterns::Double(),
+                      "The nonlinear solve stops when no tank cell's "
+                      "susceptibility changes by more than this fraction, in "
+                      "(0, 1).");
+    prm.declare_entry("Picard iterations",
+                      std::to_string(defaults.picard_iterations),
+                      Patterns::Integer(1),
+                      "Most Picard iterations before the nonlinear solve is "
+                      "declared failed, >= 1.");
     prm.leave_subsection();
   }
 
@@ -59,7 +99,58 @@ namespace ferroslosh
     solver_tolerance         = prm.get_double("Solver tolerance");
     correction_tolerance     = prm.get_double("Correction tolerance");
     max_iterations           = prm.get_integer("Maximum iterations");
+    magnetization_law        = prm.get("Magnetization law");
+    saturation_magnetization = prm.get_double("Saturation magnetization");
+    magnetization_table      = prm.get("Magnetization table");
+    picard_tolerance         = prm.get_double("Picard tolerance");
+    picard_iterations        = prm.get_integer("Picard iterations");
     prm.leave_subsection();
+    require_above("Magnetics/Saturation magnetization",
+                  saturation_magnetization,
+                  0,
+                  true,
+                  "A/m");
+    if (!(picard_tolerance > 0 && picard_tolerance < 1))
+      throw_out_of_range("Magnetics/Picard tolerance",
+                         number_to_string(picard_tolerance),
+                         "(0, 1)");
+    table_alpha.clear();
+    table_magnetization.clear();
+    if (magnetization_law == "table")
+      {
+        const std::string entry = "Magnetics/Magnetization table";
+        std::ifstream     in(magnetization_table);
+        if (!in)
+          throw InputError("The entry <" + entry + "> names the file <" +
+                           magnetization_table + ">, which cannot be read.");
+        table_alpha         = {0.};
+        table_magnetization = {0.};
+        std::string  line;
+        unsigned int line_number = 0;
+        while (std::getline(in, line))
+          {
+            ++line_number;
+            if (line.empty() || line[0] == '#' ||
+                !(std::isdigit(line[0]) || line[0] == '.'))
+              continue;
+            std::replace(line.begin(), line.end(), ',', ' ');
+            std::istringstream fields(line);
+            double             alpha, m;
+            if (!(fields >> alpha >> m) || !(alpha > table_alpha.back()) ||
+                !(m > table_magnetization.back()) || !(m <= 1.))
+              throw InputError(
+                "The file <" + magnetization_table + "> of the entry <" +
+                entry + ">, line " + std::to_string(line_number) +
+                ": need 'alpha, M/M_sat' with alpha and M/M_sat increasing "
+                "and M/M_sat in (0, 1].");
+            table_alpha.push_back(alpha);
+            table_magnetization.push_back(m);
+          }
+        if (table_alpha.size() < 3)
+          throw InputError("The file <" + magnetization_table +
+                           "> of the entry <" + entry +
+                           "> needs at least two points.");
+      }
     if (!(solver_tolerance > 0 && solver_tolerance < 1))
       throw_out_of_range("Magnetics/Solver tolerance",
                          number_to_string(solver_tolerance),
@@ -68,5 +159,34 @@ namespace ferroslosh
       throw_out_of_range("Magnetics/Correction tolerance",
                          number_to_string(correction_tolerance),
                          "(0, 1)");
+  }
+
+
+
+  double
+  MagneticParameters::susceptibility(const double H, const double chi_L) const
+  {
+    if (magnetization_law == "linear" || chi_L == 0.)
+      return chi_L;
+    // alpha = 3 chi_L H / M_sat; chi = M_sat m(alpha) / H = 3 chi_L m / alpha.
+    const double alpha = 3. * chi_L * H / saturation_magnetization;
+    if (magnetization_law == "langevin")
+      {
+        if (alpha < 1e-3)
+          return chi_L * (1. - alpha * alpha / 15.);
+        return 3. * chi_L * (1. / std::tanh(alpha) - 1. / alpha) / alpha;
+      }
+    // table: linear interpolation, held beyond the last point; below the
+    // first point m/alpha is the slope of the first segment.
+    const auto  &a = table_alpha, &m = table_magnetization;
+    const double slope0 = m[1] / a[1];
+    if (alpha <= a[1])
+      return 3. * chi_L * slope0;
+    if (alpha >= a.back())
+      return 3. * chi_L * m.back() / alpha;
+    const auto   upper = std::upper_bound(a.begin(), a.end(), alpha);
+    const auto   k     = static_cast<unsigned int>(upper - a.begin());
+    const double w     = (alpha - a[k - 1]) / (a[k] - a[k - 1]);
+    return 3. * chi_L * ((1. - w) * m[k - 1] + w * m[k]) / alpha;
   }
 } // namespace ferroslosh

@@ -36,6 +36,7 @@ namespace ferroslosh
     , parameters(parameters)
     , fe(2)
     , dof_handler(triangulation)
+    , tank_fluid_susceptibility(tank.n_cells(), susceptibility)
     , tank_susceptibility(tank.n_cells(), 0.)
     , tank_volume_fraction(tank.n_cells(), 0.)
   {
@@ -48,7 +49,17 @@ namespace ferroslosh
   MagneticProblem<dim>::averaged_susceptibility(
     const double volume_fraction) const
   {
-    const double f = volume_fraction, chi = fluid_susceptibility;
+    return averaged_susceptibility(volume_fraction, fluid_susceptibility);
+  }
+
+
+
+  template <int dim>
+  double
+  MagneticProblem<dim>::averaged_susceptibility(const double volume_fraction,
+                                                const double fluid_chi) const
+  {
+    const double f = volume_fraction, chi = fluid_chi;
     if (parameters.susceptibility_averaging == "arithmetic")
       return f * chi;
     return f * chi / (1. + (1. - f) * chi);
@@ -136,7 +147,9 @@ namespace ferroslosh
     AssertDimension(volume_fraction.size(), tank.n_cells());
     tank_volume_fraction = volume_fraction;
     for (unsigned int i = 0; i < volume_fraction.size(); ++i)
-      tank_susceptibility[i] = averaged_susceptibility(volume_fraction[i]);
+      tank_susceptibility[i] =
+        averaged_susceptibility(volume_fraction[i],
+                                tank_fluid_susceptibility[i]);
 
     system_matrix = 0;
     system_rhs    = 0;
@@ -240,7 +253,8 @@ namespace ferroslosh
         {
           const unsigned int index = tank.index_of(cell->center());
           const double       chi_new =
-            averaged_susceptibility(volume_fraction[index]);
+            averaged_susceptibility(volume_fraction[index],
+                                    tank_fluid_susceptibility[index]);
           const double change = chi_new - tank_susceptibility[index];
           if (change == 0.)
             continue;
@@ -267,7 +281,9 @@ namespace ferroslosh
 
     tank_volume_fraction = volume_fraction;
     for (unsigned int i = 0; i < volume_fraction.size(); ++i)
-      tank_susceptibility[i] = averaged_susceptibility(volume_fraction[i]);
+      tank_susceptibility[i] =
+        averaged_susceptibility(volume_fraction[i],
+                                tank_fluid_susceptibility[i]);
     return Utilities::MPI::sum(n_changed, mpi_communicator);
   }
 
@@ -597,9 +613,10 @@ namespace ferroslosh
     if (f <= 0 || fluid_susceptibility == 0)
       return;
     const double chi_bar = tank_susceptibility[index];
-    // f mu0 (M1.grad)H1 with M1 = (chi_bar/f) H_bar, H1 = M1/chi1.
-    const double factor =
-      vacuum_permeability * chi_bar * chi_bar / (f * fluid_susceptibility);
+    // f mu0 (M1.grad)H1 with M1 = (chi_bar/f) H_bar, H1 = M1/chi1 (with a
+    // nonlinear law, chi1 of the cell is held fixed over it).
+    const double factor = vacuum_permeability * chi_bar * chi_bar /
+                          (f * tank_fluid_susceptibility[index]);
 
     const typename DoFHandler<dim>::active_cell_iterator cell(
       &triangulation,
@@ -691,19 +708,26 @@ namespace ferroslosh
     const DataPostprocessorInputs::Scalar<dim> &inputs,
     std::vector<Vector<double>>                &computed_quantities) const
   {
-    const auto           cell = inputs.template get_cell<dim>();
-    const double         chi  = problem.cell_susceptibility(cell);
-    const Tensor<1, dim> b0   = problem.cell_remanence(cell);
-    const double         f =
-      cell->material_id() == MaterialId::tank ?
-                problem.tank_volume_fraction[problem.tank.index_of(cell->center())] :
-                0.;
+    const auto           cell    = inputs.template get_cell<dim>();
+    const double         chi     = problem.cell_susceptibility(cell);
+    const Tensor<1, dim> b0      = problem.cell_remanence(cell);
+    const bool           in_tank = cell->material_id() == MaterialId::tank;
+    const unsigned int   index =
+      in_tank ? problem.tank.index_of(cell->center()) : 0;
+    const double f    = in_tank ? problem.tank_volume_fraction[index] : 0.;
+    const double chi1 = in_tank ? problem.tank_fluid_susceptibility[index] : 0.;
     for (unsigned int q = 0; q < computed_quantities.size(); ++q)
       {
         const Tensor<1, dim> H = -inputs.solution_gradients[q];
         const Tensor<1, dim> M = chi * H;
         const Tensor<1, dim> B = vacuum_permeability * (H + M) + b0;
-        const auto [M1, H1]    = problem.fluid_fields(f, H);
+        // (2.33)-(2.34) with the cell's own chi_1 (of a nonlinear law).
+        Tensor<1, dim> M1, H1;
+        if (f > 0 && chi1 > 0)
+          {
+            M1 = chi / f * H;
+            H1 = M1 / chi1;
+          }
         for (unsigned int d = 0; d < dim; ++d)
           {
             computed_quantities[q](d)           = H[d];
@@ -775,6 +799,78 @@ namespace ferroslosh
     // Vectors of n_active_cells entries are written as cell data.
     data_out.add_data_vector(dof_handler, output_susceptibility, "chi");
     data_out.add_data_vector(dof_handler, output_material_id, "material_id");
+  }
+
+
+
+  template <int dim>
+  typename MagneticProblem<dim>::PicardReport
+  MagneticProblem<dim>::solve_nonlinear(
+    const std::vector<double> &volume_fraction)
+  {
+    PicardReport                report{0, 0., 0, 0.};
+    FEValues<dim>               fe_values(fe, QGauss<dim>(1), update_gradients);
+    std::vector<Tensor<1, dim>> gradient(1);
+    for (unsigned int k = 1;; ++k)
+      {
+        assemble_system(volume_fraction);
+        // One AMG for all iterations: the matrix changes little between
+        // them, and solve() rebuilds it when CG slows down.
+        if (k == 1)
+          build_preconditioner();
+        const SolverReport cg = solve();
+        report.iterations     = k;
+        report.cg_iterations += cg.iterations;
+        report.final_residual = cg.final_residual;
+        if (parameters.magnetization_law == "linear")
+          return report;
+
+        // chi_1 <- chi(|H_1|) at each tank cell's centre, with
+        // |H_1| = chi_bar |H_bar| / (f chi_1), Eqs. (2.33)-(2.34).
+        std::vector<double> updated(tank.n_cells(), 0.);
+        double              change = 0;
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          if (cell->is_locally_owned() &&
+              cell->material_id() == MaterialId::tank)
+            {
+              const unsigned int index = tank.index_of(cell->center());
+              fe_values.reinit(cell);
+              fe_values.get_function_gradients(locally_relevant_solution,
+                                               gradient);
+              const double f        = volume_fraction[index];
+              const double chi1_old = tank_fluid_susceptibility[index];
+              const double H_bar    = gradient[0].norm();
+              const double H1 =
+                (f > 0 && chi1_old > 0) ?
+                  tank_susceptibility[index] * H_bar / (f * chi1_old) :
+                  H_bar;
+              updated[index] =
+                parameters.susceptibility(H1, fluid_susceptibility);
+              if (f > 0 && chi1_old > 0)
+                change =
+                  std::max(change,
+                           std::abs(updated[index] - chi1_old) / chi1_old);
+            }
+        // Each tank cell is owned by one rank.
+        Utilities::MPI::sum(updated, mpi_communicator, updated);
+        report.change = Utilities::MPI::max(change, mpi_communicator);
+        // Converged: keep the chi_1 the field was solved with, so that
+        // every output is consistent with it.
+        if (report.change <= parameters.picard_tolerance)
+          return report;
+        AssertThrow(k < parameters.picard_iterations,
+                    ExcMessage(
+                      "The nonlinear magnetic solve (<Magnetics/Magnetization "
+                      "law> = " +
+                      parameters.magnetization_law + ") did not converge in " +
+                      std::to_string(k) +
+                      " Picard iterations: the largest relative change of a "
+                      "cell's susceptibility is still " +
+                      std::to_string(report.change) + " (tolerance " +
+                      std::to_string(parameters.picard_tolerance) +
+                      "). Raise <Magnetics/Picard iterations>."));
+        tank_fluid_susceptibility = updated;
+      }
   }
 
 

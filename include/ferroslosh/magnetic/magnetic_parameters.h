@@ -5,6 +5,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 namespace ferroslosh
 {
@@ -22,6 +23,32 @@ namespace ferroslosh
     /** A re-solve stops when its residual has fallen by this factor. */
     double       correction_tolerance = 1e-6;
     unsigned int max_iterations       = 2000;
+
+    /**
+     * linear: M = chi H with chi = <Ferrofluid/Susceptibility> (Sec. 2.2.1);
+     * langevin: M = M_sat L(alpha) H/|H|, appendix A.1 Eqs. (2)-(4), with
+     * alpha = 3 chi_L |H| / M_sat, so that chi_L (= <Ferrofluid/
+     * Susceptibility>) is the small-field susceptibility; table: M/M_sat as a
+     * function of alpha read from <Magnetization table> (e.g. written by an
+     * equilibrium particle scene, doc/particles.md).
+     */
+    std::string magnetization_law = "linear";
+    /** M_sat = phi M_d (A/m), appendix A.1 Eq. (3). */
+    double      saturation_magnetization = 3.5e4;
+    std::string magnetization_table      = "";
+    /** The table's alpha and M/M_sat, from (0, 0), increasing. */
+    std::vector<double> table_alpha, table_magnetization;
+    /** Picard stops when no cell's chi changes by more than this fraction. */
+    double       picard_tolerance  = 1e-8;
+    unsigned int picard_iterations = 100;
+
+    /**
+     * The fluid's own susceptibility chi(|H1|) = |M1|/|H1| of the law for a
+     * fluid field of magnitude H (A/m); chi_L is the small-field (Langevin)
+     * susceptibility.
+     */
+    double
+    susceptibility(const double H, const double chi_L) const;
 
     static void
     declare_parameters(ParameterHandler &prm);

@@ -196,6 +196,31 @@ namespace ferroslosh
     double
     averaged_susceptibility(const double volume_fraction) const;
 
+    /** The same with the fluid susceptibility chi_1 of a nonlinear law. */
+    double
+    averaged_susceptibility(const double volume_fraction,
+                            const double fluid_chi) const;
+
+    /** What solve_nonlinear() did. */
+    struct PicardReport
+    {
+      unsigned int iterations;
+      /** Largest relative change of a cell's chi_1 in the last iteration. */
+      double       change;
+      unsigned int cg_iterations;
+      double       final_residual;
+    };
+
+    /**
+     * Assemble and solve with the nonlinear <Magnetics/Magnetization law>:
+     * Picard iterations chi_1 <- chi(|H_1|) per tank cell (H_1 of Eq. 2.34
+     * at the cell centre), each a full assembly and CG solve, until no
+     * cell's chi_1 changes by more than <Picard tolerance>. With the linear
+     * law this is one assembly and solve.
+     */
+    PicardReport
+    solve_nonlinear(const std::vector<double> &volume_fraction);
+
     types::global_dof_index
     n_dofs() const;
 
@@ -249,6 +274,8 @@ namespace ferroslosh
     const std::vector<MagnetParameters::Magnet> magnets;
     const double                                fluid_susceptibility;
     const MagneticParameters                    parameters;
+    /** chi_1 per tank cell: fluid_susceptibility for the linear law. */
+    std::vector<double> tank_fluid_susceptibility;
 
     const FE_Q<dim>           fe;
     DoFHandler<dim>           dof_handler;

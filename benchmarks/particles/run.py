@@ -79,7 +79,7 @@ def equilibrium(a):
             alpha, mt['mean'], mt['standard_error'], mmf2,
             100 * (mt['mean'] - mmf2) / mmf2, m['langevin_law'],
             s['cluster_average_size']['mean'], s['ms_per_step']))
-        write('particles_equilibrium.txt', lines)
+        write(a.table, lines)
 
 
 def timing(a):
@@ -93,7 +93,8 @@ def timing(a):
             for ranks in [int(x) for x in a.ranks.split(',')]:
                 cutoff = 7 if solver == 'pppm/dipole' else (8 if n < 2197 else 10)
                 seconds = []
-                for steps in (a.steps // 5, a.steps):
+                try:
+                  for steps in (a.steps // 5, a.steps):
                     name = 'time_%d_%s_%d_%d' % (n, solver.replace('/', '_'),
                                                  ranks, steps)
                     prm = scene(work, name, 'md_equilibrium_mono.prm',
@@ -102,12 +103,16 @@ def timing(a):
                                  'Real-space cutoff': cutoff,
                                  'Equilibration steps': 0,
                                  'Sampling steps': steps,
+                                 'Number of blocks': 2,
                                  'Cluster interval': steps,
                                  'Snapshot interval': 0})
                     run(a.harvester, prm, ranks)
                     s = json.load(open(os.path.join(work, name, 'summary.json')))
                     w = s['wall_time_s']
                     seconds.append(w['equilibration'] + w['sampling'])
+                except subprocess.CalledProcessError:
+                    lines.append('%5d  %-11s  %d  failed' % (n, solver, ranks))
+                    continue
                 per_1000 = (seconds[1] - seconds[0]) / (0.8 * a.steps) * 1000
                 lines.append('%5d  %-11s  %d  %.2f' % (n, solver, ranks, per_1000))
                 write('particles_timing.txt', lines)
@@ -174,6 +179,7 @@ e.add_argument('--alphas', default='1,2,3,4,5')
 e.add_argument('--eq', type=int, default=7500)
 e.add_argument('--samp', type=int, default=15000)
 e.add_argument('--work', default='particles_benchmark')
+e.add_argument('--table', default='particles_equilibrium.txt')
 t = sub.add_parser('timing')
 t.add_argument('harvester')
 t.add_argument('--sizes', default='1000,2197,5832')

@@ -167,6 +167,14 @@ namespace ferroslosh
                       "above the WCA range 2^(1/6) sigma_l and at most half "
                       "the box (doc/particles.md: 7 for pppm/dipole, 8 for "
                       "ewald/disp at N = 1000).");
+    prm.declare_entry("Vorticity torque",
+                      d.vorticity_torque ? "true" : "false",
+                      Patterns::Bool(),
+                      "true: the rotational drag is -Gamma_R (omega - Omega) "
+                      "with the flow's vorticity Omega = (0, 0, -gamma/2), "
+                      "Eq. (4.11). false: -Gamma_R omega, what stock LAMMPS' "
+                      "fix langevin ... omega yes does; only for the control "
+                      "experiment that shows what the vorticity term does.");
     prm.leave_subsection();
   }
 
@@ -209,6 +217,7 @@ namespace ferroslosh
     dipolar_solver            = prm.get("Dipolar solver");
     solver_accuracy           = prm.get_double("Solver accuracy");
     real_space_cutoff         = prm.get_double("Real-space cutoff");
+    vorticity_torque          = prm.get_bool("Vorticity torque");
     prm.leave_subsection();
     check_and_derive();
   }

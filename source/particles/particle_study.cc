@@ -330,7 +330,7 @@ namespace ferroslosh
       }
 
     bath.lammps      = lammps;
-    bath.vorticity_z = -0.5 * p.shear_rate;
+    bath.vorticity_z = p.vorticity_torque ? -0.5 * p.shear_rate : 0.;
     for (unsigned int species = 0; species < 2; ++species)
       {
         bath.friction[species + 1] = p.rotational(species);
@@ -418,7 +418,7 @@ namespace ferroslosh
         s[7] += y * v[i][0];
         const double u[3] = {v[i][0] - gamma * y, v[i][1], v[i][2]};
         s[8] += p.mass(species) * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-        const double w[3] = {om[i][0], om[i][1], om[i][2] + 0.5 * gamma};
+        const double w[3] = {om[i][0], om[i][1], om[i][2] - bath.vorticity_z};
         s[9] += p.moment_of_inertia(species) *
                 (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
         s[10] += 1;
@@ -900,6 +900,10 @@ namespace ferroslosh
                 << p.real_space_cutoff << ")";
         s.out << ", dt* = " << p.time_step << ", " << p.equilibration_steps
               << " + " << p.sampling_steps << " steps" << std::endl;
+        if (!p.vorticity_torque)
+          s.out << "  control experiment: rotational drag toward zero spin, "
+                   "without the flow's vorticity (<Vorticity torque> = false)"
+                << std::endl;
       }
     s.writer.create_directory();
     s.open_lammps();

@@ -61,6 +61,12 @@ namespace ferroslosh
     double solver_accuracy = 1e-4;
     /** Real-space cutoff of the dipolar sums, in sigma_s. */
     double real_space_cutoff = 7.;
+    /**
+     * The rotational drag -Gamma_R (omega - Omega) of Eq. (4.11); false drags
+     * the spin toward zero as stock `fix langevin ... omega yes` does (only
+     * for the control experiment of the shear test).
+     */
+    bool vorticity_torque = true;
 
     // Derived by parse_parameters().
     unsigned int n_small = 0, n_large = 0, lattice_cells = 0;

@@ -43,7 +43,7 @@ namespace ferroslosh
   public:
     /**
      * positions, dipoles (vectors m_i) and diameters of all N particles.
-     * Tests all pairs (O(N^2): 0.1 s at N = 5832, the seed's largest).
+     * Tests all pairs (O(N^2): 0.27 s at N = 5832, the seed's largest).
      */
     ClusterAnalysis(const std::vector<std::array<double, 3>> &positions,
                     const std::vector<std::array<double, 3>> &dipoles,

@@ -71,8 +71,12 @@ def equilibrium(a):
                     {'Langevin parameter': alpha, 'Equilibration steps': a.eq,
                      'Sampling steps': a.samp, 'Cluster interval': 500,
                      'Snapshot interval': 0})
-        run(a.harvester, prm)
-        s = json.load(open(os.path.join(work, name, 'summary.json')))
+        summary = os.path.join(work, name, 'summary.json')
+        # A finished point (its summary.json is written last) is not rerun:
+        # a killed ladder resumes at the point that was running.
+        if not os.path.exists(summary):
+            run(a.harvester, prm)
+        s = json.load(open(summary))
         m = s['magnetization_over_M_sat']
         mt, mmf2 = m['M_theta'], m['mmf2']
         lines.append('%5.2f  %.4f  %.4f  %.4f  %+6.2f  %.4f  %.4f  %.2f' % (

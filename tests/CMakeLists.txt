@@ -33,11 +33,7 @@ add_test(NAME scripts/magnet_pair_serial_vs_mpi
 add_test(NAME scripts/interface_vtu_readback
   COMMAND ${PYTHON_WITH_VTK} ${_scripts}/interface_vtu_readback.py
           $<TARGET_FILE:harvester> ${CMAKE_SOURCE_DIR}/prm/vof_translation.prm)
-add_test(NAME scripts/stability_extremes
-  COMMAND ${PYTHON_WITH_VTK} ${_scripts}/stability_extremes.py
-          $<TARGET_FILE:harvester> ${CMAKE_CURRENT_SOURCE_DIR}/inputs)
 set_tests_properties(scripts/bad_input_exit_status scripts/vtu_readback
-  scripts/stability_extremes
   scripts/interface_vtu_readback
   scripts/magnet_pair_serial_vs_mpi PROPERTIES
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -300,7 +300,7 @@ namespace ferroslosh
         track();
         record_probes(time);
         const double current = sloshing->max_velocity();
-        AssertThrow(std::isfinite(current),
+        AssertThrow(std::isfinite(current) && !sloshing->has_non_finite(),
                     ExcMessage("The flow solver diverged at t = " +
                                number_to_string(time) +
                                " s (non-finite velocity)."));

@@ -294,8 +294,8 @@ namespace ferroslosh
           // (2.38)-(2.39): the cell's mixture density and viscosity.
           const double f        = std::clamp(volume_fraction[k], 0., 1.);
           const double rho_cell = f * rho_1 + (1 - f) * rho_2;
-          const double eta      = f * materials.ferrofluid_viscosity +
-                             (1 - f) * materials.gas_viscosity;
+          const double eta_cell = f * materials.ferrofluid_viscosity +
+                                  (1 - f) * materials.gas_viscosity;
           // The interfacial forces are (coefficient) grad H(x): the
           // surface tension sigma kappa_K and, in the interface form of
           // the body force, -(rho_1 - rho_2)(a . x_Gamma).
@@ -344,10 +344,21 @@ namespace ferroslosh
                       grad_H += H_vertex[a] * Gq[a];
                     }
                 }
-              const double   div_V = trace(grad_V);
-              const double   rho   = interfacial_body_force ?
-                                       rho_2 + (rho_1 - rho_2) * H_q :
-                                       rho_cell;
+              const double div_V = trace(grad_V);
+              const double rho   = interfacial_body_force ?
+                                     rho_2 + (rho_1 - rho_2) * H_q :
+                                     rho_cell;
+              // The viscosity from the same H as the density: a cell-wise
+              // eta over the nodal rho reaches eta_1 / rho_2 in gas
+              // corners of interface cells, a kinematic viscosity 1000x
+              // that of either fluid, which the trapezoidal rule cannot
+              // damp (the 48 mPa s sloshing run blew up with it).
+              const double eta =
+                interfacial_body_force ?
+                  materials.gas_viscosity +
+                    (materials.ferrofluid_viscosity - materials.gas_viscosity) *
+                      H_q :
+                  eta_cell;
               const double   nu    = eta / rho;
               Tensor<1, dim> force = cell_total;
               if (H_varies)
@@ -606,8 +617,7 @@ namespace ferroslosh
           {
             // No convergence, or AztecOO's "GMRES Hessenberg
             // ill-conditioned" when the residual is already near
-            // round-off.
-            statistics.iterations += control.last_step();
+            // round-off (its step count is then meaningless).
             ++statistics.fallbacks;
           }
         factorization->factorize(system_matrix);
@@ -702,6 +712,18 @@ namespace ferroslosh
         }
     Utilities::MPI::sum(pressure, mpi_communicator, pressure);
     return pressure;
+  }
+
+
+
+  template <int dim>
+  bool
+  SloshingProblem<dim>::has_non_finite() const
+  {
+    bool bad = false;
+    for (const auto index : locally_owned_dofs)
+      bad = bad || !std::isfinite(solution[index]);
+    return Utilities::MPI::logical_or(bad, mpi_communicator);
   }
 
 

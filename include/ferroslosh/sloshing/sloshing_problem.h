@@ -120,6 +120,11 @@ namespace ferroslosh
     std::vector<double>
     cell_mean_pressure() const;
 
+    /** True if any velocity or pressure value is NaN or infinite (max
+     * |V| alone does not see a NaN). */
+    bool
+    has_non_finite() const;
+
     /** max |V| over the vertices. */
     double
     max_velocity() const;

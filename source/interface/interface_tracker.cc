@@ -250,6 +250,24 @@ namespace ferroslosh
 
 
   template <int dim>
+  std::vector<std::pair<unsigned int, double>>
+  InterfaceTracker<dim>::interface_neighbours(const int i, const int j) const
+  {
+    std::vector<std::pair<unsigned int, double>> cells;
+    for (int b = -1; b <= 1; ++b)
+      for (int a = -1; a <= 1; ++a)
+        {
+          const int ia = column_index(i + a), jb = j + b;
+          if (ia >= 0 && jb >= 0 && jb < static_cast<int>(ny) &&
+              is_partial(volume_fraction[ia + nx * jb]))
+            cells.emplace_back(ia + nx * jb, image_shift(i + a));
+        }
+    return cells;
+  }
+
+
+
+  template <int dim>
   inline double
   InterfaceTracker<dim>::value(const int i, const int j) const
   {
@@ -1076,18 +1094,12 @@ namespace ferroslosh
               continue;
             }
           points.clear();
-          for (int b = -1; b <= 1; ++b)
-            for (int a = -1; a <= 1; ++a)
-              {
-                const int ia = column_index(i + a), jb = j + b;
-                if (ia >= 0 && jb >= 0 && jb < static_cast<int>(ny) &&
-                    is_partial(volume_fraction[ia + nx * jb]))
-                  {
-                    Tensor<1, 2> x = segment_centre(ia + nx * jb);
-                    x[0] += image_shift(i + a);
-                    points.push_back(x);
-                  }
-              }
+          for (const auto &[k, shift] : interface_neighbours(i, j))
+            {
+              Tensor<1, 2> x = segment_centre(k);
+              x[0] += shift;
+              points.push_back(x);
+            }
           if (fit_parabola(c, points, kappa))
             {
               curvature[c] = kappa;
@@ -1151,20 +1163,11 @@ namespace ferroslosh
                        h11 = H(i + 1, j + 1);
           if (h00 == h10 && h00 == h01 && h00 == h11)
             continue;
-          double       sum = 0;
-          unsigned int n   = 0;
-          for (int b = -1; b <= 1; ++b)
-            for (int a = -1; a <= 1; ++a)
-              {
-                const int ia = column_index(i + a), jb = j + b;
-                if (ia >= 0 && jb >= 0 && jb < static_cast<int>(ny) &&
-                    is_partial(volume_fraction[ia + nx * jb]))
-                  {
-                    sum += curvature[ia + nx * jb];
-                    ++n;
-                  }
-              }
-          kappa[c] = n > 0 ? sum / n : 0.;
+          const auto neighbours = interface_neighbours(i, j);
+          double     sum        = 0;
+          for (const auto &neighbour : neighbours)
+            sum += curvature[neighbour.first];
+          kappa[c] = neighbours.empty() ? 0. : sum / neighbours.size();
         }
     return kappa;
   }
@@ -1197,24 +1200,17 @@ namespace ferroslosh
                        h11 = H(i + 1, j + 1);
           if (h00 == h10 && h00 == h01 && h00 == h11)
             continue;
+          const auto   neighbours = interface_neighbours(i, j);
           Tensor<1, 2> sum;
-          unsigned int n = 0;
-          for (int b = -1; b <= 1; ++b)
-            for (int a = -1; a <= 1; ++a)
-              {
-                const int ia = column_index(i + a), jb = j + b;
-                if (ia >= 0 && jb >= 0 && jb < static_cast<int>(ny) &&
-                    is_partial(volume_fraction[ia + nx * jb]))
-                  {
-                    Tensor<1, 2> x = segment_centre(ia + nx * jb);
-                    x[0] += image_shift(i + a);
-                    sum += x;
-                    ++n;
-                  }
-              }
-          if (n > 0)
+          for (const auto &[k, shift] : neighbours)
             {
-              store(sum / n);
+              Tensor<1, 2> x = segment_centre(k);
+              x[0] += shift;
+              sum += x;
+            }
+          if (!neighbours.empty())
+            {
+              store(sum / static_cast<double>(neighbours.size()));
               continue;
             }
           // No interface cell around: the interface lies on a cell face.

@@ -9,6 +9,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dealii
@@ -223,6 +224,10 @@ namespace ferroslosh
     image_shift(const int i) const;
     double
     value(const int i, const int j) const;
+    /** The interface cells (0 < f < 1) of the 3 x 3 block around cell (i,
+     * j), row by row, each with the x offset (m) of its periodic image. */
+    std::vector<std::pair<unsigned int, double>>
+    interface_neighbours(const int i, const int j) const;
     void
     compute_normal(const unsigned int i, const unsigned int j);
     Tensor<1, 2>

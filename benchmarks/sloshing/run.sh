@@ -79,8 +79,8 @@ end"
     run hydrostatic 80 80 5e-3 2
     run laplace_droplet 64 64 0.01 2
     run capillary_wave 128 128 0.01 25
-    run free_oscillation 80 80 2e-3 3
-    run free_oscillation 80 80 2e-3 3 "subsection Scene
+    run free_oscillation 80 80 1e-3 3
+    run free_oscillation 80 80 1e-3 3 "subsection Scene
   set Physics = flow, interface, surface tension
 end"
     run faltinsen 100 80 2e-3 10

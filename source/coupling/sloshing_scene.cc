@@ -268,6 +268,10 @@ namespace ferroslosh
                                    number_to_string(time) + " s."));
             interface->advance(faces, dt);
           }
+        // The nodal H(f) of the new interface, for both interfacial forces.
+        const std::vector<double> heaviside =
+          interfacial_body_force || capillarity ? interface->nodal_heaviside() :
+                                                  std::vector<double>();
         if (interfacial_body_force)
           {
             // Positions relative to the initial mean interface: the shift
@@ -276,14 +280,13 @@ namespace ferroslosh
             auto positions = interface->force_positions();
             for (auto &x : positions)
               x -= reference_position;
-            sloshing->set_interface_positions(interface->nodal_heaviside(),
-                                              positions);
+            sloshing->set_interface_positions(heaviside, positions);
           }
         if (capillarity)
           {
             TimerOutput::Scope scope(timer, "interface: curvature");
             interface->compute_curvature();
-            sloshing->set_surface_tension(interface->nodal_heaviside(),
+            sloshing->set_surface_tension(heaviside,
                                           interface->force_curvature(),
                                           materials.surface_tension);
           }

@@ -268,6 +268,20 @@ namespace ferroslosh
 
 
   template <int dim>
+  bool
+  InterfaceTracker<dim>::heaviside_varies(const std::vector<double> &heaviside,
+                                          const unsigned int         i,
+                                          const unsigned int         j) const
+  {
+    const double h00 = heaviside[i + (nx + 1) * j];
+    return heaviside[i + 1 + (nx + 1) * j] != h00 ||
+           heaviside[i + (nx + 1) * (j + 1)] != h00 ||
+           heaviside[i + 1 + (nx + 1) * (j + 1)] != h00;
+  }
+
+
+
+  template <int dim>
   inline double
   InterfaceTracker<dim>::value(const int i, const int j) const
   {
@@ -1146,9 +1160,6 @@ namespace ferroslosh
   {
     const std::vector<double> heaviside = nodal_heaviside();
     std::vector<double>       kappa(volume_fraction.size(), 0.);
-    const auto H = [&](const unsigned int i, const unsigned int j) {
-      return heaviside[i + (nx + 1) * j];
-    };
     for (unsigned int j = 0; j < ny; ++j)
       for (unsigned int i = 0; i < nx; ++i)
         {
@@ -1159,9 +1170,7 @@ namespace ferroslosh
               continue;
             }
           // Only cells where H varies carry a force.
-          const double h00 = H(i, j), h10 = H(i + 1, j), h01 = H(i, j + 1),
-                       h11 = H(i + 1, j + 1);
-          if (h00 == h10 && h00 == h01 && h00 == h11)
+          if (!heaviside_varies(heaviside, i, j))
             continue;
           const auto neighbours = interface_neighbours(i, j);
           double     sum        = 0;
@@ -1196,9 +1205,7 @@ namespace ferroslosh
               store(segment_centre(c));
               continue;
             }
-          const double h00 = H(i, j), h10 = H(i + 1, j), h01 = H(i, j + 1),
-                       h11 = H(i + 1, j + 1);
-          if (h00 == h10 && h00 == h01 && h00 == h11)
+          if (!heaviside_varies(heaviside, i, j))
             continue;
           const auto   neighbours = interface_neighbours(i, j);
           Tensor<1, 2> sum;
@@ -1214,6 +1221,8 @@ namespace ferroslosh
               continue;
             }
           // No interface cell around: the interface lies on a cell face.
+          const double h00 = H(i, j), h10 = H(i + 1, j), h01 = H(i, j + 1),
+                       h11 = H(i + 1, j + 1);
           Tensor<1, 2> gradient, x;
           gradient[0]            = (h10 + h11 - h00 - h01) / (2 * dx);
           gradient[1]            = (h01 + h11 - h00 - h10) / (2 * dy);

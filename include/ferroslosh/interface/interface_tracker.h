@@ -228,6 +228,12 @@ namespace ferroslosh
      * j), row by row, each with the x offset (m) of its periodic image. */
     std::vector<std::pair<unsigned int, double>>
     interface_neighbours(const int i, const int j) const;
+    /** Whether the nodal H(f) differs between the vertices of cell (i, j),
+     * i.e. whether the cell carries an interfacial force. */
+    bool
+    heaviside_varies(const std::vector<double> &heaviside,
+                     const unsigned int         i,
+                     const unsigned int         j) const;
     void
     compute_normal(const unsigned int i, const unsigned int j);
     Tensor<1, 2>

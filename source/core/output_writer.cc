@@ -47,7 +47,7 @@ namespace ferroslosh
   JsonObject &
   JsonObject::set(const std::string &key, const double value)
   {
-    entries.emplace_back(key, number(value));
+    put(key, number(value));
     return *this;
   }
 
@@ -56,7 +56,7 @@ namespace ferroslosh
   JsonObject &
   JsonObject::set(const std::string &key, const long long value)
   {
-    entries.emplace_back(key, std::to_string(value));
+    put(key, std::to_string(value));
     return *this;
   }
 
@@ -65,7 +65,7 @@ namespace ferroslosh
   JsonObject &
   JsonObject::set(const std::string &key, const unsigned long long value)
   {
-    entries.emplace_back(key, std::to_string(value));
+    put(key, std::to_string(value));
     return *this;
   }
 
@@ -74,7 +74,7 @@ namespace ferroslosh
   JsonObject &
   JsonObject::set(const std::string &key, const unsigned int value)
   {
-    entries.emplace_back(key, std::to_string(value));
+    put(key, std::to_string(value));
     return *this;
   }
 
@@ -83,7 +83,7 @@ namespace ferroslosh
   JsonObject &
   JsonObject::set(const std::string &key, const int value)
   {
-    entries.emplace_back(key, std::to_string(value));
+    put(key, std::to_string(value));
     return *this;
   }
 
@@ -92,7 +92,7 @@ namespace ferroslosh
   JsonObject &
   JsonObject::set(const std::string &key, const bool value)
   {
-    entries.emplace_back(key, value ? "true" : "false");
+    put(key, value ? "true" : "false");
     return *this;
   }
 
@@ -101,7 +101,7 @@ namespace ferroslosh
   JsonObject &
   JsonObject::set(const std::string &key, const std::string &value)
   {
-    entries.emplace_back(key, quoted(value));
+    put(key, quoted(value));
     return *this;
   }
 
@@ -121,7 +121,7 @@ namespace ferroslosh
     std::string list = "[";
     for (unsigned int i = 0; i < values.size(); ++i)
       list += (i > 0 ? ", " : "") + number(values[i]);
-    entries.emplace_back(key, list + "]");
+    put(key, list + "]");
     return *this;
   }
 
@@ -134,7 +134,7 @@ namespace ferroslosh
     std::string list = "[";
     for (unsigned int i = 0; i < values.size(); ++i)
       list += (i > 0 ? ", " : "") + quoted(values[i]);
-    entries.emplace_back(key, list + "]");
+    put(key, list + "]");
     return *this;
   }
 
@@ -143,8 +143,22 @@ namespace ferroslosh
   JsonObject &
   JsonObject::set(const std::string &key, const JsonObject &value)
   {
-    entries.emplace_back(key, "\x01" + value.str(0)); // mark: nested
+    put(key, "\x01" + value.str(0)); // mark: nested
     return *this;
+  }
+
+
+
+  void
+  JsonObject::put(const std::string &key, const std::string &value)
+  {
+    for (auto &entry : entries)
+      if (entry.first == key)
+        {
+          entry.second = value;
+          return;
+        }
+    entries.emplace_back(key, value);
   }
 
 
@@ -152,7 +166,8 @@ namespace ferroslosh
   JsonObject &
   JsonObject::append(const JsonObject &other)
   {
-    entries.insert(entries.end(), other.entries.begin(), other.entries.end());
+    for (const auto &[key, value] : other.entries)
+      put(key, value);
     return *this;
   }
 
@@ -237,13 +252,14 @@ namespace ferroslosh
   void
   OutputWriter::write_solution(const DataOut<dim> &data_out,
                                const unsigned int  step,
-                               const double        time)
+                               const double        time,
+                               const std::string  &name)
   {
     const unsigned int n_ranks =
       Utilities::MPI::n_mpi_processes(mpi_communicator);
     const unsigned int rank =
       Utilities::MPI::this_mpi_process(mpi_communicator);
-    const std::string base = "solution-" + Utilities::int_to_string(step, 4);
+    const std::string base = name + "-" + Utilities::int_to_string(step, 4);
 
     std::string record;
     if (n_ranks == 1)
@@ -270,19 +286,26 @@ namespace ferroslosh
           }
       }
 
-    pvd_records.emplace_back(time, record);
+    auto &records = pvd_records[name];
+    records.emplace_back(time, record);
     if (rank == 0)
       {
         std::ostringstream pvd;
-        DataOutBase::write_pvd_record(pvd, pvd_records);
-        write_text_file("solution.pvd", pvd.str());
+        DataOutBase::write_pvd_record(pvd, records);
+        write_text_file(name + ".pvd", pvd.str());
       }
   }
 
 
 
   template void
-  OutputWriter::write_solution(const DataOut<2> &, unsigned int, double);
+  OutputWriter::write_solution(const DataOut<2> &,
+                               unsigned int,
+                               double,
+                               const std::string &);
   template void
-  OutputWriter::write_solution(const DataOut<3> &, unsigned int, double);
+  OutputWriter::write_solution(const DataOut<3> &,
+                               unsigned int,
+                               double,
+                               const std::string &);
 } // namespace ferroslosh

@@ -303,14 +303,20 @@ namespace ferroslosh
       "magnetics (the scalar potential of Eq. 2.9), flow (Navier-Stokes in the "
       "tank), interface (VOF; alone, advected by <Interface/Prescribed "
       "velocity>), surface tension; particles (alone: the molecular dynamics "
-      "of the nanoparticles, chapter 4, section <Particles>). This version "
-      "runs magnetics or interface, one at a time.");
+      "of the nanoparticles, chapter 4, section <Particles>). The "
+      "combinations: magnetics (the static field); interface; flow; flow, "
+      "interface[, surface tension] (sloshing); magnetics, flow, interface[, "
+      "surface tension] (the harvester and its EMF); particles.");
     prm.declare_entry("Coupling",
                       defaults.coupling,
                       Patterns::Selection("two-way|one-way|none"),
-                      "two-way: the field is re-solved with the moving fluid; "
-                      "one-way: the field of the initial state is kept "
-                      "(Sec. 2.3.2.5); none.");
+                      "With magnetics and flow: two-way: the field is "
+                      "re-solved every step with the moving fluid, and its "
+                      "Kelvin force drives the fluid; one-way (Sec. 2.3.2.5): "
+                      "the field H0 of the magnets alone, computed once, with "
+                      "M = chi H0 in the fluid for both the force and the "
+                      "flux; none: no magnetic force on the fluid, the field "
+                      "re-solved every step for the EMF.");
     prm.declare_entry("Dimension",
                       std::to_string(defaults.dimension),
                       Patterns::Integer(2, 3),

@@ -51,6 +51,8 @@ namespace ferroslosh
             TimerOutput::wall_times)
     , triangulation(mpi_communicator,
                     Triangulation<dim>::limit_level_difference_at_vertices)
+    , tank_triangulation(mpi_communicator,
+                         Triangulation<dim>::limit_level_difference_at_vertices)
     , layout(parameters.geometry, parameters.magnets)
     , tank(layout.tank.get_boundary_points().first,
            layout.tank.get_boundary_points().second,
@@ -111,7 +113,7 @@ namespace ferroslosh
 
   template <int dim>
   void
-  CoupledHarvester<dim>::solve_magnetics()
+  CoupledHarvester<dim>::setup_magnetics()
   {
     magnetics = std::make_unique<MagneticProblem<dim>>(
       mpi_communicator,
@@ -127,6 +129,29 @@ namespace ferroslosh
     }
     pcout << "Magnetic problem: " << magnetics->n_dofs() << " DoFs (Q2)"
           << std::endl;
+  }
+
+
+
+  template <int dim>
+  std::array<double, 2>
+  CoupledHarvester<dim>::coil_linkages(
+    const Tensor<1, dim> &flux_integral) const
+  {
+    // Eqs. (2.13), (2.16): the flux linked by each winding, N W_t / H_t
+    // int B_y (horizontal) and N W_t / L_t int B_x (vertical).
+    const auto &g = parameters.geometry;
+    return {{g.coil_turns * g.coil_depth / g.tank_height * flux_integral[1],
+             g.coil_turns * g.coil_depth / g.tank_length * flux_integral[0]}};
+  }
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::solve_magnetics()
+  {
+    setup_magnetics();
     typename MagneticProblem<dim>::SolverReport report;
     JsonObject                                  picard_json;
     if (parameters.magnetics.magnetization_law != "linear")
@@ -163,15 +188,12 @@ namespace ferroslosh
       }
 
     // Eqs. (2.13)-(2.17): the flux integrals over the coil region and the
-    // flux linked by each winding, N W_t / H_t int B_y (horizontal) and
-    // N W_t / L_t int B_x (vertical), as the dissertation evaluates them.
-    const auto   flux = magnetics->flux_integrals(layout.coil_region);
-    const auto  &g    = parameters.geometry;
-    const double linkage_horizontal =
-      g.coil_turns * g.coil_depth / g.tank_height * flux.flux_density[1];
-    const double linkage_vertical =
-      g.coil_turns * g.coil_depth / g.tank_length * flux.flux_density[0];
-    const Tensor<1, dim> kelvin = magnetics->total_kelvin_force();
+    // flux linked by each winding.
+    const auto           flux = magnetics->flux_integrals(layout.coil_region);
+    const auto           linkage            = coil_linkages(flux.flux_density);
+    const double         linkage_horizontal = linkage[CoilEmf::horizontal];
+    const double         linkage_vertical   = linkage[CoilEmf::vertical];
+    const Tensor<1, dim> kelvin             = magnetics->total_kelvin_force();
 
     // Printed in units that make them O(1) (the test suite compares them
     // with an absolute tolerance of 1e-6): uWb/m = 1e-6 T m^2 for the 2-D

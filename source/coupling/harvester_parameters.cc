@@ -79,6 +79,8 @@ namespace ferroslosh
       "flow",
       "flow, interface",
       "flow, interface, surface tension",
+      "magnetics, flow, interface",
+      "magnetics, flow, interface, surface tension",
       "particles"};
     if (scene.physics.empty())
       throw InputError("The entry <Scene/Physics> is empty; name one of: " +

@@ -6,6 +6,7 @@
 #include <ferroslosh/core/initial_fluid.h>
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>
+#include <ferroslosh/magnetic/magnetic_problem.h>
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
 #include <deal.II/base/function_parser.h>
@@ -76,7 +77,7 @@ namespace ferroslosh
       repetitions[d] = tank.n_cells(d);
     // Colorized: boundary ids 0, 1 (x walls), 2, 3 (y walls).
     GridGenerator::subdivided_hyper_rectangle(
-      triangulation,
+      tank_triangulation,
       repetitions,
       tank.box().get_boundary_points().first,
       tank.box().get_boundary_points().second,
@@ -86,18 +87,19 @@ namespace ferroslosh
         std::vector<GridTools::PeriodicFacePair<
           typename parallel::distributed::Triangulation<dim>::cell_iterator>>
           pairs;
-        GridTools::collect_periodic_faces(triangulation, 0, 1, 0, pairs);
-        triangulation.add_periodicity(pairs);
+        GridTools::collect_periodic_faces(tank_triangulation, 0, 1, 0, pairs);
+        tank_triangulation.add_periodicity(pairs);
       }
-    for (const auto &cell : triangulation.active_cell_iterators())
+    for (const auto &cell : tank_triangulation.active_cell_iterators())
       cell->set_material_id(MaterialId::tank);
-    pcout << "Mesh: the tank alone, " << triangulation.n_global_active_cells()
-          << " cells" << std::endl;
+    pcout << "Mesh: the tank alone, "
+          << tank_triangulation.n_global_active_cells() << " cells"
+          << std::endl;
     JsonObject mesh;
     mesh
       .set("cells",
            static_cast<unsigned long long>(
-             triangulation.n_global_active_cells()))
+             tank_triangulation.n_global_active_cells()))
       .set("tank_cells", tank.n_cells());
     results.set("mesh", mesh);
   }
@@ -114,7 +116,7 @@ namespace ferroslosh
       {
         // A flow-only scene: velocity and pressure.
         DataOut<dim> data_out;
-        data_out.attach_triangulation(triangulation);
+        data_out.attach_triangulation(tank_triangulation);
         sloshing->attach_output(data_out);
         data_out.build_patches();
         writer.write_solution(data_out, step, time);
@@ -126,10 +128,10 @@ namespace ferroslosh
     const auto  force =
       interface->surface_tension_force(parameters.materials.surface_tension);
 
-    const unsigned int n = triangulation.n_active_cells();
+    const unsigned int n = tank_triangulation.n_active_cells();
     Vector<float>      fraction(n), curvature(n), normal_x(n), normal_y(n),
       force_x(n), force_y(n), subdomain(n);
-    for (const auto &cell : triangulation.active_cell_iterators())
+    for (const auto &cell : tank_triangulation.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           const unsigned int k = cell->active_cell_index();
@@ -141,10 +143,10 @@ namespace ferroslosh
           force_x[k]           = force[c][0];
           force_y[k]           = force[c][1];
         }
-    subdomain = triangulation.locally_owned_subdomain();
+    subdomain = tank_triangulation.locally_owned_subdomain();
 
     DataOut<dim> data_out;
-    data_out.attach_triangulation(triangulation);
+    data_out.attach_triangulation(tank_triangulation);
     data_out.add_data_vector(fraction, "volume_fraction");
     data_out.add_data_vector(curvature, "curvature");
     data_out.add_data_vector(normal_x, "normal_x");
@@ -176,6 +178,17 @@ namespace ferroslosh
           << file << "\"/>\n";
     pvd << "</Collection>\n</VTKFile>\n";
     writer.write_text_file("interface.pvd", pvd.str());
+
+    // The field on the whole domain, its own series.
+    if (magnetics)
+      {
+        DataOut<dim> field_out;
+        field_out.attach_triangulation(triangulation);
+        magnetics->attach_output(field_out);
+        field_out.build_patches(parameters.output.subdivisions);
+        field_out.set_flags(flags);
+        writer.write_solution(field_out, step, time, "field");
+      }
   }
 
 

@@ -60,6 +60,8 @@ namespace ferroslosh
     const bool has_interface = parameters.scene.has("interface");
     const bool interfacial_body_force =
       has_interface && parameters.flow.body_force_form == "interface";
+    // The harvester: the field on the whole domain and the coil EMF.
+    const bool magnetic = parameters.scene.has("magnetics");
 
     std::vector<double> initial(tank.n_cells(), 1.);
     if (has_interface)
@@ -93,8 +95,23 @@ namespace ferroslosh
     const double initial_volume =
       has_interface ? interface->volume() : tank.box().volume();
 
+    // A harvester run lasts N2 excitation cycles; its EMF RMS is taken
+    // over cycles N1 to N2 (2.19), and the steps land on both ends.
+    double              end_time = tp.end_time;
+    std::vector<double> landing_times;
+    if (magnetic)
+      {
+        const auto   cycles    = parameters.flow.rms_cycle_window();
+        const double frequency = parameters.flow.excitation_frequency;
+        end_time               = cycles.second / frequency;
+        if (cycles.first > 0)
+          landing_times.push_back(cycles.first / frequency);
+        setup_coupled_field(initial, cycles.first / frequency, end_time);
+      }
+    landing_times.push_back(end_time);
+
     sloshing = std::make_unique<SloshingProblem<dim>>(mpi_communicator,
-                                                      triangulation,
+                                                      tank_triangulation,
                                                       tank,
                                                       materials,
                                                       parameters.flow);
@@ -240,21 +257,29 @@ namespace ferroslosh
     auto                        faces       = has_interface ?
                                                 interface->make_face_velocities() :
                                                 typename InterfaceTracker<dim>::FaceVelocities();
-    const double                end_time    = tp.end_time;
     double                      next_report = 0.1 * end_time;
     std::vector<Tensor<1, dim>> force;
+    if (magnetic)
+      {
+        transfer_magnetic_force_to_fluid(initial, force);
+        record_coil_flux(0., initial);
+      }
+    unsigned int next_landing = 0;
     while (time < end_time * (1 - 1e-12))
       {
         const auto vertex_velocity = sloshing->vertex_velocities();
         double     speed           = 0;
         for (const auto &v : vertex_velocity)
           speed = std::max(speed, v.norm());
-        double dt =
-          std::min({tp.maximum_time_step, end_time - time, capillary_step});
+        while (landing_times[next_landing] - time <= 1e-12 * end_time)
+          ++next_landing;
+        const double landing = landing_times[next_landing];
+        double       dt =
+          std::min({tp.maximum_time_step, landing - time, capillary_step});
         if (speed > 0)
           dt = std::min(dt, tp.courant_number * h / speed);
-        if (end_time - (time + dt) < 1e-12 * end_time)
-          dt = end_time - time;
+        if (landing - (time + dt) < 1e-12 * end_time)
+          dt = landing - time;
 
         // Fig. 2.10: the interface moves with the last velocity, then the
         // surface tension of the new interface, then the flow.
@@ -267,6 +292,15 @@ namespace ferroslosh
                         ExcMessage("The VOF Courant number exceeds 1 at t = " +
                                    number_to_string(time) + " s."));
             interface->advance(faces, dt);
+          }
+        // Fig. 2.10: the field of the new interface, its flux and its
+        // Kelvin force for the flow.
+        if (magnetic)
+          {
+            const auto &f = interface->get_volume_fractions();
+            transfer_volume_fraction_to_field(f);
+            record_coil_flux(time + dt, f);
+            transfer_magnetic_force_to_fluid(f, force);
           }
         // The nodal H(f) of the new interface, for both interfacial forces.
         const std::vector<double> heaviside =
@@ -326,6 +360,8 @@ namespace ferroslosh
       write_interface_graphics(step, time);
     if (!probes.empty())
       writer.write_text_file("probes.csv", probe_csv.str());
+    if (magnetic)
+      finish_coil_emf();
 
     const double final_velocity = sloshing->max_velocity();
     pcout << "Steps: " << step << ", end time " << std::setprecision(8) << time
@@ -421,15 +457,18 @@ namespace ferroslosh
             << (solver.solves > 0 ? double(solver.iterations) / solver.solves :
                                     0.)
             << " Krylov iterations per solve, " << solver.fallbacks
-            << " direct fallbacks" << std::endl
+            << " direct fallbacks, " << solver.preconditioner_builds
+            << " ILU builds" << std::endl
             << "Flow wall time: assembly " << std::setprecision(2)
             << solver.assembly_time << " s, solves " << solver.solve_time
-            << " s" << std::defaultfloat << std::endl;
+            << " s (of which ILU builds " << solver.preconditioner_time << " s)"
+            << std::defaultfloat << std::endl;
     JsonObject json;
     json.set("linear_solver", parameters.flow.linear_solver)
       .set("solves", solver.solves)
       .set("factorizations", solver.factorizations)
       .set("direct_fallbacks", solver.fallbacks)
+      .set("preconditioner_builds", solver.preconditioner_builds)
       .set("krylov_iterations",
            static_cast<unsigned long long>(solver.iterations));
     json.set("dofs", static_cast<unsigned long long>(sloshing->n_dofs()))

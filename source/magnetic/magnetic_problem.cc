@@ -665,6 +665,81 @@ namespace ferroslosh
 
 
   template <int dim>
+  std::vector<Tensor<1, dim>>
+  MagneticProblem<dim>::cell_kelvin_forces() const
+  {
+    const QGauss<dim>           quadrature(fe.degree + 1);
+    std::vector<Tensor<1, dim>> force;
+    std::vector<double>         mean(dim * tank.n_cells(), 0.);
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->material_id() == MaterialId::tank)
+        {
+          kelvin_force(cell, quadrature, force);
+          const unsigned int c = tank.index_of(cell->center());
+          // The weights of the reference cell sum to one: on these affine
+          // cells their weighted sum is the cell mean.
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            for (unsigned int d = 0; d < dim; ++d)
+              mean[dim * c + d] += force[q][d] * quadrature.weight(q);
+        }
+    Utilities::MPI::sum(mean, mpi_communicator, mean);
+    std::vector<Tensor<1, dim>> result(tank.n_cells());
+    for (unsigned int c = 0; c < tank.n_cells(); ++c)
+      for (unsigned int d = 0; d < dim; ++d)
+        result[c][d] = mean[dim * c + d];
+    return result;
+  }
+
+
+
+  template <int dim>
+  typename MagneticProblem<dim>::CellFieldMoments
+  MagneticProblem<dim>::cell_field_moments() const
+  {
+    const QGauss<dim>           quadrature(fe.degree + 1);
+    FEValues<dim>               fe_values(fe,
+                            quadrature,
+                            update_gradients | update_hessians |
+                              update_JxW_values);
+    std::vector<Tensor<1, dim>> gradients(quadrature.size());
+    std::vector<Tensor<2, dim>> hessians(quadrature.size());
+    std::vector<double>         values(2 * dim * tank.n_cells(), 0.);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->material_id() == MaterialId::tank)
+        {
+          fe_values.reinit(cell);
+          fe_values.get_function_gradients(locally_relevant_solution,
+                                           gradients);
+          fe_values.get_function_hessians(locally_relevant_solution, hessians);
+          const unsigned int c = tank.index_of(cell->center());
+          for (const unsigned int q : fe_values.quadrature_point_indices())
+            {
+              // H = -grad psi, (H . grad) H = (grad grad psi) grad psi.
+              const Tensor<1, dim> H  = -gradients[q];
+              const Tensor<1, dim> HH = hessians[q] * gradients[q];
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  values[2 * dim * c + d] += H[d] * fe_values.JxW(q);
+                  values[2 * dim * c + dim + d] += HH[d] * quadrature.weight(q);
+                }
+            }
+        }
+    Utilities::MPI::sum(values, mpi_communicator, values);
+    CellFieldMoments moments;
+    moments.field_integral.resize(tank.n_cells());
+    moments.field_gradient_mean.resize(tank.n_cells());
+    for (unsigned int c = 0; c < tank.n_cells(); ++c)
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          moments.field_integral[c][d]      = values[2 * dim * c + d];
+          moments.field_gradient_mean[c][d] = values[2 * dim * c + dim + d];
+        }
+    return moments;
+  }
+
+
+
+  template <int dim>
   types::global_dof_index
   MagneticProblem<dim>::n_dofs() const
   {

@@ -3,8 +3,33 @@
 
 #include <deal.II/base/utilities.h>
 
+#include <cmath>
+
 namespace ferroslosh
 {
+  namespace
+  {
+    /** The number `text` of entry `entry`, all of it, or an InputError. */
+    double
+    parse_number(const std::string &entry, const std::string &text)
+    {
+      try
+        {
+          std::size_t  used  = 0;
+          const double value = std::stod(text, &used);
+          if (used == text.size())
+            return value;
+        }
+      catch (const std::exception &)
+        {
+        }
+      throw InputError("The entry <" + entry + "> has <" + text +
+                       "> where a number belongs.");
+    }
+  } // namespace
+
+
+
   void
   SloshingParameters::declare_parameters(ParameterHandler &prm)
   {
@@ -89,6 +114,27 @@ namespace ferroslosh
                       number_to_string(defaults.excitation_frequency),
                       Patterns::Double(),
                       "Shaker frequency f (Hz), > 0.");
+    prm.declare_entry("Acceleration amplitude",
+                      number_to_string(defaults.acceleration_amplitude),
+                      Patterns::Double(),
+                      "Shaker acceleration amplitude a0 (m/s^2), >= 0; "
+                      "when > 0 it replaces <Amplitude> (which must then be "
+                      "0) by a0 / (2 pi f)^2 at every frequency, as the "
+                      "experiments of Sec. 2.3.2 keep a0 fixed.");
+    prm.declare_entry("Frequencies",
+                      defaults.frequencies,
+                      Patterns::Anything(),
+                      "A frequency sweep (Hz), each frequency a run from "
+                      "rest: a comma-separated list, or a range "
+                      "'start:step:end' (end included); empty runs the one "
+                      "<Frequency>.");
+    prm.declare_entry("RMS cycles",
+                      defaults.rms_cycles,
+                      Patterns::Anything(),
+                      "The excitation cycles N1, N2 between which the EMF "
+                      "RMS is taken, t in [N1/f, N2/f] (Eqs. 2.18-2.19), "
+                      "integers 0 <= N1 < N2; a harvester run ends at "
+                      "N2/f.");
     prm.leave_subsection();
   }
 
@@ -109,8 +155,11 @@ namespace ferroslosh
     reference_solution    = prm.get("Reference solution");
     prm.leave_subsection();
     prm.enter_subsection("Excitation");
-    excitation_amplitude = prm.get_double("Amplitude");
-    excitation_frequency = prm.get_double("Frequency");
+    excitation_amplitude   = prm.get_double("Amplitude");
+    excitation_frequency   = prm.get_double("Frequency");
+    acceleration_amplitude = prm.get_double("Acceleration amplitude");
+    frequencies            = prm.get("Frequencies");
+    rms_cycles             = prm.get("RMS cycles");
     prm.leave_subsection();
 
     if (!(integration_parameter >= 0.5 && integration_parameter <= 1))
@@ -124,8 +173,102 @@ namespace ferroslosh
     require_above("Flow/Gravity", gravity, 0, false, "m/s^2");
     require_above("Excitation/Amplitude", excitation_amplitude, 0, false, "m");
     require_above("Excitation/Frequency", excitation_frequency, 0, true, "Hz");
+    require_above("Excitation/Acceleration amplitude",
+                  acceleration_amplitude,
+                  0,
+                  false,
+                  "m/s^2");
+    if (acceleration_amplitude > 0 && excitation_amplitude > 0)
+      throw InputError("The entries <Excitation/Amplitude> = " +
+                       number_to_string(excitation_amplitude) +
+                       " m and <Excitation/Acceleration amplitude> = " +
+                       number_to_string(acceleration_amplitude) +
+                       " m/s^2 both set the shaker's amplitude; give one "
+                       "and leave the other 0.");
+    excitation_frequencies();
+    rms_cycle_window();
+    set_excitation_frequency(excitation_frequency);
     probe_positions();
     body_acceleration_vector();
+  }
+
+
+
+  std::vector<double>
+  SloshingParameters::excitation_frequencies() const
+  {
+    const std::string entry = "Excitation/Frequencies";
+    if (Utilities::trim(frequencies).empty())
+      return {excitation_frequency};
+    std::vector<double> result;
+    const auto          range = Utilities::split_string_list(frequencies, ':');
+    if (range.size() == 3)
+      {
+        const double start = parse_number(entry, range[0]),
+                     step  = parse_number(entry, range[1]),
+                     end   = parse_number(entry, range[2]);
+        if (!(step > 0) || !(end >= start))
+          throw InputError("The entry <" + entry + "> = <" + frequencies +
+                           "> is not a range 'start:step:end' with step > 0 "
+                           "and end >= start.");
+        const double n = std::floor((end - start) / step + 1e-9);
+        if (n > 10000)
+          throw InputError("The entry <" + entry + "> = <" + frequencies +
+                           "> gives more than 10000 frequencies.");
+        for (unsigned int i = 0; i <= static_cast<unsigned int>(n); ++i)
+          result.push_back(start + i * step);
+      }
+    else if (range.size() == 1)
+      for (const auto &item : Utilities::split_string_list(frequencies, ','))
+        result.push_back(parse_number(entry, item));
+    else
+      throw InputError("The entry <" + entry + "> = <" + frequencies +
+                       "> is neither a comma-separated list nor a range "
+                       "'start:step:end'.");
+    for (const double f : result)
+      require_above(entry, f, 0, true, "Hz");
+    for (unsigned int i = 1; i < result.size(); ++i)
+      if (!(result[i] > result[i - 1]))
+        throw InputError("The entry <" + entry + "> = <" + frequencies +
+                         "> must list increasing frequencies.");
+    return result;
+  }
+
+
+
+  std::pair<unsigned int, unsigned int>
+  SloshingParameters::rms_cycle_window() const
+  {
+    const auto items = Utilities::split_string_list(rms_cycles, ',');
+    bool       valid = items.size() == 2;
+    int        first = 0, last = 0;
+    if (valid)
+      {
+        try
+          {
+            first = Utilities::string_to_int(items[0]);
+            last  = Utilities::string_to_int(items[1]);
+          }
+        catch (...)
+          {
+            valid = false;
+          }
+      }
+    if (!valid || first < 0 || last <= first)
+      throw InputError("The entry <Excitation/RMS cycles> = <" + rms_cycles +
+                       "> must be two integers N1, N2 with 0 <= N1 < N2.");
+    return {static_cast<unsigned int>(first), static_cast<unsigned int>(last)};
+  }
+
+
+
+  void
+  SloshingParameters::set_excitation_frequency(const double frequency)
+  {
+    excitation_frequency = frequency;
+    if (acceleration_amplitude > 0)
+      excitation_amplitude =
+        acceleration_amplitude / std::pow(2 * numbers::PI * frequency, 2);
   }
 
 
@@ -172,21 +315,7 @@ namespace ferroslosh
   {
     std::vector<double> positions;
     for (const auto &item : Utilities::split_string_list(probes, ','))
-      {
-        try
-          {
-            std::size_t  used = 0;
-            const double x    = std::stod(item, &used);
-            if (used != item.size())
-              throw std::invalid_argument(item);
-            positions.push_back(x);
-          }
-        catch (const std::exception &)
-          {
-            throw InputError("The entry <Flow/Probe positions> = <" + probes +
-                             "> is not a comma-separated list of numbers.");
-          }
-      }
+      positions.push_back(parse_number("Flow/Probe positions", item));
     return positions;
   }
 } // namespace ferroslosh

@@ -597,12 +597,18 @@ namespace ferroslosh
     if (parameters.linear_solver == "gmres")
       {
         // GMRES with ILU(2) on the Cuthill-McKee ordering: about 30
-        // iterations at 100 x 80 cells. Where it stalls (breaking waves at
-        // a large density ratio) the correction is solved directly.
-        SolverControl                     control(400, tolerance, false, false);
+        // iterations at 80^2 cells, the ILU built afresh for each
+        // correction (keeping it over corrections and steps saved nothing:
+        // the extra iterations cost what the builds did; doc/sloshing.md).
+        // Where it stalls (breaking waves at a large density ratio) the
+        // correction is solved directly.
+        Timer                             build;
         TrilinosWrappers::PreconditionILU ilu;
         ilu.initialize(system_matrix,
                        TrilinosWrappers::PreconditionILU::AdditionalData(2));
+        ++statistics.preconditioner_builds;
+        statistics.preconditioner_time += build.wall_time();
+        SolverControl                 control(400, tolerance, false, false);
         TrilinosWrappers::SolverGMRES gmres(
           control,
           TrilinosWrappers::SolverGMRES::AdditionalData(false, 200));

@@ -5,6 +5,7 @@
 
 #include <deal.II/numerics/data_out.h>
 
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -51,6 +52,10 @@ namespace ferroslosh
     str(const unsigned int indent = 0) const;
 
   private:
+    /** Set `key` to the JSON text `value`, in place if it is already set. */
+    void
+    put(const std::string &key, const std::string &value);
+
     std::vector<std::pair<std::string, std::string>> entries;
   };
 
@@ -74,7 +79,8 @@ namespace ferroslosh
     void
     write_solution(const DataOut<dim> &data_out,
                    const unsigned int  step,
-                   const double        time);
+                   const double        time,
+                   const std::string  &name = "solution");
 
     /** Write `contents` to `directory/name` atomically (rank 0 only). */
     void
@@ -84,9 +90,11 @@ namespace ferroslosh
     directory() const;
 
   private:
-    const MPI_Comm                              mpi_communicator;
-    const std::string                           output_directory;
-    std::vector<std::pair<double, std::string>> pvd_records;
+    const MPI_Comm    mpi_communicator;
+    const std::string output_directory;
+    /** The .pvd records of each series of graphics, by name. */
+    std::map<std::string, std::vector<std::pair<double, std::string>>>
+      pvd_records;
   };
 } // namespace ferroslosh
 

@@ -3,6 +3,7 @@
 
 #include <ferroslosh/core/harvester_mesh.h>
 #include <ferroslosh/core/output_writer.h>
+#include <ferroslosh/coupling/coil_emf.h>
 #include <ferroslosh/coupling/harvester_parameters.h>
 
 #include <deal.II/base/conditional_ostream.h>
@@ -11,6 +12,7 @@
 
 #include <deal.II/distributed/tria.h>
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -56,24 +58,64 @@ namespace ferroslosh
     void
     solve_magnetics();
     void
+    setup_magnetics();
+
+    // The magnetic part of the harvester's step (harvester_coupling.cc).
+    /** Build the field of the coupled scene and its EMF record. */
+    void
+    setup_coupled_field(const std::vector<double> &volume_fraction,
+                        const double               rms_start,
+                        const double               rms_end);
+    /** The field of the fluid's new position (two-way and none). */
+    void
+    transfer_volume_fraction_to_field(
+      const std::vector<double> &volume_fraction);
+    /** The Kelvin force per tank cell that the flow applies (Eq. 2.37). */
+    void
+    transfer_magnetic_force_to_fluid(const std::vector<double> &volume_fraction,
+                                     std::vector<Tensor<1, dim>> &force);
+    /** Record the coil flux linkages at `time`. */
+    void
+    record_coil_flux(const double               time,
+                     const std::vector<double> &volume_fraction);
+    /** emf.csv, flux_linkage.csv and the EMF entries of summary.json. */
+    void
+    finish_coil_emf();
+    /** The linkages N W_t/H_t int B_y and N W_t/L_t int B_x of an integral
+     * of B over the coil region. */
+    std::array<double, 2>
+    coil_linkages(const Tensor<1, dim> &flux_integral) const;
+    void
     write_field_line() const;
     void
     write_graphics();
     void
     write_summary() const;
 
-    const MPI_Comm                              mpi_communicator;
-    const HarvesterParameters                   parameters;
-    ConditionalOStream                          pcout;
-    TimerOutput                                 timer;
-    Timer                                       wall_clock;
-    parallel::distributed::Triangulation<dim>   triangulation;
-    const HarvesterLayout<dim>                  layout;
-    const TankBlock<dim>                        tank;
-    std::vector<double>                         volume_fraction;
-    std::unique_ptr<MagneticProblem<dim>>       magnetics;
-    std::unique_ptr<InterfaceTracker<dim>>      interface;
-    std::unique_ptr<SloshingProblem<dim>>       sloshing;
+    const MPI_Comm            mpi_communicator;
+    const HarvesterParameters parameters;
+    ConditionalOStream        pcout;
+    TimerOutput               timer;
+    Timer                     wall_clock;
+    /** The whole domain: tank, coil gap, magnets and air (magnetics). */
+    parallel::distributed::Triangulation<dim> triangulation;
+    /** The tank alone (flow and interface). */
+    parallel::distributed::Triangulation<dim> tank_triangulation;
+    const HarvesterLayout<dim>                layout;
+    const TankBlock<dim>                      tank;
+    std::vector<double>                       volume_fraction;
+    std::unique_ptr<MagneticProblem<dim>>     magnetics;
+    std::unique_ptr<InterfaceTracker<dim>>    interface;
+    std::unique_ptr<SloshingProblem<dim>>     sloshing;
+    std::unique_ptr<CoilEmf>                  coil_emf;
+    /** One-way coupling: the field of the magnets alone, per tank cell
+     * (its integral and the mean of (H . grad) H), and its coil flux. */
+    std::vector<Tensor<1, dim>> magnet_field_integral;
+    std::vector<Tensor<1, dim>> magnet_field_gradient;
+    Tensor<1, dim>              magnet_flux_integral;
+    /** Magnetic re-solves of the run and their CG iterations. */
+    unsigned int                                field_solves           = 0;
+    unsigned long long                          field_solve_iterations = 0;
     std::vector<std::pair<double, std::string>> interface_records;
     OutputWriter                                writer;
     JsonObject                                  results;

@@ -181,6 +181,35 @@ namespace ferroslosh
     total_kelvin_force() const;
 
     /**
+     * The mean of kelvin_force() over each tank cell (N/m^3), TankBlock
+     * order, the same on every rank: the force the flow solver applies per
+     * cell (Eq. 2.37).
+     */
+    std::vector<Tensor<1, dim>>
+    cell_kelvin_forces() const;
+
+    /** The two cell moments of the current field that one-way coupling
+     * needs (Sec. 2.3.2.5). */
+    struct CellFieldMoments
+    {
+      /** \f$\int_K \mathbf H\,dA\f$ per tank cell (A m in 2-D). */
+      std::vector<Tensor<1, dim>> field_integral;
+      /** The mean of \f$(\mathbf H\cdot\nabla)\mathbf H\f$ over each
+       * tank cell (A^2/m^3). */
+      std::vector<Tensor<1, dim>> field_gradient_mean;
+    };
+
+    /**
+     * CellFieldMoments of the current solution per tank cell (TankBlock
+     * order, the same on every rank). With the field H0 of the magnets
+     * alone, one-way coupling takes M = chi H0 f in a cell: its Kelvin force
+     * is mu0 chi f (H0 . grad) H0 and its share of the coil flux mu0 chi f
+     * int_K H0.
+     */
+    CellFieldMoments
+    cell_field_moments() const;
+
+    /**
      * The fluid's own magnetization M1 and field H1 in a cell with volume
      * fraction f and cell field H_bar, Eqs. (2.33)-(2.34):
      * \f$\mathbf M_1 = \bar\chi/f\,\bar{\mathbf H}\f$,

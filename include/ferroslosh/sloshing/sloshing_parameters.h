@@ -4,6 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ferroslosh
@@ -42,6 +43,14 @@ namespace ferroslosh
     /** Shaker amplitude A (m) and frequency f (Hz). */
     double excitation_amplitude = 0;
     double excitation_frequency = 1;
+    /** Shaker acceleration amplitude a0 (m/s^2); when > 0 each frequency
+     * gets A = a0 / (2 pi f)^2 (the experiments keep a0 fixed). */
+    double acceleration_amplitude = 0;
+    /** A frequency sweep (Hz): a list "1.5, 1.9" or a range
+     * "start:step:end"; empty for the single `excitation_frequency`. */
+    std::string frequencies = "";
+    /** The excitation cycles N1, N2 of the EMF RMS window (2.19). */
+    std::string rms_cycles = "3, 12";
 
     static void
     declare_parameters(ParameterHandler &prm);
@@ -55,6 +64,20 @@ namespace ferroslosh
     /** The body acceleration, parsed. */
     std::vector<double>
     body_acceleration_vector() const;
+
+    /** The frequencies of the run (Hz): the sweep's, or the one
+     * `excitation_frequency`. */
+    std::vector<double>
+    excitation_frequencies() const;
+
+    /** The RMS window's cycles {N1, N2}, parsed. */
+    std::pair<unsigned int, unsigned int>
+    rms_cycle_window() const;
+
+    /** Set the single frequency f (Hz) of a run, and with an acceleration
+     * amplitude the displacement amplitude a0 / (2 pi f)^2. */
+    void
+    set_excitation_frequency(const double frequency);
 
     /** The probe positions, parsed. */
     std::vector<double>

@@ -68,8 +68,11 @@ namespace ferroslosh
       unsigned long long iterations = 0;
       /** gmres solves that did not converge and were solved directly. */
       unsigned int fallbacks = 0;
-      /** Wall time (s) in assembly and in the linear solves. */
-      double assembly_time = 0, solve_time = 0;
+      /** ILU preconditioners built (gmres). */
+      unsigned int preconditioner_builds = 0;
+      /** Wall time (s) in assembly, in the linear solves, and the part of
+       * the latter spent building preconditioners. */
+      double assembly_time = 0, solve_time = 0, preconditioner_time = 0;
     };
     const SolverStatistics &
     solver_statistics() const;

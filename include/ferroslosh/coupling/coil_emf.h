@@ -1,0 +1,72 @@
+#ifndef ferroslosh_coupling_coil_emf_h
+#define ferroslosh_coupling_coil_emf_h
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace ferroslosh
+{
+  /**
+   * Faraday's law for the two windings around the tank (Eqs. 2.12-2.19).
+   * It records the flux linkage of each winding at every time step,
+   * \f$\Lambda_h = N W_t/H_t \int B_y\,d\Omega\f$ (horizontal, 2.13) and
+   * \f$\Lambda_v = N W_t/L_t \int B_x\,d\Omega\f$ (vertical, 2.16), and
+   * gives the EMF at the half steps by the central difference
+   * \f[
+   *   \varepsilon^{n+1/2} = -\frac{\Lambda^{n+1} - \Lambda^n}{t^{n+1} - t^n}
+   *   \qquad (2.14), (2.16)
+   * \f]
+   * and its RMS over the window \f$[t^{N_1}, t^{N_2}]\f$ of whole
+   * excitation cycles,
+   * \f[
+   *   \varepsilon^{rms} = \Big(\frac{1}{t^{N_2} - t^{N_1}}
+   *   \sum_{n=N_1}^{N_2-1} (\varepsilon^{n+1/2})^2 (t^{n+1} - t^n)
+   *   \Big)^{1/2} \qquad (2.18)-(2.19).
+   * \f]
+   * The time loop lands on the window's ends (CoupledHarvester clips its
+   * steps there), so the sum covers the window exactly.
+   */
+  class CoilEmf
+  {
+  public:
+    /** Windings, in the order of every array here. */
+    static constexpr unsigned int horizontal = 0, vertical = 1;
+
+    /** The RMS window [start, end] (s), start < end. */
+    CoilEmf(const double rms_start, const double rms_end);
+
+    /** Record the flux linkages (Wb) of both windings at `time`, after
+     * the last recorded time. */
+    void
+    add(const double time, const std::array<double, 2> &linkage);
+
+    /** The EMF RMS (V) of each winding over the window; NaN while the
+     * record does not reach the window's end. */
+    std::array<double, 2>
+    rms() const;
+
+    /** The largest |EMF| (V) of each winding over the whole record. */
+    std::array<double, 2>
+    peak() const;
+
+    /** Half-step times and EMFs: "t,emf_horizontal,emf_vertical". */
+    std::string
+    emf_csv() const;
+
+    /** Step times and flux linkages: "t,linkage_horizontal,..." */
+    std::string
+    linkage_csv() const;
+
+    unsigned int
+    n_samples() const;
+
+  private:
+    const double                       rms_start;
+    const double                       rms_end;
+    std::vector<double>                times;
+    std::vector<std::array<double, 2>> linkages;
+  };
+} // namespace ferroslosh
+
+#endif

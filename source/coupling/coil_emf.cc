@@ -1,0 +1,117 @@
+#include <ferroslosh/coupling/coil_emf.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+namespace ferroslosh
+{
+  CoilEmf::CoilEmf(const double rms_start, const double rms_end)
+    : rms_start(rms_start)
+    , rms_end(rms_end)
+  {
+    AssertThrow(rms_start < rms_end,
+                dealii::ExcMessage("The RMS window of the EMF is empty."));
+  }
+
+
+
+  void
+  CoilEmf::add(const double time, const std::array<double, 2> &linkage)
+  {
+    AssertThrow(times.empty() || time > times.back(),
+                dealii::ExcMessage("CoilEmf: times must increase (" +
+                                   std::to_string(time) + " after " +
+                                   std::to_string(times.back()) + ")."));
+    times.push_back(time);
+    linkages.push_back(linkage);
+  }
+
+
+
+  std::array<double, 2>
+  CoilEmf::rms() const
+  {
+    // The loop lands on the window's ends up to round-off in the sum of
+    // the steps: a relative slack of 1e-9 of the window.
+    const double slack = 1e-9 * (rms_end - rms_start);
+    if (times.empty() || times.back() < rms_end - slack)
+      return {{std::numeric_limits<double>::quiet_NaN(),
+               std::numeric_limits<double>::quiet_NaN()}};
+    std::array<double, 2> sum      = {{0, 0}};
+    double                duration = 0;
+    for (unsigned int n = 0; n + 1 < times.size(); ++n)
+      if (times[n] >= rms_start - slack && times[n + 1] <= rms_end + slack)
+        {
+          const double dt = times[n + 1] - times[n];
+          duration += dt;
+          for (unsigned int w = 0; w < 2; ++w)
+            sum[w] += std::pow(linkages[n + 1][w] - linkages[n][w], 2) / dt;
+        }
+    if (duration <= 0)
+      return {{std::numeric_limits<double>::quiet_NaN(),
+               std::numeric_limits<double>::quiet_NaN()}};
+    return {{std::sqrt(sum[0] / duration), std::sqrt(sum[1] / duration)}};
+  }
+
+
+
+  std::array<double, 2>
+  CoilEmf::peak() const
+  {
+    std::array<double, 2> result = {{0, 0}};
+    for (unsigned int n = 0; n + 1 < times.size(); ++n)
+      for (unsigned int w = 0; w < 2; ++w)
+        result[w] = std::max(result[w],
+                             std::abs(linkages[n + 1][w] - linkages[n][w]) /
+                               (times[n + 1] - times[n]));
+    return result;
+  }
+
+
+
+  std::string
+  CoilEmf::emf_csv() const
+  {
+    std::ostringstream csv;
+    csv << "# EMF (V) of the horizontal and vertical windings at the half "
+           "steps, Eqs. (2.14), (2.16); t in s\n"
+        << "t,emf_horizontal,emf_vertical\n"
+        << std::scientific << std::setprecision(10);
+    for (unsigned int n = 0; n + 1 < times.size(); ++n)
+      {
+        const double dt = times[n + 1] - times[n];
+        csv << 0.5 * (times[n] + times[n + 1]) << ','
+            << -(linkages[n + 1][0] - linkages[n][0]) / dt << ','
+            << -(linkages[n + 1][1] - linkages[n][1]) / dt << '\n';
+      }
+    return csv.str();
+  }
+
+
+
+  std::string
+  CoilEmf::linkage_csv() const
+  {
+    std::ostringstream csv;
+    csv << "# flux linkage (Wb) of the horizontal winding, N W_t/H_t int "
+           "B_y, and of the vertical one, N W_t/L_t int B_x (Eqs. 2.13, "
+           "2.16); t in s\n"
+        << "t,linkage_horizontal,linkage_vertical\n"
+        << std::scientific << std::setprecision(14);
+    for (unsigned int n = 0; n < times.size(); ++n)
+      csv << times[n] << ',' << linkages[n][0] << ',' << linkages[n][1] << '\n';
+    return csv.str();
+  }
+
+
+
+  unsigned int
+  CoilEmf::n_samples() const
+  {
+    return times.size();
+  }
+} // namespace ferroslosh

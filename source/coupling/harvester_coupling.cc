@@ -1,0 +1,192 @@
+// The magnetic part of the harvester scene of CoupledHarvester (Scene/Physics
+// = magnetics, flow, interface[, surface tension]): the field on the whole
+// domain, the Kelvin force it hands the flow and the coil EMF, in the step
+// order of Fig. 2.10 (the time loop is in sloshing_scene.cc).
+
+#include <ferroslosh/coupling/coupled_harvester.h>
+#include <ferroslosh/magnetic/magnetic_problem.h>
+
+#include <iomanip>
+#include <sstream>
+
+namespace ferroslosh
+{
+  template <int dim>
+  void
+  CoupledHarvester<dim>::setup_coupled_field(
+    const std::vector<double> &volume_fraction,
+    const double               rms_start,
+    const double               rms_end)
+  {
+    make_mesh();
+    setup_magnetics();
+    const std::string &coupling = parameters.scene.coupling;
+    typename MagneticProblem<dim>::SolverReport report;
+    {
+      // One-way coupling keeps the field of the magnets alone (no fluid).
+      TimerOutput::Scope scope(timer, "magnetics: first solve");
+      magnetics->assemble_system(coupling == "one-way" ?
+                                   std::vector<double>(tank.n_cells(), 0.) :
+                                   volume_fraction);
+      magnetics->build_preconditioner();
+      report = magnetics->solve();
+    }
+    pcout << "Magnetic solve (" << coupling
+          << " coupling): " << report.iterations << " CG iterations"
+          << std::endl;
+    if (coupling == "one-way")
+      {
+        const auto moments    = magnetics->cell_field_moments();
+        magnet_field_integral = moments.field_integral;
+        magnet_field_gradient = moments.field_gradient_mean;
+        magnet_flux_integral =
+          magnetics->flux_integrals(layout.coil_region).flux_density;
+      }
+    coil_emf = std::make_unique<CoilEmf>(rms_start, rms_end);
+  }
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::transfer_volume_fraction_to_field(
+    const std::vector<double> &volume_fraction)
+  {
+    if (parameters.scene.coupling == "one-way")
+      return;
+    {
+      TimerOutput::Scope scope(timer, "magnetics: update");
+      magnetics->update_volume_fraction(volume_fraction);
+    }
+    TimerOutput::Scope scope(timer, "magnetics: solve");
+    const auto         report = magnetics->solve();
+    ++field_solves;
+    field_solve_iterations += report.iterations;
+  }
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::transfer_magnetic_force_to_fluid(
+    const std::vector<double>   &volume_fraction,
+    std::vector<Tensor<1, dim>> &force)
+  {
+    const std::string &coupling = parameters.scene.coupling;
+    if (coupling == "none")
+      {
+        force.clear();
+        return;
+      }
+    TimerOutput::Scope scope(timer, "magnetics: force");
+    if (coupling == "two-way")
+      force = magnetics->cell_kelvin_forces();
+    else
+      {
+        // M = chi H0 where the fluid is: mu0 chi f (H0 . grad) H0.
+        const double factor =
+          vacuum_permeability * parameters.materials.susceptibility;
+        force.resize(tank.n_cells());
+        for (unsigned int c = 0; c < tank.n_cells(); ++c)
+          force[c] = factor * volume_fraction[c] * magnet_field_gradient[c];
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::record_coil_flux(
+    const double               time,
+    const std::vector<double> &volume_fraction)
+  {
+    TimerOutput::Scope scope(timer, "magnetics: flux");
+    Tensor<1, dim>     flux;
+    if (parameters.scene.coupling == "one-way")
+      {
+        // The magnets' own flux plus mu0 chi int f H0 of the fluid's
+        // magnetization; tank cells lie inside the coil region.
+        flux = magnet_flux_integral;
+        const double factor =
+          vacuum_permeability * parameters.materials.susceptibility;
+        for (unsigned int c = 0; c < tank.n_cells(); ++c)
+          flux += factor * volume_fraction[c] * magnet_field_integral[c];
+      }
+    else
+      flux = magnetics->flux_integrals(layout.coil_region).flux_density;
+    coil_emf->add(time, coil_linkages(flux));
+  }
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::finish_coil_emf()
+  {
+    writer.write_text_file("emf.csv", coil_emf->emf_csv());
+    writer.write_text_file("flux_linkage.csv", coil_emf->linkage_csv());
+    const auto   rms       = coil_emf->rms();
+    const auto   peak      = coil_emf->peak();
+    const auto   window    = parameters.flow.rms_cycle_window();
+    const double frequency = parameters.flow.excitation_frequency;
+    const double mean_solve_its =
+      field_solves > 0 ? double(field_solve_iterations) / field_solves : 0.;
+    pcout << std::scientific << std::setprecision(6)
+          << "emf_rms_horizontal = " << rms[CoilEmf::horizontal]
+          << " V, emf_rms_vertical = " << rms[CoilEmf::vertical]
+          << " V (cycles " << window.first << " to " << window.second << " at "
+          << std::defaultfloat << frequency << " Hz)" << std::endl;
+    JsonObject emf;
+    emf.set("coupling", parameters.scene.coupling)
+      .set("frequency_Hz", frequency)
+      .set("acceleration_amplitude_m_per_s2",
+           parameters.flow.excitation_amplitude *
+             std::pow(2 * numbers::PI * frequency, 2))
+      .set("rms_window_s",
+           std::vector<double>{window.first / frequency,
+                               window.second / frequency})
+      .set("emf_rms_horizontal_V", rms[CoilEmf::horizontal])
+      .set("emf_rms_vertical_V", rms[CoilEmf::vertical])
+      .set("emf_peak_horizontal_V", peak[CoilEmf::horizontal])
+      .set("emf_peak_vertical_V", peak[CoilEmf::vertical])
+      .set("field_solves", field_solves)
+      .set("field_cg_iterations_per_solve", mean_solve_its);
+    results.set("emf", emf);
+  }
+
+
+
+  // Explicit instantiations of the members defined here.
+  template void
+  CoupledHarvester<2>::setup_coupled_field(const std::vector<double> &,
+                                           const double,
+                                           const double);
+  template void
+  CoupledHarvester<2>::transfer_volume_fraction_to_field(
+    const std::vector<double> &);
+  template void
+  CoupledHarvester<2>::transfer_magnetic_force_to_fluid(
+    const std::vector<double> &,
+    std::vector<Tensor<1, 2>> &);
+  template void
+  CoupledHarvester<2>::record_coil_flux(const double,
+                                        const std::vector<double> &);
+  template void
+  CoupledHarvester<2>::finish_coil_emf();
+  template void
+  CoupledHarvester<3>::setup_coupled_field(const std::vector<double> &,
+                                           const double,
+                                           const double);
+  template void
+  CoupledHarvester<3>::transfer_volume_fraction_to_field(
+    const std::vector<double> &);
+  template void
+  CoupledHarvester<3>::transfer_magnetic_force_to_fluid(
+    const std::vector<double> &,
+    std::vector<Tensor<1, 3>> &);
+  template void
+  CoupledHarvester<3>::record_coil_flux(const double,
+                                        const std::vector<double> &);
+  template void
+  CoupledHarvester<3>::finish_coil_emf();
+} // namespace ferroslosh

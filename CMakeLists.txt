@@ -36,7 +36,8 @@ endif()
 
 add_library(ferroslosh-lib STATIC ${FERROSLOSH_SOURCES})
 target_include_directories(ferroslosh-lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_compile_definitions(ferroslosh-lib PRIVATE LAMMPS_LIB_MPI)
+target_compile_definitions(ferroslosh-lib PRIVATE LAMMPS_LIB_MPI
+  FERROSLOSH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(ferroslosh-lib LAMMPS::lammps)
 deal_ii_setup_target(ferroslosh-lib)
 

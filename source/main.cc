@@ -1,4 +1,5 @@
 #include <ferroslosh/coupling/coupled_harvester.h>
+#include <ferroslosh/coupling/frequency_sweep.h>
 #include <ferroslosh/coupling/harvester_parameters.h>
 
 #include <deal.II/base/mpi.h>
@@ -15,7 +16,9 @@ namespace
            "\n"
            "  harvester case.prm               run one scene\n"
            "  mpirun -np N harvester case.prm  run it distributed over N "
-           "ranks\n"
+           "ranks (a\n"
+           "                                   sweep: its frequencies spread "
+           "over them)\n"
            "  harvester --print-parameters     print every entry with its "
            "default\n"
            "                                   and documentation\n"
@@ -69,7 +72,10 @@ main(int argc, char *argv[])
           return 1;
         }
 
-      if (parameters.scene.dimension == 2)
+      if (!Utilities::trim(parameters.flow.frequencies).empty() &&
+          parameters.scene.has("flow"))
+        FrequencySweep(MPI_COMM_WORLD, parameters).run();
+      else if (parameters.scene.dimension == 2)
         CoupledHarvester<2>(MPI_COMM_WORLD, parameters).run();
       else
         CoupledHarvester<3>(MPI_COMM_WORLD, parameters).run();

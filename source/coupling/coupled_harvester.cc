@@ -41,10 +41,11 @@ namespace ferroslosh
 
   template <int dim>
   CoupledHarvester<dim>::CoupledHarvester(const MPI_Comm mpi_communicator,
-                                          const HarvesterParameters &parameters)
+                                          const HarvesterParameters &parameters,
+                                          std::ostream              &screen)
     : mpi_communicator(mpi_communicator)
     , parameters(parameters)
-    , pcout(std::cout, Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+    , pcout(screen, Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
     , timer(mpi_communicator,
             pcout,
             TimerOutput::never,
@@ -65,6 +66,15 @@ namespace ferroslosh
 
   template <int dim>
   CoupledHarvester<dim>::~CoupledHarvester() = default;
+
+
+
+  template <int dim>
+  const typename CoupledHarvester<dim>::RunSummary &
+  CoupledHarvester<dim>::get_run_summary() const
+  {
+    return run_summary;
+  }
 
 
 

@@ -41,6 +41,7 @@ namespace ferroslosh
         magnet_field_gradient = moments.field_gradient_mean;
         magnet_flux_integral =
           magnetics->flux_integrals(layout.coil_region).flux_density;
+        run_summary.magnet_flux_linkage = coil_linkages(magnet_flux_integral);
       }
     coil_emf = std::make_unique<CoilEmf>(rms_start, rms_end);
   }
@@ -115,6 +116,16 @@ namespace ferroslosh
     else
       flux = magnetics->flux_integrals(layout.coil_region).flux_density;
     coil_emf->add(time, coil_linkages(flux));
+    if (coil_emf->n_samples() == 1)
+      {
+        run_summary.initial_flux_linkage = coil_linkages(flux);
+        pcout << std::scientific << std::setprecision(6)
+              << "Flux linkage at t = " << time << " s: horizontal "
+              << 1e3 * run_summary.initial_flux_linkage[CoilEmf::horizontal]
+              << " mWb, vertical "
+              << 1e3 * run_summary.initial_flux_linkage[CoilEmf::vertical]
+              << " mWb" << std::defaultfloat << std::endl;
+      }
   }
 
 
@@ -125,7 +136,8 @@ namespace ferroslosh
   {
     writer.write_text_file("emf.csv", coil_emf->emf_csv());
     writer.write_text_file("flux_linkage.csv", coil_emf->linkage_csv());
-    const auto   rms       = coil_emf->rms();
+    const auto rms         = coil_emf->rms();
+    run_summary.emf_rms    = rms;
     const auto   peak      = coil_emf->peak();
     const auto   window    = parameters.flow.rms_cycle_window();
     const double frequency = parameters.flow.excitation_frequency;

@@ -10,11 +10,14 @@
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
 #include <deal.II/base/function_parser.h>
+#include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
 
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <sstream>
+#include <unistd.h>
 
 namespace ferroslosh
 {
@@ -193,12 +196,23 @@ namespace ferroslosh
     if (has_reference)
       probe_csv << ",reference (first probe)";
     probe_csv << '\n' << std::scientific << std::setprecision(10);
+    // The largest elevation of any column above (or below) the mean level.
+    const double mean_height      = initial_volume / tank.box().side_length(0);
+    double       peak_elevation   = 0;
     double       reference_error2 = 0, reference_peak = 0;
     unsigned int reference_samples = 0;
     const auto   record_probes     = [&](const double time) {
       if (probes.empty() || !has_interface)
         return;
       const auto &f = interface->get_volume_fractions();
+      for (unsigned int i = 0; i < tank.n_cells(0); ++i)
+        {
+          double height = 0;
+          for (unsigned int j = 0; j < tank.n_cells(1); ++j)
+            height += f[i + tank.n_cells(0) * j] * tank.cell_size(1);
+          peak_elevation =
+            std::max(peak_elevation, std::abs(height - mean_height));
+        }
       probe_csv << time;
       double first = 0;
       for (unsigned int p = 0; p < columns.size(); ++p)
@@ -265,6 +279,32 @@ namespace ferroslosh
         record_coil_flux(0., initial);
       }
     unsigned int next_landing = 0;
+
+    // A live progress line on a terminal (rank 0 of the whole run only, so
+    // that the points of a parallel sweep do not write over each other).
+    const bool live_progress =
+      isatty(fileno(stderr)) &&
+      Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+    Timer      progress_clock;
+    double     last_progress = -1;
+    const auto show_progress = [&](const double time_step) {
+      if (!live_progress || progress_clock.wall_time() - last_progress < 0.5)
+        return;
+      last_progress = progress_clock.wall_time();
+      const double eta =
+        time > 0 ? last_progress * (end_time - time) / time : 0;
+      std::ostringstream line;
+      line << "\r  ";
+      if (parameters.flow.excitation_amplitude > 0)
+        line << "f = " << std::fixed << std::setprecision(4)
+             << parameters.flow.excitation_frequency << " Hz, ";
+      line << "step " << step << ", t = " << std::fixed << std::setprecision(4)
+           << time << " / " << end_time << " s, dt = " << std::scientific
+           << std::setprecision(2) << time_step << " s, ETA "
+           << static_cast<unsigned int>(eta) / 60 << " min "
+           << static_cast<unsigned int>(eta) % 60 << " s    ";
+      std::cerr << line.str() << std::flush;
+    };
     while (time < end_time * (1 - 1e-12))
       {
         const auto vertex_velocity = sloshing->vertex_velocities();
@@ -280,6 +320,16 @@ namespace ferroslosh
           dt = std::min(dt, tp.courant_number * h / speed);
         if (landing - (time + dt) < 1e-12 * end_time)
           dt = landing - time;
+        // A flow that blows up shows first as a time step that collapses.
+        AssertThrow(dt > 1e-9 * tp.maximum_time_step,
+                    ExcMessage("The flow solver diverged at t = " +
+                               number_to_string(time) +
+                               " s: max |V| = " + number_to_string(speed) +
+                               " m/s makes the time step " +
+                               number_to_string(dt) +
+                               " s. A larger <Flow/Integration parameter> "
+                               "(e.g. 0.75) damps the trapezoidal rule's "
+                               "undamped modes."));
 
         // Fig. 2.10: the interface moves with the last velocity, then the
         // surface tension of the new interface, then the flow.
@@ -342,6 +392,7 @@ namespace ferroslosh
                                number_to_string(time) +
                                " s (non-finite velocity)."));
         max_velocity_run = std::max(max_velocity_run, current);
+        show_progress(dt);
 
         if (time >= next_report * (1 - 1e-12) || time >= end_time)
           {
@@ -356,6 +407,8 @@ namespace ferroslosh
             step % tp.output_interval == 0 && time < end_time)
           write_interface_graphics(step, time);
       }
+    if (live_progress)
+      std::cerr << '\r' << std::string(79, ' ') << '\r' << std::flush;
     if (graphics)
       write_interface_graphics(step, time);
     if (!probes.empty())
@@ -482,6 +535,15 @@ namespace ferroslosh
       .set("volume_error_rel", max_volume_error)
       .set("f_min", f_min)
       .set("f_max", f_max);
+    if (has_interface && !probes.empty())
+      results.set("peak_elevation_m", peak_elevation);
+    run_summary.peak_elevation = peak_elevation;
+    run_summary.steps          = step;
+    run_summary.end_time       = time;
+    run_summary.max_velocity   = max_velocity_run;
+    run_summary.volume_error   = max_volume_error;
+    run_summary.f_min          = f_min;
+    run_summary.f_max          = f_max;
     write_summary();
     pcout << "Wrote " << writer.directory() << "/summary.json" << std::endl;
     if (parameters.output.print_timing)

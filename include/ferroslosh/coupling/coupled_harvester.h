@@ -13,6 +13,8 @@
 #include <deal.II/distributed/tria.h>
 
 #include <array>
+#include <iostream>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -37,12 +39,39 @@ namespace ferroslosh
   class CoupledHarvester
   {
   public:
+    /** The screen output goes to `screen` (rank 0 of the communicator). */
     CoupledHarvester(const MPI_Comm             mpi_communicator,
-                     const HarvesterParameters &parameters);
+                     const HarvesterParameters &parameters,
+                     std::ostream              &screen = std::cout);
     ~CoupledHarvester();
 
     void
     run();
+
+    /** The figures of a finished flow run that a sweep tabulates. */
+    struct RunSummary
+    {
+      /** EMF RMS (V) of the horizontal and vertical windings (NaN without
+       * magnetics). */
+      std::array<double, 2> emf_rms = {
+        {std::numeric_limits<double>::quiet_NaN(),
+         std::numeric_limits<double>::quiet_NaN()}};
+      /** Largest |column height - mean level| over the run (m). */
+      double       peak_elevation = 0;
+      unsigned int steps          = 0;
+      double       end_time       = 0;
+      /** max |V| (m/s) over the run, NaN if it ever was not finite. */
+      double max_velocity = 0;
+      /** Largest relative change of the fluid volume, and the range of f. */
+      double volume_error = 0, f_min = 0, f_max = 0;
+      /** Flux linkages (Wb) of both windings at t = 0, and (one-way) those
+       * of the magnets alone. */
+      std::array<double, 2> initial_flux_linkage = {{0, 0}};
+      std::array<double, 2> magnet_flux_linkage  = {{0, 0}};
+    };
+
+    const RunSummary &
+    get_run_summary() const;
 
   private:
     void
@@ -119,6 +148,7 @@ namespace ferroslosh
     std::vector<std::pair<double, std::string>> interface_records;
     OutputWriter                                writer;
     JsonObject                                  results;
+    RunSummary                                  run_summary;
   };
 } // namespace ferroslosh
 

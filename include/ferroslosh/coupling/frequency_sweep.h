@@ -1,0 +1,66 @@
+#ifndef ferroslosh_coupling_frequency_sweep_h
+#define ferroslosh_coupling_frequency_sweep_h
+
+#include <ferroslosh/coupling/harvester_parameters.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <string>
+#include <vector>
+
+namespace ferroslosh
+{
+  /**
+   * A frequency sweep (Sec. 2.3.2, Figs. 2.15-2.18): every frequency of
+   * <Excitation/Frequencies> is a CoupledHarvester run from rest in its
+   * own folder `<Output directory>/f<frequency>`. The frequencies are
+   * spread over the ranks (longest runs first, each on its own rank, so the
+   * results are those of the serial sweep); each finished point writes its
+   * point.csv last and atomically, and a sweep run again skips the points
+   * that have one. Rank 0 then writes sweep.csv, summary.json (the
+   * resonance and the largest EMF of each winding) and sweep.png.
+   */
+  class FrequencySweep
+  {
+  public:
+    FrequencySweep(const MPI_Comm             mpi_communicator,
+                   const HarvesterParameters &parameters);
+
+    void
+    run();
+
+    /** The folder of one frequency's run (Hz to 4 decimals). */
+    static std::string
+    point_directory(const std::string &sweep_directory, const double frequency);
+
+  private:
+    /** One frequency's results, as point.csv holds them. */
+    struct Point
+    {
+      double       frequency          = 0;
+      double       emf_rms_horizontal = 0;
+      double       emf_rms_vertical   = 0;
+      double       peak_elevation     = 0;
+      unsigned int steps              = 0;
+      double       wall_time          = 0;
+    };
+
+    /** Run one frequency on `communicator`, write its point.csv. */
+    Point
+    run_point(const MPI_Comm communicator, const double frequency) const;
+
+    /** point.csv of a frequency, if it is there. */
+    bool
+    read_point(const double frequency, Point &point) const;
+
+    void
+    write_sweep(const std::vector<Point> &points,
+                const unsigned int        n_computed) const;
+
+    const MPI_Comm            mpi_communicator;
+    const HarvesterParameters parameters;
+    const std::vector<double> frequencies;
+  };
+} // namespace ferroslosh
+
+#endif

@@ -1,0 +1,283 @@
+#include <ferroslosh/core/output_writer.h>
+#include <ferroslosh/coupling/coupled_harvester.h>
+#include <ferroslosh/coupling/frequency_sweep.h>
+
+#include <deal.II/base/timer.h>
+#include <deal.II/base/utilities.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <numeric>
+#include <sstream>
+
+namespace ferroslosh
+{
+  namespace
+  {
+    /** Columns of point.csv and sweep.csv. */
+    const char *point_header = "frequency_Hz,emf_rms_horizontal_V,"
+                               "emf_rms_vertical_V,peak_elevation_m,steps,"
+                               "wall_time_s";
+  } // namespace
+
+
+
+  FrequencySweep::FrequencySweep(const MPI_Comm             mpi_communicator,
+                                 const HarvesterParameters &parameters)
+    : mpi_communicator(mpi_communicator)
+    , parameters(parameters)
+    , frequencies(parameters.flow.excitation_frequencies())
+  {
+  }
+
+
+
+  std::string
+  FrequencySweep::point_directory(const std::string &sweep_directory,
+                                  const double       frequency)
+  {
+    std::ostringstream name;
+    name << sweep_directory << "/f" << std::fixed << std::setprecision(4)
+         << frequency;
+    return name.str();
+  }
+
+
+
+  bool
+  FrequencySweep::read_point(const double frequency, Point &point) const
+  {
+    std::ifstream in(point_directory(parameters.output.directory, frequency) +
+                     "/point.csv");
+    std::string   header, line;
+    if (!std::getline(in, header) || !std::getline(in, line))
+      return false;
+    std::vector<double> values;
+    for (const auto &item : Utilities::split_string_list(line, ','))
+      values.push_back(std::strtod(item.c_str(), nullptr));
+    if (values.size() != 6 || std::abs(values[0] - frequency) > 1e-9)
+      return false;
+    point = {values[0],
+             values[1],
+             values[2],
+             values[3],
+             static_cast<unsigned int>(values[4]),
+             values[5]};
+    return true;
+  }
+
+
+
+  FrequencySweep::Point
+  FrequencySweep::run_point(const MPI_Comm communicator,
+                            const double   frequency) const
+  {
+    HarvesterParameters point_parameters = parameters;
+    point_parameters.flow.set_excitation_frequency(frequency);
+    point_parameters.output.directory =
+      point_directory(parameters.output.directory, frequency);
+
+    // Each point's screen output goes to its log.txt.
+    const bool    root = Utilities::MPI::this_mpi_process(communicator) == 0;
+    std::ofstream log;
+    if (root)
+      {
+        std::filesystem::create_directories(point_parameters.output.directory);
+        log.open(point_parameters.output.directory + "/log.txt");
+      }
+    Timer wall_clock;
+    Point point;
+    point.frequency = frequency;
+    {
+      CoupledHarvester<2> harvester(communicator, point_parameters, log);
+      harvester.run();
+      const auto &summary      = harvester.get_run_summary();
+      point.emf_rms_horizontal = summary.emf_rms[CoilEmf::horizontal];
+      point.emf_rms_vertical   = summary.emf_rms[CoilEmf::vertical];
+      point.peak_elevation     = summary.peak_elevation;
+      point.steps              = summary.steps;
+    }
+    point.wall_time = wall_clock.wall_time();
+
+    // Written last: its presence marks the point as done.
+    std::ostringstream csv;
+    csv << point_header << '\n'
+        << std::scientific << std::setprecision(12) << point.frequency << ','
+        << point.emf_rms_horizontal << ',' << point.emf_rms_vertical << ','
+        << point.peak_elevation << ',' << point.steps << ',' << std::fixed
+        << std::setprecision(3) << point.wall_time << '\n';
+    OutputWriter(communicator, point_parameters.output.directory)
+      .write_text_file("point.csv", csv.str());
+    return point;
+  }
+
+
+
+  void
+  FrequencySweep::run()
+  {
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
+    const unsigned int n_ranks =
+      Utilities::MPI::n_mpi_processes(mpi_communicator);
+    const bool root = rank == 0;
+    AssertThrow(parameters.scene.dimension == 2,
+                ExcMessage("A frequency sweep runs 2-D scenes."));
+    OutputWriter(mpi_communicator, parameters.output.directory)
+      .create_directory();
+
+    // What an earlier (killed) sweep finished stays done.
+    std::vector<Point>        points(frequencies.size());
+    std::vector<unsigned int> pending;
+    for (unsigned int i = 0; i < frequencies.size(); ++i)
+      if (!read_point(frequencies[i], points[i]))
+        pending.push_back(i);
+    if (root)
+      std::cout << "ferroslosh: sweep <" << parameters.scene.name << "> of "
+                << frequencies.size() << " frequencies (" << frequencies.front()
+                << " to " << frequencies.back() << " Hz), "
+                << frequencies.size() - pending.size() << " already done, "
+                << pending.size() << " to run on " << n_ranks
+                << " MPI rank(s); each in " << parameters.output.directory
+                << "/f<frequency>/" << std::endl;
+
+    // One rank per point, as in a serial sweep; with more ranks than
+    // points a point runs distributed over a group of ranks. A run lasts
+    // N2 cycles, so its cost goes as 1/f: the longest first, each to the
+    // least loaded group (the same on every rank).
+    const unsigned int n_groups = std::max(
+      1u,
+      std::min<unsigned int>(n_ranks,
+                             static_cast<unsigned int>(pending.size())));
+    const unsigned int group = rank % n_groups;
+    MPI_Comm           group_communicator;
+    MPI_Comm_split(mpi_communicator, group, rank, &group_communicator);
+    std::sort(pending.begin(),
+              pending.end(),
+              [&](const unsigned int a, const unsigned int b) {
+                return frequencies[a] < frequencies[b];
+              });
+    std::vector<double>       load(n_groups, 0.);
+    std::vector<unsigned int> mine;
+    for (const unsigned int i : pending)
+      {
+        const unsigned int target = static_cast<unsigned int>(
+          std::min_element(load.begin(), load.end()) - load.begin());
+        load[target] += 1. / frequencies[i];
+        if (target == group)
+          mine.push_back(i);
+      }
+    for (const unsigned int i : mine)
+      {
+        points[i] = run_point(group_communicator, frequencies[i]);
+        // Progress in a serial sweep; in parallel the table at the end.
+        if (n_ranks == 1)
+          std::cout << "  f = " << std::fixed << std::setprecision(4)
+                    << frequencies[i] << " Hz done: " << points[i].steps
+                    << " steps" << std::endl;
+      }
+    MPI_Comm_free(&group_communicator);
+    MPI_Barrier(mpi_communicator);
+
+    if (root)
+      {
+        for (const unsigned int i : pending)
+          AssertThrow(read_point(frequencies[i], points[i]),
+                      ExcMessage("The sweep point at " +
+                                 number_to_string(frequencies[i]) +
+                                 " Hz left no point.csv."));
+        write_sweep(points, pending.size());
+      }
+    MPI_Barrier(mpi_communicator);
+  }
+
+
+
+  void
+  FrequencySweep::write_sweep(const std::vector<Point> &points,
+                              const unsigned int        n_computed) const
+  {
+    OutputWriter       writer(MPI_COMM_SELF, parameters.output.directory);
+    std::ostringstream csv;
+    csv << "# frequency sweep <" << parameters.scene.name
+        << ">: EMF RMS of both windings over cycles "
+        << parameters.flow.rms_cycles
+        << " (V), peak free-surface elevation (m), steps, wall time (s)\n"
+        << point_header << '\n';
+    for (const auto &p : points)
+      csv << std::scientific << std::setprecision(10) << p.frequency << ','
+          << p.emf_rms_horizontal << ',' << p.emf_rms_vertical << ','
+          << p.peak_elevation << ',' << p.steps << ',' << std::fixed
+          << std::setprecision(3) << p.wall_time << '\n';
+    writer.write_text_file("sweep.csv", csv.str());
+    for (const auto &p : points)
+      std::cout << "  f = " << std::fixed << std::setprecision(4) << p.frequency
+                << " Hz: EMF RMS horizontal " << std::scientific
+                << std::setprecision(4) << p.emf_rms_horizontal
+                << " V, vertical " << p.emf_rms_vertical
+                << " V, peak elevation " << p.peak_elevation << " m"
+                << std::endl;
+
+    // The resonance of each winding: the frequency of its largest EMF.
+    JsonObject summary;
+    summary.set("scene", parameters.scene.name)
+      .set("coupling", parameters.scene.coupling)
+      .set("frequencies_Hz", frequencies)
+      .set("points_computed_this_run", n_computed)
+      .set("points_reused",
+           static_cast<unsigned int>(points.size()) - n_computed);
+    const char *names[2] = {"horizontal", "vertical"};
+    std::cout << "Sweep:";
+    for (unsigned int w = 0; w < 2; ++w)
+      {
+        unsigned int best = 0;
+        for (unsigned int i = 1; i < points.size(); ++i)
+          {
+            const double a = w == 0 ? points[i].emf_rms_horizontal :
+                                      points[i].emf_rms_vertical;
+            const double b = w == 0 ? points[best].emf_rms_horizontal :
+                                      points[best].emf_rms_vertical;
+            if (a > b)
+              best = i;
+          }
+        const double emf = w == 0 ? points[best].emf_rms_horizontal :
+                                    points[best].emf_rms_vertical;
+        summary
+          .set(std::string("resonance_frequency_") + names[w] + "_Hz",
+               points[best].frequency)
+          .set(std::string("max_emf_rms_") + names[w] + "_V", emf);
+        std::cout << (w == 0 ? " " : ", ") << names[w] << " winding peaks at "
+                  << std::fixed << std::setprecision(4)
+                  << points[best].frequency << " Hz (" << std::scientific
+                  << std::setprecision(4) << emf << " V)";
+      }
+    std::cout << std::endl;
+    writer.write_text_file("summary.json", summary.str() + "\n");
+
+    // sweep.png with the plotting script next to the executable's source
+    // tree, if python3 with matplotlib is there.
+    const std::filesystem::path script =
+      std::filesystem::path(FERROSLOSH_SOURCE_DIR) / "contrib" /
+      "plot_sweep.py";
+    const std::string arguments = " '" + script.string() + "' '" +
+                                  parameters.output.directory + "/sweep.csv'";
+    // Debian's python3 first: another python3 on the PATH may lack
+    // matplotlib.
+    const std::string command = "(/usr/bin/python3" + arguments +
+                                " || python3" + arguments +
+                                ") > /dev/null 2>&1";
+    if (std::filesystem::exists(script) && std::system(command.c_str()) == 0)
+      std::cout << "Wrote " << parameters.output.directory
+                << "/sweep.csv, sweep.png, summary.json" << std::endl;
+    else
+      std::cout << "Wrote " << parameters.output.directory
+                << "/sweep.csv, summary.json (sweep.png needs python3 with "
+                   "matplotlib: contrib/setup)"
+                << std::endl;
+  }
+} // namespace ferroslosh

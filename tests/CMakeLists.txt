@@ -14,7 +14,7 @@ set(DEAL_II_MPIEXEC_PREFLAGS --allow-run-as-root --oversubscribe)
 set(TEST_TARGET harvester)
 include_directories(${CMAKE_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
 
-foreach(_area harvester core magnetic interface sloshing particles)
+foreach(_area harvester core magnetic interface sloshing coupling particles)
   add_subdirectory(${_area})
 endforeach()
 
@@ -33,7 +33,11 @@ add_test(NAME scripts/magnet_pair_serial_vs_mpi
 add_test(NAME scripts/interface_vtu_readback
   COMMAND ${PYTHON_WITH_VTK} ${_scripts}/interface_vtu_readback.py
           $<TARGET_FILE:harvester> ${CMAKE_SOURCE_DIR}/prm/vof_translation.prm)
+add_test(NAME scripts/sweep_resume
+  COMMAND bash ${_scripts}/sweep_resume.sh $<TARGET_FILE:harvester>
+          ${CMAKE_CURRENT_SOURCE_DIR}/inputs/sweep_two_points.prm)
 set_tests_properties(scripts/bad_input_exit_status scripts/vtu_readback
+  scripts/sweep_resume
   scripts/interface_vtu_readback
   scripts/magnet_pair_serial_vs_mpi PROPERTIES
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -102,23 +102,31 @@ namespace ferroslosh
     const std::vector<double> &volume_fraction)
   {
     TimerOutput::Scope scope(timer, "magnetics: flux");
-    Tensor<1, dim>     flux;
+    // The flux integral and its part mu0 int M.
+    Tensor<1, dim> flux, magnetization;
     if (parameters.scene.coupling == "one-way")
       {
         // The magnets' own flux plus mu0 chi int f H0 of the fluid's
         // magnetization; tank cells lie inside the coil region.
-        flux = magnet_flux_integral;
         const double factor =
           vacuum_permeability * parameters.materials.susceptibility;
         for (unsigned int c = 0; c < tank.n_cells(); ++c)
-          flux += factor * volume_fraction[c] * magnet_field_integral[c];
+          magnetization +=
+            factor * volume_fraction[c] * magnet_field_integral[c];
+        flux = magnet_flux_integral + magnetization;
       }
     else
-      flux = magnetics->flux_integrals(layout.coil_region).flux_density;
+      {
+        const auto integrals = magnetics->flux_integrals(layout.coil_region);
+        flux                 = integrals.flux_density;
+        magnetization        = integrals.magnetization_part;
+      }
     coil_emf->add(time, coil_linkages(flux));
     if (coil_emf->n_samples() == 1)
       {
         run_summary.initial_flux_linkage = coil_linkages(flux);
+        run_summary.initial_magnetization_linkage =
+          coil_linkages(magnetization);
         pcout << std::scientific << std::setprecision(6)
               << "Flux linkage at t = " << time << " s: horizontal "
               << 1e3 * run_summary.initial_flux_linkage[CoilEmf::horizontal]

@@ -68,6 +68,8 @@ namespace ferroslosh
        * of the magnets alone. */
       std::array<double, 2> initial_flux_linkage = {{0, 0}};
       std::array<double, 2> magnet_flux_linkage  = {{0, 0}};
+      /** The part mu0 int M of the linkages at t = 0. */
+      std::array<double, 2> initial_magnetization_linkage = {{0, 0}};
     };
 
     const RunSummary &

@@ -1,0 +1,78 @@
+// CoilEmf on a prescribed flux history, against its exact discrete values:
+// Lambda(t) = L0 sin(w t) sampled every dt gives the half-step EMF
+//   -(Lambda^{n+1} - Lambda^n)/dt = -L0 w cos(w t^{n+1/2}) sinc(w dt / 2)
+// exactly (Eq. 2.14), and over whole cycles with an integer number of steps
+// per cycle the RMS (2.18) of that is exactly L0 w sinc(w dt / 2) / sqrt(2).
+// (The check reads emf.csv, whose 10-digit times limit it to ~1e-8.)
+// Also a linear flux history (constant EMF, exact for any steps) with
+// uneven steps, and the window: a record short of the window's end gives NaN.
+
+#include <ferroslosh/coupling/coil_emf.h>
+
+#include <deal.II/base/numbers.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "../tests.h"
+
+using namespace dealii;
+using namespace ferroslosh;
+
+int
+main()
+{
+  initlog();
+  const double       L0 = 2.5e-3, f = 1.9, w = 2 * dealii::numbers::PI * f;
+  const unsigned int steps_per_cycle = 40;
+  const double       dt              = 1 / (f * steps_per_cycle);
+  // Window cycles 3..12; the vertical winding carries -2 Lambda.
+  CoilEmf emf(3 / f, 12 / f);
+  double  worst_sample = 0;
+  for (unsigned int n = 0; n <= 12 * steps_per_cycle; ++n)
+    emf.add(n * dt,
+            {{L0 * std::sin(w * n * dt), -2 * L0 * std::sin(w * n * dt)}});
+  const double       sinc = std::sin(w * dt / 2) / (w * dt / 2);
+  std::istringstream csv(emf.emf_csv());
+  std::string        line;
+  std::getline(csv, line);
+  std::getline(csv, line);
+  while (std::getline(csv, line))
+    {
+      double t, h, v;
+      char   comma;
+      std::istringstream(line) >> t >> comma >> h >> comma >> v;
+      const double exact = -L0 * w * std::cos(w * t) * sinc;
+      worst_sample =
+        std::max({worst_sample, std::abs(h - exact), std::abs(v + 2 * exact)});
+    }
+  const double rms_exact = L0 * w * sinc / std::sqrt(2.);
+  const auto   rms       = emf.rms();
+  deallog << "half-step EMF, largest error relative to the amplitude: "
+          << (worst_sample / (L0 * w) < 1e-7 ? "below 1e-7" : "LARGE")
+          << std::endl
+          << "RMS horizontal / exact - 1: "
+          << (std::abs(rms[0] / rms_exact - 1) < 1e-12 ? "below 1e-12" :
+                                                         "LARGE")
+          << std::endl
+          << "RMS vertical / (2 exact) - 1: "
+          << (std::abs(rms[1] / (2 * rms_exact) - 1) < 1e-12 ? "below 1e-12" :
+                                                               "LARGE")
+          << std::endl
+          << "RMS horizontal = " << 1e3 * rms[0] << " mV" << std::endl;
+
+  // Linear flux with uneven steps: EMF = -rate exactly, RMS = |rate|.
+  CoilEmf      ramp(0.1, 0.9);
+  const double rate = 0.37;
+  for (const double t : {0., 0.05, 0.1, 0.15, 0.3, 0.32, 0.6, 0.9, 0.95, 1.})
+    ramp.add(t, {{rate * t, -rate * t}});
+  deallog << "linear flux, uneven steps: RMS " << ramp.rms()[0] << ", "
+          << ramp.rms()[1] << " (exact " << rate << ")" << std::endl;
+
+  CoilEmf short_record(0., 1.);
+  short_record.add(0., {{0, 0}});
+  short_record.add(0.5, {{1, 1}});
+  deallog << "record short of the window: RMS is "
+          << (std::isnan(short_record.rms()[0]) ? "NaN" : "a number")
+          << std::endl;
+}

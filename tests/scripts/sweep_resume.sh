@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# A killed sweep resumes without recomputing: run a two-point sweep, remove
+# one point's point.csv (as if the run had been killed before it finished)
+# and run the same command again. The rerun must report one point done and
+# one to run, recompute only that one (the other's log.txt is untouched) and
+# write the same sweep.csv.
+set -eu
+harvester=$1
+prm=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cat > "$work/sweep.prm" <<PRM
+include $prm
+subsection Output
+  set Output directory = $work/out
+  set Write graphics = false
+end
+PRM
+cd "$work"
+"$harvester" sweep.prm > first.log
+cp out/sweep.csv first_sweep.csv
+points=(out/f*)
+kept=${points[0]}
+removed=${points[1]}
+stamp=$(stat -c %Y.%s "$kept/log.txt")
+sleep 1
+rm "$removed/point.csv"
+"$harvester" sweep.prm > second.log
+fail=0
+grep -q "1 already done, 1 to run" second.log || { echo "FAIL: the rerun did not skip the finished point"; cat second.log; fail=1; }
+[ "$(stat -c %Y.%s "$kept/log.txt")" = "$stamp" ] || { echo "FAIL: the finished point was recomputed"; fail=1; }
+# Wall times differ; every other column must be identical.
+cut -d, -f1-5 first_sweep.csv > a.csv
+cut -d, -f1-5 out/sweep.csv > b.csv
+cmp -s a.csv b.csv || { echo "FAIL: sweep.csv differs after resuming"; diff a.csv b.csv; fail=1; }
+[ $fail -eq 0 ] && echo "sweep resume: ok"
+exit $fail

@@ -101,6 +101,15 @@ namespace ferroslosh
     const double               time,
     const std::vector<double> &volume_fraction)
   {
+    // The adjoints of the flux functionals, recomputed every `refresh`
+    // steps as the fluid (and so the matrix) moves on.
+    const unsigned int refresh = parameters.magnetics.adjoint_refresh_interval;
+    if (refresh > 0 && parameters.scene.coupling != "one-way" &&
+        coil_emf->n_samples() % refresh == 0)
+      {
+        TimerOutput::Scope scope(timer, "magnetics: adjoints");
+        magnetics->compute_flux_adjoints(layout.coil_region);
+      }
     TimerOutput::Scope scope(timer, "magnetics: flux");
     // The flux integral and its part mu0 int M.
     Tensor<1, dim> flux, magnetization;
@@ -120,6 +129,8 @@ namespace ferroslosh
         const auto integrals = magnetics->flux_integrals(layout.coil_region);
         flux                 = integrals.flux_density;
         magnetization        = integrals.magnetization_part;
+        if (refresh > 0)
+          flux = magnetics->corrected_flux_integrals(layout.coil_region);
       }
     coil_emf->add(time, coil_linkages(flux));
     if (coil_emf->n_samples() == 1)

@@ -41,6 +41,15 @@ namespace ferroslosh
                       "this factor, in (0, 1): the change of the field per "
                       "step (what the EMF is made of) is then accurate to "
                       "about this fraction (benchmarks/magnetics).");
+    prm.declare_entry("Adjoint refresh interval",
+                      "0",
+                      Patterns::Integer(0),
+                      "Harvester scenes: 0 takes the coil flux from the "
+                      "plain flux integrals of each re-solve; n > 0 corrects "
+                      "them with the adjoint solutions of the two flux "
+                      "functionals, recomputed every n steps, which keeps "
+                      "the per-step flux change accurate at a looser "
+                      "<Correction tolerance> (doc/harvester.md).");
     prm.declare_entry("Maximum iterations",
                       std::to_string(defaults.max_iterations),
                       Patterns::Integer(1),
@@ -99,6 +108,7 @@ namespace ferroslosh
     solver_tolerance         = prm.get_double("Solver tolerance");
     correction_tolerance     = prm.get_double("Correction tolerance");
     max_iterations           = prm.get_integer("Maximum iterations");
+    adjoint_refresh_interval = prm.get_integer("Adjoint refresh interval");
     magnetization_law        = prm.get("Magnetization law");
     saturation_magnetization = prm.get_double("Saturation magnetization");
     magnetization_table      = prm.get("Magnetization table");

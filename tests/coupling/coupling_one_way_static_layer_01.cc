@@ -62,8 +62,8 @@ main(int argc, char *argv[])
   bool                               one_way_larger = true;
   for (const double chi : {0.1, 0.01, 0.001})
     {
-      const auto            one = run("one-way", chi);
-      const auto            two = run("two-way", chi);
+      const auto            one        = run("one-way", chi);
+      const auto            two        = run("two-way", chi);
       std::array<double, 2> difference = {{0, 0}};
       for (unsigned int w = 1; w < 2; ++w)
         {

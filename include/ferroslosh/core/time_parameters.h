@@ -13,7 +13,7 @@ namespace ferroslosh
     /** End time (s); 0 runs the initial state only. */
     double end_time = 1.0;
     /** Largest Courant number |u| dt / dx of a step, in (0, 1]. */
-    double courant_number = 0.5;
+    double courant_number = 0.25;
     /** Largest time step (s). */
     double maximum_time_step = 1.0e-2;
     /** Graphics every this many steps; 0: the first and last step only. */

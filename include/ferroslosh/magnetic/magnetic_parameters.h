@@ -23,6 +23,11 @@ namespace ferroslosh
     /** A re-solve stops when its residual has fallen by this factor. */
     double       correction_tolerance = 1e-6;
     unsigned int max_iterations       = 2000;
+    /** The coupled harvester's coil flux: 0 takes the plain flux
+     * integrals of each re-solve; n > 0 corrects them with adjoint
+     * solutions (MagneticProblem::corrected_flux_integrals) recomputed
+     * every n steps, so a looser <Correction tolerance> suffices. */
+    unsigned int adjoint_refresh_interval = 0;
 
     /**
      * linear: M = chi H with chi = <Ferrofluid/Susceptibility> (Sec. 2.2.1);

@@ -74,7 +74,10 @@ main(int argc, char *argv[])
 
       if (!Utilities::trim(parameters.flow.frequencies).empty() &&
           parameters.scene.has("flow"))
-        FrequencySweep(MPI_COMM_WORLD, parameters).run();
+        {
+          if (FrequencySweep(MPI_COMM_WORLD, parameters).run() > 0)
+            return 1;
+        }
       else if (parameters.scene.dimension == 2)
         CoupledHarvester<2>(MPI_COMM_WORLD, parameters).run();
       else

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -118,7 +119,7 @@ namespace ferroslosh
 
 
 
-  void
+  unsigned int
   FrequencySweep::run()
   {
     const unsigned int rank =
@@ -172,9 +173,28 @@ namespace ferroslosh
         if (target == group)
           mine.push_back(i);
       }
+    unsigned int n_failed = 0;
     for (const unsigned int i : mine)
       {
-        points[i] = run_point(group_communicator, frequencies[i]);
+        // A point that fails (a diverged flow) is reported and left without
+        // its point.csv, so that a rerun tries it again; the others go on.
+        try
+          {
+            points[i] = run_point(group_communicator, frequencies[i]);
+          }
+        catch (const std::exception &e)
+          {
+            ++n_failed;
+            OutputWriter(group_communicator,
+                         point_directory(parameters.output.directory,
+                                         frequencies[i]))
+              .write_text_file("failed.txt", std::string(e.what()) + "\n");
+            std::cerr << "harvester: the sweep point at " << frequencies[i]
+                      << " Hz failed (its failed.txt has the message); the "
+                         "sweep goes on."
+                      << std::endl;
+            continue;
+          }
         // Progress in a serial sweep; in parallel the table at the end.
         if (n_ranks == 1)
           std::cout << "  f = " << std::fixed << std::setprecision(4)
@@ -183,17 +203,24 @@ namespace ferroslosh
       }
     MPI_Comm_free(&group_communicator);
     MPI_Barrier(mpi_communicator);
+    n_failed = Utilities::MPI::sum(n_failed, mpi_communicator);
+    if (root && n_failed > 0)
+      std::cout << n_failed << " point(s) failed; running the sweep again "
+                << "retries them." << std::endl;
 
     if (root)
       {
+        // Failed points stay in the table as NaN.
         for (const unsigned int i : pending)
-          AssertThrow(read_point(frequencies[i], points[i]),
-                      ExcMessage("The sweep point at " +
-                                 number_to_string(frequencies[i]) +
-                                 " Hz left no point.csv."));
+          if (!read_point(frequencies[i], points[i]))
+            {
+              const double nan = std::numeric_limits<double>::quiet_NaN();
+              points[i]        = {frequencies[i], nan, nan, nan, 0, nan};
+            }
         write_sweep(points, pending.size());
       }
     MPI_Barrier(mpi_communicator);
+    return n_failed;
   }
 
 
@@ -235,16 +262,16 @@ namespace ferroslosh
     std::cout << "Sweep:";
     for (unsigned int w = 0; w < 2; ++w)
       {
+        // The largest finite EMF (failed points are NaN).
+        const auto emf_of = [&](const unsigned int i) {
+          return w == 0 ? points[i].emf_rms_horizontal :
+                          points[i].emf_rms_vertical;
+        };
         unsigned int best = 0;
         for (unsigned int i = 1; i < points.size(); ++i)
-          {
-            const double a = w == 0 ? points[i].emf_rms_horizontal :
-                                      points[i].emf_rms_vertical;
-            const double b = w == 0 ? points[best].emf_rms_horizontal :
-                                      points[best].emf_rms_vertical;
-            if (a > b)
-              best = i;
-          }
+          if (std::isfinite(emf_of(i)) &&
+              (!std::isfinite(emf_of(best)) || emf_of(i) > emf_of(best)))
+            best = i;
         const double emf = w == 0 ? points[best].emf_rms_horizontal :
                                     points[best].emf_rms_vertical;
         summary

@@ -26,7 +26,9 @@ namespace ferroslosh
     FrequencySweep(const MPI_Comm             mpi_communicator,
                    const HarvesterParameters &parameters);
 
-    void
+    /** Run the sweep; returns the number of points that failed (they are
+     * NaN in sweep.csv and are retried by the next run). */
+    unsigned int
     run();
 
     /** The folder of one frequency's run (Hz to 4 decimals). */

@@ -22,6 +22,11 @@ main(int argc, char *argv[])
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   HarvesterParameters              parameters = HarvesterParameters::read(
     std::string(SOURCE_DIR) + "/../inputs/sweep_two_points.prm");
+  // The serial and the 2-rank variants run in the same folder, perhaps at
+  // the same time (ctest -j): each its own output folder.
+  parameters.output.directory =
+    "sweep_results_" +
+    std::to_string(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)) + "_ranks";
   // A rerun of the test must compute both points again.
   if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
     std::filesystem::remove_all(parameters.output.directory);

@@ -2,6 +2,7 @@
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>
 #include <ferroslosh/magnetic/magnetic_problem.h>
+#include <ferroslosh/particles/particle_ladder.h>
 #include <ferroslosh/particles/particle_study.h>
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
@@ -329,11 +330,19 @@ namespace ferroslosh
     wall_clock.restart();
     if (parameters.scene.has("particles"))
       {
-        ParticleStudy(mpi_communicator,
-                      parameters.particles,
-                      parameters.scene.name,
-                      parameters.output)
-          .run();
+        if (!parameters.particles.ladder_values.empty() ||
+            parameters.particles.replicas > 1)
+          ParticleLadder(mpi_communicator,
+                         parameters.particles,
+                         parameters.scene.name,
+                         parameters.output)
+            .run();
+        else
+          ParticleStudy(mpi_communicator,
+                        parameters.particles,
+                        parameters.scene.name,
+                        parameters.output)
+            .run();
         return;
       }
     pcout << "ferroslosh: scene <" << parameters.scene.name << ">, " << dim

@@ -175,6 +175,27 @@ namespace ferroslosh
                       "Eq. (4.11). false: -Gamma_R omega, what stock LAMMPS' "
                       "fix langevin ... omega yes does; only for the control "
                       "experiment that shows what the vorticity term does.");
+    prm.declare_entry("Ladder entry",
+                      "",
+                      Patterns::Selection(std::string("|") + ladder_entries()),
+                      "Run a ladder of independent points instead of one "
+                      "run: the entry of this section that takes the values "
+                      "of <Ladder values> (empty: a single run). Each point "
+                      "runs in <Output directory>/<entry>_<value>[_r<k>]/; "
+                      "mpirun -np N spreads the points over the ranks "
+                      "(doc/particles.md).");
+    prm.declare_entry("Ladder values",
+                      "",
+                      Patterns::List(Patterns::Double(), 0),
+                      "The values of <Ladder entry>, comma-separated; each "
+                      "must be a valid value of that entry.");
+    prm.declare_entry("Replicas",
+                      std::to_string(d.replicas),
+                      Patterns::Integer(),
+                      "Independent replicas of each point (a single run or "
+                      "each ladder value), in [1, 1000]: replica k runs with "
+                      "<Random seed> + 7919 k. Their spread gives a standard "
+                      "error independent of the block averages.");
     prm.leave_subsection();
   }
 
@@ -218,8 +239,76 @@ namespace ferroslosh
     solver_accuracy           = prm.get_double("Solver accuracy");
     real_space_cutoff         = prm.get_double("Real-space cutoff");
     vorticity_torque          = prm.get_bool("Vorticity torque");
+    ladder_entry              = prm.get("Ladder entry");
+    ladder_values.clear();
+    for (const auto &item :
+         Utilities::split_string_list(prm.get("Ladder values"), ','))
+      ladder_values.push_back(Utilities::string_to_double(item));
+    const long n_replicas = prm.get_integer("Replicas");
+    if (n_replicas < 1 || n_replicas > 1000)
+      throw_out_of_range("Particles/Replicas",
+                         std::to_string(n_replicas),
+                         "[1, 1000]");
+    replicas = static_cast<unsigned int>(n_replicas);
     prm.leave_subsection();
     check_and_derive();
+
+    // Every point of a ladder is checked now, before any run starts.
+    if (ladder_entry.empty() != ladder_values.empty())
+      throw InputError("The entries <Particles/Ladder entry> and "
+                       "<Particles/Ladder values> go together: give both "
+                       "(a ladder) or neither (a single run).");
+    for (const double value : ladder_values)
+      try
+        {
+          ladder_point(ladder_entry, value, replicas - 1);
+        }
+      catch (const InputError &e)
+        {
+          throw InputError("The value " + number_to_string(value) +
+                           " of <Particles/Ladder values> is not valid for "
+                           "<Particles/" +
+                           ladder_entry + ">: " + e.what());
+        }
+  }
+
+
+
+  const char *
+  ParticleParameters::ladder_entries()
+  {
+    return "Langevin parameter|Shear rate|Field angle|Volume fraction|"
+           "Large particle volume fraction|Dipolar coupling";
+  }
+
+
+
+  ParticleParameters
+  ParticleParameters::ladder_point(const std::string &entry,
+                                   const double       value,
+                                   const unsigned int replica) const
+  {
+    ParticleParameters point = *this;
+    point.ladder_entry.clear();
+    point.ladder_values.clear();
+    point.replicas = 1;
+    if (entry == "Langevin parameter")
+      point.langevin_parameter = value;
+    else if (entry == "Shear rate")
+      point.shear_rate = value;
+    else if (entry == "Field angle")
+      point.field_angle = value;
+    else if (entry == "Volume fraction")
+      point.volume_fraction = value;
+    else if (entry == "Large particle volume fraction")
+      point.large_volume_fraction = value;
+    else if (entry == "Dipolar coupling")
+      point.dipolar_coupling = value;
+    else
+      Assert(entry.empty(), ExcMessage("Not a ladder entry: " + entry));
+    point.random_seed = random_seed + 7919 * replica;
+    point.check_and_derive();
+    return point;
   }
 
 

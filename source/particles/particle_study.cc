@@ -111,7 +111,8 @@ namespace ferroslosh
     Implementation(const MPI_Comm            mpi_communicator,
                    const ParticleParameters &parameters,
                    const std::string        &scene_name,
-                   const OutputParameters   &output);
+                   const OutputParameters   &output,
+                   std::ostream             &screen);
     ~Implementation();
 
     void
@@ -135,7 +136,7 @@ namespace ferroslosh
            std::vector<int>                   &types);
     PeriodicBox
     box() const;
-    void
+    ParticleStudy::Result
     report();
 
     const MPI_Comm           mpi_communicator;
@@ -174,13 +175,14 @@ namespace ferroslosh
     const MPI_Comm            mpi_communicator,
     const ParticleParameters &parameters,
     const std::string        &scene_name,
-    const OutputParameters   &output)
+    const OutputParameters   &output,
+    std::ostream             &screen)
     : mpi_communicator(mpi_communicator)
     , p(parameters)
     , scene_name(scene_name)
     , output(output)
     , root(Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
-    , out(std::cout)
+    , out(screen)
     , writer(mpi_communicator, output.directory)
   {
     const double theta = p.field_angle * pi / 180.;
@@ -602,7 +604,7 @@ namespace ferroslosh
 
 
 
-  void
+  ParticleStudy::Result
   ParticleStudy::Implementation::report()
   {
     // Block means of every observable over the sampling phase.
@@ -846,6 +848,20 @@ namespace ferroslosh
           << "/{magnetization,clusters,cluster_sizes,velocity_profile}.csv, "
              "summary.json"
           << (output.write_graphics ? ", particles.pvd" : "") << std::endl;
+
+    Result result;
+    result.m_x             = mx;
+    result.m_y             = my;
+    result.m_theta         = m_theta;
+    result.m_perpendicular = m_perp;
+    result.m_magnitude     = m_abs;
+    result.spin            = spin;
+    result.cluster_size    = cluster_size;
+    result.langevin_law    = langevin_law;
+    result.mmf2            = mmf2;
+    result.ms_per_step     = 1e3 * (wall_equilibration + wall_sampling) /
+                         std::max<uint64_t>(total_steps, 1);
+    return result;
   }
 
 
@@ -853,11 +869,13 @@ namespace ferroslosh
   ParticleStudy::ParticleStudy(const MPI_Comm            mpi_communicator,
                                const ParticleParameters &parameters,
                                const std::string        &scene_name,
-                               const OutputParameters   &output)
+                               const OutputParameters   &output,
+                               std::ostream             &screen)
     : implementation(std::make_unique<Implementation>(mpi_communicator,
                                                       parameters,
                                                       scene_name,
-                                                      output))
+                                                      output,
+                                                      screen))
   {
   }
 
@@ -867,7 +885,7 @@ namespace ferroslosh
 
 
 
-  void
+  ParticleStudy::Result
   ParticleStudy::run()
   {
     Implementation &s = *implementation;
@@ -955,6 +973,6 @@ namespace ferroslosh
       }
     s.wall_sampling = seconds(t0, clock()) - s.wall_equilibration;
     s.write_snapshot();
-    s.report();
+    return s.report();
   }
 } // namespace ferroslosh

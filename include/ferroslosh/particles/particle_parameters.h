@@ -4,6 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <string>
+#include <vector>
 
 namespace ferroslosh
 {
@@ -68,6 +69,15 @@ namespace ferroslosh
      */
     bool vorticity_torque = true;
 
+    /**
+     * A ladder of independent runs (ParticleLadder): the entry varied (one
+     * of ladder_entries(); empty: a single run), its values, and the number
+     * of independent replicas (different random seeds) of each value.
+     */
+    std::string         ladder_entry;
+    std::vector<double> ladder_values;
+    unsigned int        replicas = 1;
+
     // Derived by parse_parameters().
     unsigned int n_small = 0, n_large = 0, lattice_cells = 0;
     double       box_length = 0., dipole_small = 0., dipole_large = 0.;
@@ -82,6 +92,19 @@ namespace ferroslosh
     /** Check the entries and compute the derived quantities. */
     void
     check_and_derive();
+
+    /** The entries a ladder may vary, '|'-separated. */
+    static const char *
+    ladder_entries();
+
+    /**
+     * These parameters with `entry` (one of ladder_entries()) set to `value`
+     * and the random seed of replica `replica`, checked and derived.
+     */
+    ParticleParameters
+    ladder_point(const std::string &entry,
+                 const double       value,
+                 const unsigned int replica) const;
 
     /** Diameter, mass, moment of inertia and dipole of species 0 or 1. */
     double

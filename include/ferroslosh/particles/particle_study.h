@@ -5,6 +5,7 @@
 #include <ferroslosh/particles/particle_parameters.h>
 
 #include <array>
+#include <iostream>
 #include <memory>
 #include <mpi.h>
 #include <string>
@@ -46,14 +47,16 @@ namespace ferroslosh
   class ParticleStudy
   {
   public:
+    /**
+     * The study on `mpi_communicator`; its screen output (on the
+     * communicator's first rank) goes to `screen`.
+     */
     ParticleStudy(const MPI_Comm            mpi_communicator,
                   const ParticleParameters &parameters,
                   const std::string        &scene_name,
-                  const OutputParameters   &output);
+                  const OutputParameters   &output,
+                  std::ostream             &screen = std::cout);
     ~ParticleStudy();
-
-    void
-    run();
 
     /** A measured mean with the standard error of its block means. */
     struct Estimate
@@ -61,6 +64,20 @@ namespace ferroslosh
       double mean           = 0;
       double standard_error = 0;
     };
+
+    /** The headline figures of a finished run (all over M_sat). */
+    struct Result
+    {
+      Estimate m_x, m_y, m_theta, m_perpendicular, m_magnitude, spin,
+        cluster_size;
+      /** The Langevin law and MMF2 for the same system. */
+      double langevin_law = 0, mmf2 = 0;
+      double ms_per_step = 0;
+    };
+
+    /** Run the study, write its files and return its figures. */
+    Result
+    run();
 
   private:
     struct Implementation;

@@ -36,8 +36,17 @@ add_test(NAME scripts/interface_vtu_readback
 add_test(NAME scripts/sweep_resume
   COMMAND bash ${_scripts}/sweep_resume.sh $<TARGET_FILE:harvester>
           ${CMAKE_CURRENT_SOURCE_DIR}/inputs/sweep_two_points.prm)
+add_test(NAME scripts/checkpoint_resume
+  COMMAND bash ${_scripts}/checkpoint_resume.sh $<TARGET_FILE:harvester>
+          ${CMAKE_CURRENT_SOURCE_DIR}/harvester/harvester_config1_01.prm
+          ${DEAL_II_MPIEXEC})
+add_test(NAME scripts/hdf5_readback
+  COMMAND ${PYTHON_WITH_VTK} ${_scripts}/hdf5_readback.py
+          $<TARGET_FILE:harvester>
+          ${CMAKE_CURRENT_SOURCE_DIR}/harvester/harvester_config1_01.prm
+          ${DEAL_II_MPIEXEC})
 set_tests_properties(scripts/bad_input_exit_status scripts/vtu_readback
-  scripts/sweep_resume
+  scripts/sweep_resume scripts/checkpoint_resume scripts/hdf5_readback
   scripts/interface_vtu_readback
   scripts/magnet_pair_serial_vs_mpi PROPERTIES
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

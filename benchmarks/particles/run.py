@@ -10,6 +10,11 @@
   run.py plot
       Fig. 4.2 from particles_equilibrium.txt with MMF2 and the Langevin law
       (particles_fig42.png).
+  run.py ladder HARVESTER PRM NAME [--set 'Entry = value' ...] [--ranks 1]
+      A ladder scene (Particles/Ladder entry, prm/md_*_ladder.prm) with the
+      given Particles entries overridden, run with mpirun -np RANKS (the
+      points spread over the ranks); a killed ladder resumes. Its
+      ladder_mean.csv is copied to particles_ladder_NAME.csv.
   run.py error RUN_DIR [--blocks 10]
       Standard error of M_theta against the length of the sampled run, from
       one run's magnetization.csv.
@@ -145,6 +150,33 @@ def error(a):
     write('particles_error_vs_length.txt', lines)
 
 
+def ladder(a):
+    work = os.path.abspath(a.work)
+    settings = dict((x.split('=')[0].strip(), x.split('=', 1)[1].strip())
+                    for x in a.set)
+    base = os.path.abspath(a.prm)
+    os.makedirs(work, exist_ok=True)
+    path = os.path.join(work, a.name + '.prm')
+    with open(path, 'w') as f:
+        f.write('include %s\n' % base)
+        f.write('subsection Particles\n')
+        for k, v in settings.items():
+            f.write('  set %s = %s\n' % (k, v))
+        f.write('end\nsubsection Output\n  set Output directory = %s\n'
+                '  set Write graphics = false\nend\n' % os.path.join(work, a.name))
+    start = time.time()
+    run(a.harvester, path, a.ranks)
+    table = os.path.join(work, a.name, 'ladder_mean.csv')
+    text = open(table).read()
+    header = '# %s with %s, %d rank(s), %.0f s wall\n' % (
+        os.path.basename(a.prm), ', '.join('%s = %s' % kv for kv in settings.items())
+        or 'its own settings', a.ranks, time.time() - start)
+    os.makedirs(results, exist_ok=True)
+    with open(os.path.join(results, 'particles_ladder_%s.csv' % a.name), 'w') as f:
+        f.write(header + text)
+    print(header + text)
+
+
 def mmf2(alpha, lam=3.0, phi=0.1):
     chi = 8 * lam * phi
     l = langevin(alpha)
@@ -192,9 +224,16 @@ t.add_argument('--ranks', default='1,2')
 t.add_argument('--steps', type=int, default=200)
 t.add_argument('--work', default='particles_benchmark')
 sub.add_parser('plot')
+l = sub.add_parser('ladder')
+l.add_argument('harvester')
+l.add_argument('prm')
+l.add_argument('name')
+l.add_argument('--set', action='append', default=[])
+l.add_argument('--ranks', type=int, default=1)
+l.add_argument('--work', default='particles_benchmark')
 r = sub.add_parser('error')
 r.add_argument('run_dir')
 r.add_argument('--blocks', type=int, default=10)
 a = p.parse_args()
 {'equilibrium': equilibrium, 'timing': timing, 'error': error,
- 'plot': plot}[a.what](a)
+ 'plot': plot, 'ladder': ladder}[a.what](a)

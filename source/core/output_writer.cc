@@ -203,10 +203,14 @@ namespace ferroslosh
 
 
   OutputWriter::OutputWriter(const MPI_Comm     mpi_communicator,
-                             const std::string &directory)
+                             const std::string &directory,
+                             const std::string &format)
     : mpi_communicator(mpi_communicator)
     , output_directory(directory)
+    , format(format)
   {
+    AssertThrow(format == "vtu" || format == "hdf5",
+                ExcMessage("Unknown output format <" + format + ">."));
   }
 
 
@@ -261,6 +265,41 @@ namespace ferroslosh
       Utilities::MPI::this_mpi_process(mpi_communicator);
     const std::string base = name + "-" + Utilities::int_to_string(step, 4);
 
+    auto &series = records[name];
+    if (format == "hdf5")
+      {
+        // Mesh and data of this step in one file, written by all ranks
+        // together; cell data stays piecewise constant (no merging of the
+        // cells' shared vertices).
+        DataOutBase::DataOutFilter filter(
+          DataOutBase::DataOutFilterFlags(false, false));
+        data_out.write_filtered_data(filter);
+        const std::string file = base + ".h5";
+        data_out.write_hdf5_parallel(filter,
+                                     output_directory + "/" + file,
+                                     mpi_communicator);
+        const XDMFEntry entry =
+          data_out.create_xdmf_entry(filter, file, time, mpi_communicator);
+        series.emplace_back(
+          time,
+          entry.get_xdmf_content(3, ReferenceCells::get_hypercube<dim>()));
+        if (rank == 0)
+          {
+            std::ostringstream xdmf;
+            xdmf << "<?xml version=\"1.0\" ?>\n"
+                 << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+                 << "<Xdmf Version=\"2.0\">\n"
+                 << "  <Domain>\n"
+                 << "    <Grid Name=\"CellTime\" GridType=\"Collection\" "
+                 << "CollectionType=\"Temporal\">\n";
+            for (const auto &record : series)
+              xdmf << record.second;
+            xdmf << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+            write_text_file(name + ".xdmf", xdmf.str());
+          }
+        return;
+      }
+
     std::string record;
     if (n_ranks == 1)
       {
@@ -286,13 +325,46 @@ namespace ferroslosh
           }
       }
 
-    auto &records = pvd_records[name];
-    records.emplace_back(time, record);
+    series.emplace_back(time, record);
     if (rank == 0)
       {
         std::ostringstream pvd;
-        DataOutBase::write_pvd_record(pvd, records);
+        DataOutBase::write_pvd_record(pvd, series);
         write_text_file(name + ".pvd", pvd.str());
+      }
+  }
+
+
+
+  std::string
+  OutputWriter::series_records() const
+  {
+    // Per record: the series name, the time and the record's length and
+    // text (an XDMF element spans lines).
+    std::ostringstream out;
+    out << std::setprecision(17);
+    for (const auto &[name, series] : records)
+      for (const auto &[time, text] : series)
+        out << name << ' ' << time << ' ' << text.size() << ' ' << text;
+    return out.str();
+  }
+
+
+
+  void
+  OutputWriter::restore_series_records(const std::string &text)
+  {
+    records.clear();
+    std::istringstream in(text);
+    std::string        name;
+    double             time;
+    std::size_t        length;
+    while (in >> name >> time >> length)
+      {
+        in.get(); // the blank before the text
+        std::string record(length, ' ');
+        in.read(record.data(), length);
+        records[name].emplace_back(time, record);
       }
   }
 

@@ -825,8 +825,19 @@ namespace ferroslosh
     prm.declare_entry("Write graphics",
                       "true",
                       Patterns::Bool(),
-                      "Write solution-NNNN.vtu (.pvtu in parallel) and "
-                      "solution.pvd for ParaView.");
+                      "Write the graphics series (solution, and field in "
+                      "the harvester scene) for ParaView, in <Output "
+                      "format>.");
+    prm.declare_entry("Output format",
+                      "vtu",
+                      Patterns::Selection("vtu|hdf5"),
+                      "vtu: <series>-NNNN.vtu (.pvtu + one .vtu per rank in "
+                      "parallel) listed in <series>.pvd. hdf5: one "
+                      "<series>-NNNN.h5 per output step holding mesh and data "
+                      "(written collectively by deal.II's "
+                      "write_hdf5_parallel), listed with their times in "
+                      "<series>.xdmf, which ParaView opens (XDMF reader); "
+                      "for large parallel runs.");
     prm.declare_entry("Subdivisions",
                       "1",
                       Patterns::Integer(1, 4),
@@ -865,6 +876,7 @@ namespace ferroslosh
     prm.enter_subsection("Output");
     directory        = prm.get("Output directory");
     write_graphics   = prm.get_bool("Write graphics");
+    format           = prm.get("Output format");
     print_timing     = prm.get_bool("Print timing");
     subdivisions     = prm.get_integer("Subdivisions");
     const auto start = Utilities::string_to_double(

@@ -28,6 +28,31 @@ namespace ferroslosh
                       "Graphics every this many time steps (with <Output/Write "
                       "graphics>); 0 writes the first and the last step only.");
     prm.leave_subsection();
+
+    prm.enter_subsection("Checkpoint");
+    prm.declare_entry("Interval",
+                      std::to_string(defaults.checkpoint_interval),
+                      Patterns::Integer(0),
+                      "Write the state of a transient run (flow, interface, "
+                      "field, EMF record, probes, graphics series) to "
+                      "<Output directory>/checkpoint/ every this many time "
+                      "steps, replacing the previous one atomically; 0: "
+                      "never. Removed when the run finishes.");
+    prm.declare_entry("Resume",
+                      defaults.resume ? "true" : "false",
+                      Patterns::Bool(),
+                      "true: a run whose output directory holds a checkpoint "
+                      "continues from it (the same number of MPI ranks) and "
+                      "ends with the result of an uninterrupted run; false: "
+                      "start afresh (the checkpoint is overwritten).");
+    prm.declare_entry("Stop after step",
+                      std::to_string(defaults.stop_after_step),
+                      Patterns::Integer(0),
+                      "Stop the run right after the checkpoint of this step "
+                      "(a multiple of <Interval>), as a batch job that "
+                      "runs out of time would; rerunning the scene continues "
+                      "it. 0: run to the end.");
+    prm.leave_subsection();
   }
 
 
@@ -41,6 +66,17 @@ namespace ferroslosh
     maximum_time_step = prm.get_double("Maximum time step");
     output_interval   = prm.get_integer("Output interval");
     prm.leave_subsection();
+    prm.enter_subsection("Checkpoint");
+    checkpoint_interval = prm.get_integer("Interval");
+    resume              = prm.get_bool("Resume");
+    stop_after_step     = prm.get_integer("Stop after step");
+    prm.leave_subsection();
+    if (stop_after_step > 0 && (checkpoint_interval == 0 ||
+                                stop_after_step % checkpoint_interval != 0))
+      throw_out_of_range("Checkpoint/Stop after step",
+                         std::to_string(stop_after_step),
+                         "0 or a multiple of <Checkpoint/Interval> = " +
+                           std::to_string(checkpoint_interval));
 
     require_above("Time/End time", end_time, 0, false, "s");
     if (!(courant_number > 0 && courant_number <= 1))

@@ -114,4 +114,19 @@ namespace ferroslosh
   {
     return times.size();
   }
+
+
+  const std::vector<double> &
+  CoilEmf::get_times() const
+  {
+    return times;
+  }
+
+
+
+  const std::vector<std::array<double, 2>> &
+  CoilEmf::get_linkages() const
+  {
+    return linkages;
+  }
 } // namespace ferroslosh

@@ -59,7 +59,9 @@ namespace ferroslosh
     , tank(layout.tank.get_boundary_points().first,
            layout.tank.get_boundary_points().second,
            parameters.mesh.tank_cells)
-    , writer(mpi_communicator, parameters.output.directory)
+    , writer(mpi_communicator,
+             parameters.output.directory,
+             parameters.output.format)
   {
   }
 

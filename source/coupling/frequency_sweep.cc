@@ -102,8 +102,11 @@ namespace ferroslosh
       point.emf_rms_vertical   = summary.emf_rms[CoilEmf::vertical];
       point.peak_elevation     = summary.peak_elevation;
       point.steps              = summary.steps;
+      point.stopped            = summary.stopped;
     }
     point.wall_time = wall_clock.wall_time();
+    if (point.stopped)
+      return point;
 
     // Written last: its presence marks the point as done.
     std::ostringstream csv;
@@ -173,7 +176,7 @@ namespace ferroslosh
         if (target == group)
           mine.push_back(i);
       }
-    unsigned int n_failed = 0;
+    unsigned int n_failed = 0, n_stopped = 0;
     for (const unsigned int i : mine)
       {
         // A point that fails (a diverged flow) is reported and left without
@@ -195,6 +198,11 @@ namespace ferroslosh
                       << std::endl;
             continue;
           }
+        if (points[i].stopped)
+          {
+            ++n_stopped;
+            continue;
+          }
         // Progress in a serial sweep; in parallel the table at the end.
         if (n_ranks == 1)
           std::cout << "  f = " << std::fixed << std::setprecision(4)
@@ -203,7 +211,12 @@ namespace ferroslosh
       }
     MPI_Comm_free(&group_communicator);
     MPI_Barrier(mpi_communicator);
-    n_failed = Utilities::MPI::sum(n_failed, mpi_communicator);
+    n_failed  = Utilities::MPI::sum(n_failed, mpi_communicator);
+    n_stopped = Utilities::MPI::sum(n_stopped, mpi_communicator);
+    if (root && n_stopped > 0)
+      std::cout << n_stopped << " point(s) stopped after their checkpoint "
+                << "(<Checkpoint/Stop after step>); running the sweep again "
+                << "continues them." << std::endl;
     if (root && n_failed > 0)
       std::cout << n_failed << " point(s) failed; running the sweep again "
                 << "retries them." << std::endl;

@@ -2,9 +2,11 @@
 // [, surface tension]): the weakly coupled step of Fig. 2.10 without the
 // magnetic part, on a mesh of the tank alone (doc/sloshing.md).
 
+#include <ferroslosh/core/checkpoint.h>
 #include <ferroslosh/core/initial_fluid.h>
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>
+#include <ferroslosh/magnetic/magnetic_problem.h>
 #include <ferroslosh/sloshing/capillary_wave.h>
 #include <ferroslosh/sloshing/linear_sloshing.h>
 #include <ferroslosh/sloshing/sloshing_problem.h>
@@ -305,6 +307,136 @@ namespace ferroslosh
            << static_cast<unsigned int>(eta) % 60 << " s    ";
       std::cerr << line.str() << std::flush;
     };
+    // The checkpoint: what the steps so far leave behind. The mesh, the
+    // initial state and the field's first assembly are rebuilt from the
+    // scene as above; the fingerprint refuses a checkpoint of another.
+    const bool         one_way = parameters.scene.coupling == "one-way";
+    std::ostringstream fingerprint;
+    fingerprint << std::setprecision(17) << "cells " << tank.n_cells()
+                << ", flow DoFs " << sloshing->n_dofs() << ", field DoFs "
+                << (magnetic ? magnetics->get_dof_handler().n_dofs() : 0)
+                << ", physics " << join(parameters.scene.physics, "+")
+                << ", coupling " << parameters.scene.coupling << ", end time "
+                << end_time << ", frequency "
+                << parameters.flow.excitation_frequency << ", amplitude "
+                << parameters.flow.excitation_amplitude << ", Courant "
+                << tp.courant_number;
+    const auto save_checkpoint = [&]() {
+      TimerOutput::Scope scope(timer, "checkpoint");
+      Archive            shared, local;
+      shared.put(fingerprint.str())
+        .put(time)
+        .put(std::uint64_t(step))
+        .put(next_report)
+        .put(max_volume_error)
+        .put(f_min)
+        .put(f_max)
+        .put(max_velocity_run)
+        .put(peak_elevation)
+        .put(reference_error2)
+        .put(reference_peak)
+        .put(std::uint64_t(reference_samples))
+        .put(probe_csv.str())
+        .put(writer.series_records());
+      std::ostringstream segment_records;
+      segment_records << std::setprecision(17);
+      for (const auto &[t, file] : interface_records)
+        segment_records << t << ' ' << file << '\n';
+      shared.put(segment_records.str());
+      if (has_interface)
+        shared.put(interface->get_volume_fractions())
+          .put(std::uint64_t(interface->n_advances()));
+      local.put(sloshing->get_state());
+      if (magnetic)
+        {
+          std::vector<double> times = coil_emf->get_times(), linkages;
+          for (const auto &l : coil_emf->get_linkages())
+            linkages.insert(linkages.end(), l.begin(), l.end());
+          shared.put(times)
+            .put(linkages)
+            .put(std::uint64_t(field_solves))
+            .put(std::uint64_t(field_solve_iterations));
+          if (!one_way)
+            {
+              const auto state = magnetics->get_state();
+              shared.put(state.preconditioner_volume_fraction)
+                .put(state.convergence_rate_after_build)
+                .put(std::uint64_t(state.preconditioner_is_stale));
+              local.put(state.solution);
+            }
+        }
+      Checkpoint::write(mpi_communicator, writer.directory(), shared, local);
+    };
+    {
+      Archive shared, local;
+      if (tp.resume &&
+          Checkpoint::read(mpi_communicator, writer.directory(), shared, local))
+        {
+          const std::string found = shared.get_string();
+          if (found != fingerprint.str())
+            throw InputError(
+              "The checkpoint in <" + writer.directory() +
+              "/checkpoint> belongs to another scene (" + found +
+              "; this one: " + fingerprint.str() +
+              "). Remove it, or set <Checkpoint/Resume> = false.");
+          time              = shared.get_double();
+          step              = shared.get_integer();
+          next_report       = shared.get_double();
+          max_volume_error  = shared.get_double();
+          f_min             = shared.get_double();
+          f_max             = shared.get_double();
+          max_velocity_run  = shared.get_double();
+          peak_elevation    = shared.get_double();
+          reference_error2  = shared.get_double();
+          reference_peak    = shared.get_double();
+          reference_samples = shared.get_integer();
+          probe_csv.str(std::string());
+          probe_csv << shared.get_string();
+          writer.restore_series_records(shared.get_string());
+          interface_records.clear();
+          std::istringstream segment_records(shared.get_string());
+          double             t;
+          std::string        file;
+          while (segment_records >> t >> file)
+            interface_records.emplace_back(t, file);
+          if (has_interface)
+            {
+              interface->set_volume_fractions(shared.get_vector());
+              interface->set_n_advances(shared.get_integer());
+            }
+          sloshing->set_state(local.get_vector());
+          if (magnetic)
+            {
+              const auto   times     = shared.get_vector();
+              const auto   linkages  = shared.get_vector();
+              const auto   window    = parameters.flow.rms_cycle_window();
+              const double frequency = parameters.flow.excitation_frequency;
+              coil_emf =
+                std::make_unique<CoilEmf>(window.first / frequency, end_time);
+              for (unsigned int k = 0; k < times.size(); ++k)
+                coil_emf->add(times[k],
+                              {{linkages[2 * k], linkages[2 * k + 1]}});
+              field_solves           = shared.get_integer();
+              field_solve_iterations = shared.get_integer();
+              if (!one_way)
+                {
+                  typename MagneticProblem<dim>::State state;
+                  state.preconditioner_volume_fraction = shared.get_vector();
+                  state.convergence_rate_after_build   = shared.get_double();
+                  state.preconditioner_is_stale = shared.get_integer() != 0;
+                  state.solution                = local.get_vector();
+                  TimerOutput::Scope scope(timer, "checkpoint");
+                  magnetics->set_state(state,
+                                       interface->get_volume_fractions());
+                }
+            }
+          run_summary.resumed_from_step = step;
+          pcout << "Resumed from the checkpoint of step " << step
+                << ", t = " << std::setprecision(8) << time << " s"
+                << std::defaultfloat << std::endl;
+        }
+    }
+
     while (time < end_time * (1 - 1e-12))
       {
         const auto vertex_velocity = sloshing->vertex_velocities();
@@ -406,6 +538,26 @@ namespace ferroslosh
         if (graphics && tp.output_interval > 0 &&
             step % tp.output_interval == 0 && time < end_time)
           write_interface_graphics(step, time);
+        if (tp.checkpoint_interval > 0 && step % tp.checkpoint_interval == 0 &&
+            time < end_time * (1 - 1e-12))
+          {
+            save_checkpoint();
+            if (step == tp.stop_after_step)
+              {
+                if (live_progress)
+                  std::cerr << '\r' << std::string(79, ' ') << '\r'
+                            << std::flush;
+                pcout << "Stopped after the checkpoint of step " << step
+                      << ", t = " << std::setprecision(8) << time
+                      << " s (<Checkpoint/Stop after step>); run the scene "
+                         "again to continue."
+                      << std::defaultfloat << std::endl;
+                run_summary.stopped  = true;
+                run_summary.steps    = step;
+                run_summary.end_time = time;
+                return;
+              }
+          }
       }
     if (live_progress)
       std::cerr << '\r' << std::string(79, ' ') << '\r' << std::flush;
@@ -544,8 +696,13 @@ namespace ferroslosh
     run_summary.volume_error   = max_volume_error;
     run_summary.f_min          = f_min;
     run_summary.f_max          = f_max;
+    if (run_summary.resumed_from_step > 0)
+      results.set("resumed_from_step", run_summary.resumed_from_step);
     write_summary();
     pcout << "Wrote " << writer.directory() << "/summary.json" << std::endl;
+    // The run is complete: its checkpoint would only resume a finished run.
+    if (tp.checkpoint_interval > 0 || run_summary.resumed_from_step > 0)
+      Checkpoint::remove(mpi_communicator, writer.directory());
     if (parameters.output.print_timing)
       pcout << "Wall time: " << std::fixed << std::setprecision(2)
             << wall_clock.wall_time() << " s" << std::defaultfloat << std::endl;

@@ -174,6 +174,24 @@ namespace ferroslosh
 
 
   template <int dim>
+  unsigned int
+  InterfaceTracker<dim>::n_advances() const
+  {
+    return step_parity;
+  }
+
+
+
+  template <int dim>
+  void
+  InterfaceTracker<dim>::set_n_advances(const unsigned int n)
+  {
+    step_parity = n;
+  }
+
+
+
+  template <int dim>
   const std::vector<double> &
   InterfaceTracker<dim>::get_volume_fractions() const
   {

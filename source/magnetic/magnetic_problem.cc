@@ -34,9 +34,9 @@ namespace ferroslosh
     , magnets(magnets)
     , fluid_susceptibility(susceptibility)
     , parameters(parameters)
+    , tank_fluid_susceptibility(tank.n_cells(), susceptibility)
     , fe(2)
     , dof_handler(triangulation)
-    , tank_fluid_susceptibility(tank.n_cells(), susceptibility)
     , tank_susceptibility(tank.n_cells(), 0.)
     , tank_volume_fraction(tank.n_cells(), 0.)
   {
@@ -307,7 +307,8 @@ namespace ferroslosh
     preconditioner_matrix.copy_from(system_matrix);
     preconditioner = std::make_unique<TrilinosWrappers::PreconditionAMG>();
     preconditioner->initialize(preconditioner_matrix, data);
-    convergence_rate_after_build = std::numeric_limits<double>::quiet_NaN();
+    convergence_rate_after_build   = std::numeric_limits<double>::quiet_NaN();
+    preconditioner_volume_fraction = tank_volume_fraction;
   }
 
 
@@ -762,6 +763,46 @@ namespace ferroslosh
   MagneticProblem<dim>::get_solution() const
   {
     return locally_relevant_solution;
+  }
+
+
+
+  template <int dim>
+  typename MagneticProblem<dim>::State
+  MagneticProblem<dim>::get_state() const
+  {
+    State state;
+    for (const auto i : locally_owned_dofs)
+      state.solution.push_back(solution[i]);
+    state.preconditioner_volume_fraction = preconditioner_volume_fraction;
+    state.convergence_rate_after_build   = convergence_rate_after_build;
+    state.preconditioner_is_stale        = preconditioner_is_stale;
+    return state;
+  }
+
+
+
+  template <int dim>
+  void
+  MagneticProblem<dim>::set_state(const State               &state,
+                                  const std::vector<double> &volume_fraction)
+  {
+    AssertThrow(state.solution.size() == locally_owned_dofs.n_elements(),
+                ExcMessage("The checkpoint's field does not fit this mesh."));
+    if (!state.preconditioner_volume_fraction.empty())
+      {
+        update_volume_fraction(state.preconditioner_volume_fraction);
+        build_preconditioner();
+      }
+    convergence_rate_after_build = state.convergence_rate_after_build;
+    preconditioner_is_stale      = state.preconditioner_is_stale;
+    update_volume_fraction(volume_fraction);
+    unsigned int k = 0;
+    for (const auto i : locally_owned_dofs)
+      solution[i] = state.solution[k++];
+    solution.compress(VectorOperation::insert);
+    locally_relevant_solution = solution;
+    have_solution             = true;
   }
 
 

@@ -670,6 +670,40 @@ namespace ferroslosh
 
 
   template <int dim>
+  std::vector<double>
+  SloshingProblem<dim>::get_state() const
+  {
+    std::vector<double> state;
+    state.reserve(2 * locally_owned_dofs.n_elements());
+    for (const auto i : locally_owned_dofs)
+      state.push_back(solution[i]);
+    for (const auto i : locally_owned_dofs)
+      state.push_back(rate[i]);
+    return state;
+  }
+
+
+
+  template <int dim>
+  void
+  SloshingProblem<dim>::set_state(const std::vector<double> &state)
+  {
+    AssertThrow(state.size() == 2 * locally_owned_dofs.n_elements(),
+                ExcMessage("The checkpoint's flow does not fit this mesh."));
+    unsigned int k = 0;
+    for (const auto i : locally_owned_dofs)
+      solution[i] = state[k++];
+    for (const auto i : locally_owned_dofs)
+      rate[i] = state[k++];
+    solution.compress(VectorOperation::insert);
+    rate.compress(VectorOperation::insert);
+    ghosted_solution = solution;
+    ghosted_rate     = rate;
+  }
+
+
+
+  template <int dim>
   std::vector<Tensor<1, dim>>
   SloshingProblem<dim>::vertex_velocities() const
   {

@@ -60,16 +60,22 @@ namespace ferroslosh
   };
 
   /**
-   * Writes the files of a run into its output directory: graphics (one
-   * .vtu per step in serial, .pvtu + one .vtu per rank in parallel, and
-   * solution.pvd listing them), and text files (CSV, JSON) written by rank 0
-   * into a temporary file and renamed, so that no reader ever sees a half
-   * written file.
+   * Writes the files of a run into its output directory: graphics series
+   * and text files (CSV, JSON) written by rank 0 into a temporary file and
+   * renamed, so that no reader ever sees a half written file.
+   *
+   * A graphics series `name` is, in the `vtu` format, one name-NNNN.vtu per
+   * step in serial (.pvtu + one .vtu per rank in parallel) listed in
+   * name.pvd; in the `hdf5` format one name-NNNN.h5 per step with mesh and
+   * data, written collectively by all ranks, listed in name.xdmf.
    */
   class OutputWriter
   {
   public:
-    OutputWriter(const MPI_Comm mpi_communicator, const std::string &directory);
+    /** `format` is vtu or hdf5 (Output/Output format). */
+    OutputWriter(const MPI_Comm     mpi_communicator,
+                 const std::string &directory,
+                 const std::string &format = "vtu");
 
     /** Create the directory (rank 0) and wait for it on all ranks. */
     void
@@ -89,12 +95,25 @@ namespace ferroslosh
     const std::string &
     directory() const;
 
+    /**
+     * The records of every graphics series written so far, as text (for a
+     * checkpoint), and their restoration: the series' .pvd or .xdmf
+     * written after a restart then lists the steps before it too.
+     */
+    std::string
+    series_records() const;
+    void
+    restore_series_records(const std::string &text);
+
   private:
     const MPI_Comm    mpi_communicator;
     const std::string output_directory;
-    /** The .pvd records of each series of graphics, by name. */
-    std::map<std::string, std::vector<std::pair<double, std::string>>>
-      pvd_records;
+    const std::string format;
+    /**
+     * Each series' records by name: (time, file name) for .pvd, (time,
+     * XDMF grid element) for .xdmf.
+     */
+    std::map<std::string, std::vector<std::pair<double, std::string>>> records;
   };
 } // namespace ferroslosh
 

@@ -171,6 +171,8 @@ namespace ferroslosh
     /** Empty means results/<scene name>. */
     std::string directory      = "";
     bool        write_graphics = true;
+    /** vtu | hdf5 (XDMF + HDF5). */
+    std::string format = "vtu";
     /** Patches per cell and direction in the graphics (2 shows Q2). */
     unsigned int subdivisions = 1;
     /** Print wall times on the screen (tests switch this off). */

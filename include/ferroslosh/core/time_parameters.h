@@ -19,6 +19,14 @@ namespace ferroslosh
     /** Graphics every this many steps; 0: the first and last step only. */
     unsigned int output_interval = 0;
 
+    /** Section `Checkpoint`. A checkpoint every this many steps; 0: none. */
+    unsigned int checkpoint_interval = 0;
+    /** Continue from the checkpoint in the output directory, if any. */
+    bool resume = true;
+    /** Stop (as if killed) after writing the checkpoint of this step; 0:
+     * run to the end. */
+    unsigned int stop_after_step = 0;
+
     static void
     declare_parameters(ParameterHandler &prm);
     void

@@ -61,6 +61,12 @@ namespace ferroslosh
     unsigned int
     n_samples() const;
 
+    /** The recorded times and linkages (a checkpoint re-adds them). */
+    const std::vector<double> &
+    get_times() const;
+    const std::vector<std::array<double, 2>> &
+    get_linkages() const;
+
   private:
     const double                       rms_start;
     const double                       rms_end;

@@ -70,6 +70,12 @@ namespace ferroslosh
       std::array<double, 2> magnet_flux_linkage  = {{0, 0}};
       /** The part mu0 int M of the linkages at t = 0. */
       std::array<double, 2> initial_magnetization_linkage = {{0, 0}};
+      /** The run stopped after a checkpoint (Checkpoint/Stop after step):
+       * nothing above is final. */
+      bool stopped = false;
+      /** The step its checkpoint resumed it from (0: a run from the
+       * start). */
+      unsigned int resumed_from_step = 0;
     };
 
     const RunSummary &

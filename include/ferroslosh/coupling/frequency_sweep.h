@@ -45,9 +45,13 @@ namespace ferroslosh
       double       peak_elevation     = 0;
       unsigned int steps              = 0;
       double       wall_time          = 0;
+      /** Stopped after a checkpoint (Checkpoint/Stop after step): not
+       * done, no point.csv. */
+      bool stopped = false;
     };
 
-    /** Run one frequency on `communicator`, write its point.csv. */
+    /** Run one frequency on `communicator`, write its point.csv (unless it
+     * stopped after a checkpoint). */
     Point
     run_point(const MPI_Comm communicator, const double frequency) const;
 

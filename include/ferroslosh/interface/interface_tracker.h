@@ -100,6 +100,13 @@ namespace ferroslosh
 
     void
     set_volume_fractions(const std::vector<double> &volume_fraction);
+
+    /** The number of advance() calls (its parity sets the direction order
+     * of the next), for a checkpoint; and its restoration. */
+    unsigned int
+    n_advances() const;
+    void
+    set_n_advances(const unsigned int n);
     const std::vector<double> &
     get_volume_fractions() const;
 

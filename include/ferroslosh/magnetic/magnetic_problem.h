@@ -260,6 +260,29 @@ namespace ferroslosh
     const TrilinosWrappers::MPI::Vector &
     get_solution() const;
 
+    /**
+     * What a checkpoint of a run that updates the fluid (update_volume_
+     * fraction() and warm re-solves) needs to continue as if it had not
+     * stopped: this rank's entries of the solution, and the volume
+     * fractions and convergence state of the last AMG build.
+     */
+    struct State
+    {
+      std::vector<double> solution;
+      std::vector<double> preconditioner_volume_fraction;
+      double              convergence_rate_after_build = 0;
+      bool                preconditioner_is_stale      = false;
+    };
+    State
+    get_state() const;
+    /**
+     * Restore a State on a problem assembled as the run started: the AMG is
+     * rebuilt from the matrix of the saved build's volume fractions, then
+     * the matrix updated to `volume_fraction` and the solution restored.
+     */
+    void
+    set_state(const State &state, const std::vector<double> &volume_fraction);
+
   private:
     /** Evaluate H, B at reference point `unit_point` of a cell. */
     FieldSample
@@ -333,6 +356,8 @@ namespace ferroslosh
     std::vector<double> tank_susceptibility;
     /** Volume fraction per tank cell, as last assembled. */
     std::vector<double> tank_volume_fraction;
+    /** ... and as the AMG was last built from. */
+    std::vector<double> preconditioner_volume_fraction;
 
     /** FEValues of the last quadrature kelvin_force() was asked for. */
     mutable std::unique_ptr<FEValues<dim>> kelvin_fe_values;

@@ -114,6 +114,13 @@ namespace ferroslosh
     set_interface_positions(const std::vector<double>         &nodal_heaviside,
                             const std::vector<Tensor<1, dim>> &force_positions);
 
+    /** This rank's entries of (v, p) and of their rates, for a checkpoint. */
+    std::vector<double>
+    get_state() const;
+    /** Restore what get_state() gave (on the same mesh and ranks). */
+    void
+    set_state(const std::vector<double> &state);
+
     /** Velocity at the (n_x + 1)(n_y + 1) tank vertices, replicated. */
     std::vector<Tensor<1, dim>>
     vertex_velocities() const;

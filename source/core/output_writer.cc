@@ -272,7 +272,7 @@ namespace ferroslosh
         // together; cell data stays piecewise constant (no merging of the
         // cells' shared vertices).
         DataOutBase::DataOutFilter filter(
-          DataOutBase::DataOutFilterFlags(false, false));
+          DataOutBase::DataOutFilterFlags(false, true));
         data_out.write_filtered_data(filter);
         const std::string file = base + ".h5";
         data_out.write_hdf5_parallel(filter,

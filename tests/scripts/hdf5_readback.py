@@ -5,8 +5,10 @@ in hdf5 on two ranks. Each series' .xdmf must list the same steps and times
 as the .pvd, each listed .h5 file must hold the mesh (nodes, cells) and every
 field of the .vtu, and the serial HDF5 values must equal the VTU values at
 the same points (the same patches); on two ranks the files must cover all
-cells once (the pieces written collectively into one file per step)."""
+cells once (the pieces written collectively into one file per step), and
+ParaView's two XDMF readers must open both series with every step."""
 import os
+import shutil
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -49,7 +51,16 @@ def xdmf_steps(folder, series):
         files = {item.text.strip().split(":")[0] for item in grid.iter("DataItem")}
         assert len(files) == 1, f"one .h5 file per step: {files}"
         names = [a.get("Name") for a in grid.findall("Attribute")]
-        steps.append((time, files.pop(), names))
+        # Every data item's declared shape must be the dataset's (a
+        # mismatch crashes ParaView's readers).
+        file = files.pop()
+        with h5py.File(os.path.join(folder, file), "r") as h5:
+            for item in grid.iter("DataItem"):
+                dataset = item.text.strip().split(":")[1].lstrip("/")
+                declared = tuple(int(n) for n in item.get("Dimensions").split())
+                assert h5[dataset].shape == declared, \
+                    f"{file}:{dataset} is {h5[dataset].shape}, the .xdmf says {declared}"
+        steps.append((time, file, names))
     return steps
 
 
@@ -105,4 +116,42 @@ for series in ["solution", "field"]:
               f"{len(steps[0][2])} fields" +
               (", values equal to the VTU's" if label == "1 rank" else
                ", all cells"))
+
+# ParaView itself (contrib/setup installs it): both of its XDMF readers open
+# the 2-rank series with every cell and field.
+pvbatch = shutil.which("pvbatch")
+if pvbatch:
+    script = os.path.join(work, "paraview_check.py")
+    with open(script, "w") as f:
+        f.write("""import sys
+from paraview.simple import XDMFReader, Xdmf3ReaderS, servermanager
+for series in ["solution", "field"]:
+    name = sys.argv[1] + "/" + series + ".xdmf"
+    for kind, reader in [("XDMF", XDMFReader(FileNames=[name])),
+                         ("XDMF3", Xdmf3ReaderS(FileName=[name]))]:
+        reader.UpdatePipelineInformation()
+        times = list(reader.TimestepValues)
+        reader.UpdatePipeline(times[-1])
+        data = servermanager.Fetch(reader)
+        print("paraview", series, kind, len(times), data.GetNumberOfCells(),
+              ",".join(sorted(reader.PointData.keys())))
+""")
+    result = subprocess.run([pvbatch, script, h5_parallel], capture_output=True,
+                            text=True)
+    lines = [l.split() for l in result.stdout.splitlines()
+             if l.startswith("paraview ")]
+    if result.returncode != 0 or len(lines) != 4:
+        print("FAIL ParaView could not open the .xdmf series:\n" + result.stdout +
+              result.stderr[-2000:])
+        failures += 1
+    for _, series, kind, n_times, n_cells, names in lines:
+        expected = len(pvd_steps(vtu_run, series))
+        print(f"ParaView ({kind} reader) opens {series}.xdmf of the 2-rank run: "
+              f"{n_times} steps, {n_cells} cells, fields {names}")
+        if int(n_times) != expected:
+            print(f"FAIL {series}: ParaView sees {n_times} steps, not {expected}")
+            failures += 1
+else:
+    print("pvbatch not found (contrib/setup installs ParaView): the ParaView "
+          "check is skipped")
 sys.exit(1 if failures else 0)

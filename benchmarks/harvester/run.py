@@ -11,6 +11,11 @@
                               [--frequencies 1.2:0.1:2.4]
       the EMF-frequency curves of both windings of each configuration
       (sweeps over cycles 3-12), overlaid in one plot
+  run.py HARVESTER findings   [--cells N] [--frequency F] [--beta B] [--jobs 2]
+      the findings of Sec. 2.3.2 at one frequency: each configuration
+      two-way and one-way, and Config. 1 without surface tension (single
+      runs over cycles 3-12, --jobs of them at a time; a rerun with the same
+      --work skips finished runs)
   run.py HARVESTER ladder     [--cells 40 80 160] [--courant 0.5 0.25 0.125]
                               [--frequency F]
       Config. 1 at one frequency over the mesh and Courant ladders: EMF RMS
@@ -202,6 +207,81 @@ def curves(args, work):
     record("\n".join(lines))
 
 
+def findings(args, work):
+    runs = []
+    for config in args.configs:
+        for coupling in ("two-way", "one-way"):
+            runs.append((config, coupling, True))
+    runs.append((1, "two-way", False))
+    extra = ["subsection Flow", "  set Integration parameter = %g" % args.beta,
+             "end"] if args.beta else []
+    jobs = []
+    for config, coupling, tension in runs:
+        name = "config%d_%s%s" % (config, coupling,
+                                  "" if tension else "_no_surface_tension")
+        out = os.path.join(work, name)
+        physics = ("magnetics, flow, interface, surface tension" if tension
+                   else "magnetics, flow, interface")
+        prm = os.path.join(work, name + ".prm")
+        write_prm(prm, scene(config, out, args.cells, extra + [
+            "subsection Scene", "  set Coupling = %s" % coupling,
+            "  set Physics = %s" % physics, "end"]) +
+            excitation(frequency=args.frequency,
+                       rms_cycles="%d, %d" % tuple(args.cycles)))
+        jobs.append((name, out, prm))
+    pending = [j for j in jobs
+               if not os.path.exists(os.path.join(j[1], "summary.json"))]
+    running = []
+    while pending or running:
+        while pending and len(running) < args.jobs:
+            name, out, prm = pending.pop(0)
+            log = open(os.path.join(work, name + ".log"), "w")
+            running.append((name, subprocess.Popen(
+                [args.harvester, prm], stdout=log, stderr=subprocess.STDOUT)))
+        time.sleep(2)
+        for entry in list(running):
+            if entry[1].poll() is not None:
+                running.remove(entry)
+                print("%s finished (exit %d)" % (entry[0], entry[1].returncode),
+                      flush=True)
+    emf = {}
+    for name, out, _ in jobs:
+        path = os.path.join(out, "summary.json")
+        if os.path.exists(path):
+            s = json.load(open(path))
+            emf[name] = (1e3 * s["emf"]["emf_rms_horizontal_V"],
+                         1e3 * s["emf"]["emf_rms_vertical_V"],
+                         s.get("peak_elevation_m", float("nan")),
+                         s["wall_time_s"]["total"])
+    nan = (float("nan"),) * 4
+    lines = ["(e) findings at %.4g Hz, %d^2 tank cells, cycles %d-%d%s: EMF "
+             "RMS (mV)" % (args.frequency, args.cells, args.cycles[0],
+                           args.cycles[1],
+                           ", integration parameter %g" % args.beta
+                           if args.beta else ""),
+             "winding | two-way | one-way | one-way / two-way"]
+    for config in args.configs:
+        two = emf.get("config%d_two-way" % config, nan)
+        one = emf.get("config%d_one-way" % config, nan)
+        for w, label in ((0, "H"), (1, "V")):
+            lines.append("%d%s | %7.3f | %7.3f | %5.2f x" % (
+                config, label, two[w], one[w], one[w] / two[w]))
+    ranking = sorted(((emf.get("config%d_two-way" % c, nan)[w],
+                       "%d%s" % (c, "HV"[w])) for c in args.configs
+                      for w in (0, 1)), reverse=True)
+    lines.append("two-way ranking: " + " > ".join(n for _, n in ranking))
+    base = emf.get("config1_two-way", nan)
+    plain = emf.get("config1_two-way_no_surface_tension", nan)
+    lines.append("Config. 1 without surface tension: H %.3f mV (%+.2f %%), "
+                 "V %.3f mV (%+.2f %%), peak elevation %.2f mm (with: %.2f mm)"
+                 % (plain[0], 100 * (plain[0] / base[0] - 1), plain[1],
+                    100 * (plain[1] / base[1] - 1), 1e3 * plain[2],
+                    1e3 * base[2]))
+    lines.append("wall s per run: " + ", ".join(
+        "%s %.0f" % (n, v[3]) for n, v in emf.items()))
+    record("\n".join(lines))
+
+
 def ladder(args, work):
     rows = []
     for cells in args.cells_ladder:
@@ -234,7 +314,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("harvester")
     parser.add_argument("mode", choices=["cost", "throughput", "curves",
-                                         "ladder"])
+                                         "ladder", "findings"])
     parser.add_argument("--cells", type=int, default=None)
     parser.add_argument("--cycles", type=int, nargs=2, default=[3, 12])
     parser.add_argument("--frequency", type=float, default=1.9)
@@ -247,15 +327,18 @@ def main():
                         default=[40, 80, 160])
     parser.add_argument("--courant", type=float, nargs="+",
                         default=[0.5, 0.25, 0.125])
+    parser.add_argument("--beta", type=float, default=None)
+    parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--work", default=None)
     args = parser.parse_args()
     if args.cells is None:
-        args.cells = {"cost": 80, "throughput": 20, "curves": 20}.get(
+        args.cells = {"cost": 80, "throughput": 20, "curves": 20,
+                      "findings": 20}.get(
             args.mode, 80)
     work = args.work or tempfile.mkdtemp(prefix="harvester_bench_")
     os.makedirs(work, exist_ok=True)
     {"cost": cost, "throughput": throughput, "curves": curves,
-     "ladder": ladder}[args.mode](args, work)
+     "ladder": ladder, "findings": findings}[args.mode](args, work)
 
 
 if __name__ == "__main__":

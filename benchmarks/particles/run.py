@@ -15,6 +15,11 @@
       given Particles entries overridden, run with mpirun -np RANKS (the
       points spread over the ranks); a killed ladder resumes. Its
       ladder_mean.csv is copied to particles_ladder_NAME.csv.
+  run.py plot-ladders
+      Figs. 4.5, 4.7 and 4.3 (machine-sized) from the committed
+      particles_ladder_*.csv: M_x, M_y against alpha per shear rate, the
+      magnetization components against the field angle, M against phi_l
+      (particles_ladders.png).
   run.py error RUN_DIR [--blocks 10]
       Standard error of M_theta against the length of the sampled run, from
       one run's magnetization.csv.
@@ -206,6 +211,58 @@ def plot(a):
     plt.savefig(os.path.join(results, 'particles_fig42.png'), dpi=120)
 
 
+def read_ladder(name):
+    path = os.path.join(results, 'particles_ladder_%s.csv' % name)
+    if not os.path.exists(path):
+        return None
+    lines = [l for l in open(path) if not l.startswith('#')]
+    header = lines[0].strip().split(',')
+    rows = [dict(zip(header, map(float, l.strip().split(',')))) for l in lines[1:]]
+    return rows
+
+
+def plot_ladders(a):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    # Errors: the block errors (one replica per point), 1 SE bars.
+    def bars(ax, rows, x, key, label, fmt):
+        ax.errorbar([r[x] for r in rows], [r[key] for r in rows],
+                    yerr=[r[key + '_se_blocks'] for r in rows], fmt=fmt,
+                    capsize=3, label=label)
+    for name, style in (('shear_field_gamma0.1', '-'), ('shear_field_gamma1', '--')):
+        rows = read_ladder(name)
+        if rows:
+            gamma = name.split('gamma')[1]
+            bars(axes[0], rows, 'value', 'Mx', 'M_x, gamma* = %s' % gamma, 'o' + style)
+            bars(axes[0], rows, 'value', 'My', 'M_y, gamma* = %s' % gamma, 's' + style)
+    axes[0].set_xlabel('alpha')
+    axes[0].set_ylabel('M / M_sat')
+    axes[0].set_title('Sec. 4.3.1: lambda_s = 1.32, phi = 0.1, H along y')
+    axes[0].legend(fontsize=7)
+    rows = read_ladder('field_direction_gamma0.1')
+    if rows:
+        for key, fmt in (('Mx', 'o-'), ('My', 's-'), ('M_theta', '^-'),
+                         ('M_theta_minus_pi_half', 'v-'), ('M_magnitude', 'd-')):
+            bars(axes[1], rows, 'value', key, key, fmt)
+    axes[1].set_xlabel('theta (deg)')
+    axes[1].set_title('Sec. 4.3.2: alpha = 1, gamma* = 0.1')
+    axes[1].legend(fontsize=7)
+    rows = read_ladder('bidisperse_alpha1')
+    if rows:
+        bars(axes[2], rows, 'value', 'M_theta', 'MD', 'o')
+        axes[2].plot([r['value'] for r in rows], [r['mmf2'] for r in rows], 'x--',
+                     label='MMF2 (bidisperse)')
+        axes[2].plot([r['value'] for r in rows], [r['langevin_law'] for r in rows],
+                     '+:', label='Langevin')
+    axes[2].set_xlabel('phi_l')
+    axes[2].set_title('Sec. 4.2.2: phi = 0.07, alpha = 1')
+    axes[2].legend(fontsize=7)
+    plt.tight_layout()
+    plt.savefig(os.path.join(results, 'particles_ladders.png'), dpi=110)
+
+
 p = argparse.ArgumentParser(description=__doc__,
                             formatter_class=argparse.RawDescriptionHelpFormatter)
 sub = p.add_subparsers(dest='what', required=True)
@@ -224,6 +281,7 @@ t.add_argument('--ranks', default='1,2')
 t.add_argument('--steps', type=int, default=200)
 t.add_argument('--work', default='particles_benchmark')
 sub.add_parser('plot')
+sub.add_parser('plot-ladders')
 l = sub.add_parser('ladder')
 l.add_argument('harvester')
 l.add_argument('prm')
@@ -236,4 +294,4 @@ r.add_argument('run_dir')
 r.add_argument('--blocks', type=int, default=10)
 a = p.parse_args()
 {'equilibrium': equilibrium, 'timing': timing, 'error': error,
- 'plot': plot, 'ladder': ladder}[a.what](a)
+ 'plot': plot, 'ladder': ladder, 'plot-ladders': plot_ladders}[a.what](a)

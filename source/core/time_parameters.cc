@@ -18,6 +18,15 @@ namespace ferroslosh
                       Patterns::Double(),
                       "Largest |u| dt / dx of a step along any direction, in "
                       "(0, 1]; the split VOF advection needs <= 1.");
+    prm.declare_entry("Courant velocity",
+                      defaults.courant_velocity,
+                      Patterns::Selection("all|near fluid"),
+                      "Which velocities the Courant number bounds: all (the "
+                      "largest speed anywhere, gas included), or near fluid "
+                      "(the cells holding liquid and their neighbours: the "
+                      "VOF fluxes stay below the Courant number, the gas "
+                      "far from the liquid may move faster than a cell per "
+                      "step; doc/harvester.md has the measured trade).");
     prm.declare_entry("Maximum time step",
                       number_to_string(defaults.maximum_time_step),
                       Patterns::Double(),
@@ -63,6 +72,7 @@ namespace ferroslosh
     prm.enter_subsection("Time");
     end_time          = prm.get_double("End time");
     courant_number    = prm.get_double("Courant number");
+    courant_velocity  = prm.get("Courant velocity");
     maximum_time_step = prm.get_double("Maximum time step");
     output_interval   = prm.get_integer("Output interval");
     prm.leave_subsection();

@@ -320,7 +320,7 @@ namespace ferroslosh
                 << end_time << ", frequency "
                 << parameters.flow.excitation_frequency << ", amplitude "
                 << parameters.flow.excitation_amplitude << ", Courant "
-                << tp.courant_number;
+                << tp.courant_number << " (" << tp.courant_velocity << ")";
     const auto save_checkpoint = [&]() {
       TimerOutput::Scope scope(timer, "checkpoint");
       Archive            shared, local;
@@ -441,8 +441,25 @@ namespace ferroslosh
       {
         const auto vertex_velocity = sloshing->vertex_velocities();
         double     speed           = 0;
-        for (const auto &v : vertex_velocity)
-          speed = std::max(speed, v.norm());
+        // Time/Courant velocity = near fluid: the vertices of the cells
+        // near the liquid only.
+        std::vector<bool> near_fluid;
+        if (has_interface && tp.courant_velocity == "near fluid")
+          {
+            near_fluid            = interface->near_fluid_cells();
+            const unsigned int nx = tank.n_cells(0);
+            for (unsigned int j = 0; j < tank.n_cells(1); ++j)
+              for (unsigned int i = 0; i < nx; ++i)
+                if (near_fluid[i + nx * j])
+                  for (unsigned int b = j; b <= j + 1; ++b)
+                    for (unsigned int a = i; a <= i + 1; ++a)
+                      speed =
+                        std::max(speed,
+                                 vertex_velocity[a + (nx + 1) * b].norm());
+          }
+        else
+          for (const auto &v : vertex_velocity)
+            speed = std::max(speed, v.norm());
         while (landing_times[next_landing] - time <= 1e-12 * end_time)
           ++next_landing;
         const double landing = landing_times[next_landing];
@@ -470,7 +487,11 @@ namespace ferroslosh
             TimerOutput::Scope scope(timer, "interface: advection");
             transfer_velocity_to_interface<dim>(tank, vertex_velocity, faces);
             interface->make_divergence_free(faces);
-            AssertThrow(interface->courant_number(faces, dt) <= 1.,
+            AssertThrow(interface->courant_number(faces,
+                                                  dt,
+                                                  near_fluid.empty() ?
+                                                    nullptr :
+                                                    &near_fluid) <= 1.,
                         ExcMessage("The VOF Courant number exceeds 1 at t = " +
                                    number_to_string(time) + " s."));
             interface->advance(faces, dt);

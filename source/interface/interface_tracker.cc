@@ -387,14 +387,52 @@ namespace ferroslosh
   template <int dim>
   double
   InterfaceTracker<dim>::courant_number(const FaceVelocities &face_velocities,
-                                        const double          time_step) const
+                                        const double          time_step,
+                                        const std::vector<bool> *cells) const
   {
+    const auto marked = [&](const int i, const int j) {
+      return i >= 0 && j >= 0 && i < int(nx) && j < int(ny) &&
+             (*cells)[i + nx * j];
+    };
     double courant = 0;
-    for (const double u : face_velocities.normal[0])
-      courant = std::max(courant, std::abs(u) * time_step / dx);
-    for (const double v : face_velocities.normal[1])
-      courant = std::max(courant, std::abs(v) * time_step / dy);
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i <= nx; ++i)
+        if (!cells || marked(int(i) - 1, j) || marked(i, j) ||
+            (periodic && (i == 0 || i == nx) &&
+             (marked(0, j) || marked(nx - 1, j))))
+          courant =
+            std::max(courant,
+                     std::abs(face_velocities.normal[0][i + (nx + 1) * j]) *
+                       time_step / dx);
+    for (unsigned int j = 0; j <= ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        if (!cells || marked(i, int(j) - 1) || marked(i, j))
+          courant = std::max(courant,
+                             std::abs(face_velocities.normal[1][i + nx * j]) *
+                               time_step / dy);
     return courant;
+  }
+
+
+
+  template <int dim>
+  std::vector<bool>
+  InterfaceTracker<dim>::near_fluid_cells() const
+  {
+    std::vector<bool> near(nx * ny, false);
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        if (volume_fraction[i + nx * j] > 0)
+          for (int b = int(j) - 1; b <= int(j) + 1; ++b)
+            for (int a = int(i) - 1; a <= int(i) + 1; ++a)
+              {
+                int column = a;
+                if (periodic)
+                  column = (a + int(nx)) % int(nx);
+                if (column >= 0 && column < int(nx) && b >= 0 && b < int(ny))
+                  near[column + nx * b] = true;
+              }
+    return near;
   }
 
 

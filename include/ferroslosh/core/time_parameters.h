@@ -3,6 +3,8 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <string>
+
 namespace ferroslosh
 {
   using namespace dealii;
@@ -14,6 +16,9 @@ namespace ferroslosh
     double end_time = 1.0;
     /** Largest Courant number |u| dt / dx of a step, in (0, 1]. */
     double courant_number = 0.25;
+    /** all: the Courant number bounds the largest speed anywhere; near
+     * fluid: only within one cell of cells holding liquid (f > 0). */
+    std::string courant_velocity = "all";
     /** Largest time step (s). */
     double maximum_time_step = 1.0e-2;
     /** Graphics every this many steps; 0: the first and last step only. */

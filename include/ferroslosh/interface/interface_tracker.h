@@ -139,10 +139,16 @@ namespace ferroslosh
     double
     make_divergence_free(FaceVelocities &face_velocities);
 
-    /** max over faces of |u| dt / h. */
+    /** max over faces of |u| dt / h; with `cells`, only over the faces
+     * of the cells it marks. */
     double
-    courant_number(const FaceVelocities &face_velocities,
-                   const double          time_step) const;
+    courant_number(const FaceVelocities    &face_velocities,
+                   const double             time_step,
+                   const std::vector<bool> *cells = nullptr) const;
+
+    /** The cells holding liquid (f > 0) and their (8) neighbours. */
+    std::vector<bool>
+    near_fluid_cells() const;
 
     /** Normals and line constants of the partially filled cells. */
     void

@@ -117,8 +117,9 @@ for series in ["solution", "field"]:
               (", values equal to the VTU's" if label == "1 rank" else
                ", all cells"))
 
-# ParaView itself (contrib/setup installs it): both of its XDMF readers open
-# the 2-rank series with every cell and field.
+# ParaView itself, when its Python module is installed (python3-paraview; it
+# conflicts with python3-vtk9 on Debian 12, so contrib/setup does not
+# install it): both of its XDMF readers open the 2-rank series.
 pvbatch = shutil.which("pvbatch")
 if pvbatch:
     script = os.path.join(work, "paraview_check.py")
@@ -140,7 +141,12 @@ for series in ["solution", "field"]:
                             text=True)
     lines = [l.split() for l in result.stdout.splitlines()
              if l.startswith("paraview ")]
-    if result.returncode != 0 or len(lines) != 4:
+    if "No module named 'paraview'" in result.stderr:
+        # Debian 12's python3-paraview conflicts with python3-vtk9, which
+        # the VTU tests need: without it pvbatch cannot script ParaView.
+        print("pvbatch without its Python module (python3-paraview, which "
+              "conflicts with python3-vtk9): the ParaView check is skipped")
+    elif result.returncode != 0 or len(lines) != 4:
         print("FAIL ParaView could not open the .xdmf series:\n" + result.stdout +
               result.stderr[-2000:])
         failures += 1
@@ -152,6 +158,5 @@ for series in ["solution", "field"]:
             print(f"FAIL {series}: ParaView sees {n_times} steps, not {expected}")
             failures += 1
 else:
-    print("pvbatch not found (contrib/setup installs ParaView): the ParaView "
-          "check is skipped")
+    print("pvbatch not found: the ParaView check is skipped")
 sys.exit(1 if failures else 0)

@@ -45,8 +45,13 @@ add_test(NAME scripts/hdf5_readback
           $<TARGET_FILE:harvester>
           ${CMAKE_CURRENT_SOURCE_DIR}/harvester/harvester_config1_01.prm
           ${DEAL_II_MPIEXEC})
+add_test(NAME scripts/particles_restart
+  COMMAND bash ${_scripts}/particles_restart.sh $<TARGET_FILE:harvester>
+          ${CMAKE_CURRENT_SOURCE_DIR}/harvester/particles_shear_ideal_01.prm
+          ${DEAL_II_MPIEXEC})
 set_tests_properties(scripts/bad_input_exit_status scripts/vtu_readback
   scripts/sweep_resume scripts/checkpoint_resume scripts/hdf5_readback
+  scripts/particles_restart
   scripts/interface_vtu_readback
   scripts/magnet_pair_serial_vs_mpi PROPERTIES
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

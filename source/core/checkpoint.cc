@@ -233,6 +233,23 @@ namespace ferroslosh
 
 
 
+    namespace
+    {
+      // The folder of the last complete checkpoint in `directory`, or ""
+      // if there is none: a run killed between the two renames of write()
+      // left it in checkpoint.old.
+      std::string
+      complete_checkpoint(const std::string &directory)
+      {
+        for (const std::string name : {"/checkpoint", "/checkpoint.old"})
+          if (std::filesystem::exists(directory + name + "/state.bin"))
+            return directory + name;
+        return "";
+      }
+    } // namespace
+
+
+
     bool
     read(const MPI_Comm     mpi_communicator,
          const std::string &directory,
@@ -243,13 +260,8 @@ namespace ferroslosh
         Utilities::MPI::this_mpi_process(mpi_communicator);
       const unsigned int n_ranks =
         Utilities::MPI::n_mpi_processes(mpi_communicator);
-      // A run killed between the two renames of write() left the last
-      // complete checkpoint in checkpoint.old.
-      std::string folder = directory + "/checkpoint";
-      if (!std::filesystem::exists(folder + "/state.bin") &&
-          std::filesystem::exists(directory + "/checkpoint.old/state.bin"))
-        folder = directory + "/checkpoint.old";
-      if (!std::filesystem::exists(folder + "/state.bin"))
+      const std::string folder = complete_checkpoint(directory);
+      if (folder.empty())
         return false;
       shared                      = Archive(read_file(folder + "/state.bin"));
       const std::uint64_t written = shared.get_integer();
@@ -261,6 +273,19 @@ namespace ferroslosh
                          "), or remove the folder (or set <Checkpoint/"
                          "Resume> = false) to start afresh.");
       local = Archive(read_file(rank_file(folder, rank)));
+      return true;
+    }
+
+
+
+    bool
+    read_shared(const std::string &directory, Archive &shared)
+    {
+      const std::string folder = complete_checkpoint(directory);
+      if (folder.empty())
+        return false;
+      shared = Archive(read_file(folder + "/state.bin"));
+      shared.get_integer(); // the rank count of the writer
       return true;
     }
 

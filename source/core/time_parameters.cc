@@ -43,17 +43,22 @@ namespace ferroslosh
                       std::to_string(defaults.checkpoint_interval),
                       Patterns::Integer(0),
                       "Write the state of a transient run (flow, interface, "
-                      "field, EMF record, probes, graphics series) to "
-                      "<Output directory>/checkpoint/ every this many time "
-                      "steps, replacing the previous one atomically; 0: "
-                      "never. Removed when the run finishes.");
+                      "field, EMF record, probes, graphics series; of a "
+                      "particle run: LAMMPS' restart file and the samples) "
+                      "to <Output directory>/checkpoint/ every this many "
+                      "time steps (MD steps), replacing the previous one "
+                      "atomically; 0: never. Removed when the run "
+                      "finishes.");
     prm.declare_entry("Resume",
                       defaults.resume ? "true" : "false",
                       Patterns::Bool(),
                       "true: a run whose output directory holds a checkpoint "
-                      "continues from it (the same number of MPI ranks) and "
-                      "ends with the result of an uninterrupted run; false: "
-                      "start afresh (the checkpoint is overwritten).");
+                      "continues from it and ends with the result of an "
+                      "uninterrupted run (a flow run: on the same number of "
+                      "MPI ranks; a particle run: on any, continuing the "
+                      "same stochastic process with fresh noise seeds); "
+                      "false: start afresh (the checkpoint is "
+                      "overwritten).");
     prm.declare_entry("Stop after step",
                       std::to_string(defaults.stop_after_step),
                       Patterns::Integer(0),

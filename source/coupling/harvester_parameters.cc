@@ -119,6 +119,9 @@ namespace ferroslosh
                        "<Scene/Physics> = magnetics in this version.");
     interface.parse_parameters(prm, scene.dimension);
     time.parse_parameters(prm);
+    particles.checkpoint_interval = time.checkpoint_interval;
+    particles.resume              = time.resume;
+    particles.stop_after_step     = time.stop_after_step;
     flow.parse_parameters(prm);
     if (flow.reference_solution == "linear sloshing" &&
         (flow.probe_positions().empty() || geometry.initial_fluid != "flat" ||

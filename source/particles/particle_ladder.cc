@@ -151,6 +151,10 @@ namespace ferroslosh
                                  log)
                      .run();
     point.wall_time = wall_clock.wall_time();
+    // A point stopped after its restart (Checkpoint/Stop after step) stays
+    // without point.csv: the next run continues it.
+    if (point.result.stopped)
+      return point;
 
     // Written last: its presence marks the point as done.
     std::ostringstream csv;
@@ -217,10 +221,17 @@ namespace ferroslosh
     MPI_Comm_split(mpi_communicator, group, rank, &group_communicator);
     const bool group_root =
       Utilities::MPI::this_mpi_process(group_communicator) == 0;
+    unsigned int n_stopped = 0;
     for (unsigned int j = group; j < pending.size(); j += n_groups)
       {
         Point &point = points[pending[j]];
         point = run_point(group_communicator, point.value, point.replica);
+        if (point.result.stopped)
+          {
+            if (group_root)
+              ++n_stopped;
+            continue;
+          }
         if (group_root)
           screen << "  " << entry << " = " << point.value << ", replica "
                  << point.replica << " done (" << std::fixed
@@ -231,7 +242,17 @@ namespace ferroslosh
                  << std::endl;
       }
     MPI_Comm_free(&group_communicator);
-    MPI_Barrier(mpi_communicator);
+    n_stopped = Utilities::MPI::sum(n_stopped, mpi_communicator);
+    if (n_stopped > 0)
+      {
+        if (root)
+          screen << n_stopped
+                 << " point(s) stopped after their restart (<Checkpoint/Stop "
+                    "after step>); running the ladder again continues them. "
+                    "No ladder tables yet."
+                 << std::endl;
+        return;
+      }
 
     if (root)
       {

@@ -1,3 +1,4 @@
+#include <ferroslosh/core/checkpoint.h>
 #include <ferroslosh/core/output_writer.h>
 #include <ferroslosh/particles/cluster_analysis.h>
 #include <ferroslosh/particles/magnetization_theory.h>
@@ -9,6 +10,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <library.h>
@@ -120,7 +123,17 @@ namespace ferroslosh
     void
     command(const std::string &text);
     void
-    set_up_system();
+    create_system();
+    void
+    set_up_interactions();
+    void
+    begin_segment(const uint64_t first_step);
+    std::string
+    fingerprint() const;
+    void
+    save_checkpoint(const double elapsed);
+    bool
+    load_checkpoint();
     void
     run_steps(const unsigned int n_steps);
     void
@@ -150,6 +163,9 @@ namespace ferroslosh
     RotationalBath           bath;
     uint64_t                 step           = 0;
     uint64_t                 total_steps    = 0;
+    uint64_t                 run_start      = 0; // first step of this process
+    bool                     fixes_defined  = false;
+    double                   wall_before    = 0; // of the pieces before
     bool                     first_run      = true;
     double                   saturation_sum = 0; // sum_i |m_i|
     double                   volume         = 0;
@@ -234,12 +250,11 @@ namespace ferroslosh
 
 
   void
-  ParticleStudy::Implementation::set_up_system()
+  ParticleStudy::Implementation::create_system()
   {
     const bool   sheared = p.shear_rate > 0;
     const double n       = p.lattice_cells;
     const double a       = p.box_length / n;
-    const double sigma   = p.size_ratio;
     const double T       = p.temperature;
     const auto   num     = [](const double x) { return number_to_string(x); };
 
@@ -272,6 +287,23 @@ namespace ferroslosh
                 std::to_string(p.random_seed + 17 * (species + 1)) + " " +
                 num(p.dipole(species)));
       }
+    command("velocity all create " + num(T) + " " + seed +
+            " mom yes rot yes dist gaussian");
+    if (sheared)
+      command("velocity all ramp vx 0.0 " + num(p.shear_rate * p.box_length) +
+              " y 0.0 " + num(p.box_length) + " sum yes units box");
+  }
+
+
+
+  void
+  ParticleStudy::Implementation::set_up_interactions()
+  {
+    // After create_system(), or after read_restart (which restores the box
+    // and the atoms with their velocities, spins and dipoles, but not the
+    // styles' settings, the fixes or the computes).
+    const double sigma = p.size_ratio;
+    const auto   num   = [](const double x) { return number_to_string(x); };
 
     // WCA (4.3) between all pairs, plus the real-space part of the dipolar
     // sums; the reciprocal part from the kspace style (metallic boundaries:
@@ -300,36 +332,9 @@ namespace ferroslosh
     command("neighbor 0.3 bin");
     command("neigh_modify delay 0 every 1 check yes");
     command("timestep " + num(p.time_step));
-
-    command("velocity all create " + num(T) + " " + seed +
-            " mom yes rot yes dist gaussian");
-    if (sheared)
-      command("velocity all ramp vx 0.0 " + num(p.shear_rate * p.box_length) +
-              " y 0.0 " + num(p.box_length) + " sum yes units box");
-
-    command("fix integrate all nve/sphere update dipole");
-    // Translational bath: Gamma_T = M / (damp ratio_type) in LAMMPS.
-    const double damp = p.mass(0) / p.translational(0);
-    const double ratio_large =
-      p.mass(1) / (damp * p.translational(1)); // Gamma_Tl = M_l/(damp r)
-    command("fix translational_bath all langevin " + num(T) + " " + num(T) +
-            " " + num(damp) + " " + std::to_string(p.random_seed + 1) +
-            " scale 2 " + num(ratio_large));
-    if (p.langevin_parameter > 0)
-      command("fix field all efield " + num(p.field_strength * direction[0]) +
-              " " + num(p.field_strength * direction[1]) + " 0.0");
-    command("fix rotational_bath all external pf/callback 1 1");
     command("thermo_style custom step temp pe xy cpu");
     command("thermo_modify norm yes flush yes");
     command("thermo 1000");
-    if (sheared)
-      {
-        command("fix shear all deform 1 xy erate " + num(p.shear_rate) +
-                " remap v flip yes");
-        command("compute peculiar all temp/deform");
-        command("fix_modify translational_bath temp peculiar");
-        command("thermo_modify temp peculiar");
-      }
 
     bath.lammps      = lammps;
     bath.vorticity_z = p.vorticity_torque ? -0.5 * p.shear_rate : 0.;
@@ -337,20 +342,82 @@ namespace ferroslosh
       {
         bath.friction[species + 1] = p.rotational(species);
         bath.noise[species + 1] =
-          std::sqrt(2. * p.rotational(species) * T / p.time_step);
+          std::sqrt(2. * p.rotational(species) * p.temperature / p.time_step);
       }
+    saturation_sum      = p.n_small * p.dipole(0) + p.n_large * p.dipole(1);
+    const PeriodicBox b = box();
+    volume              = b.lengths[0] * b.lengths[1] * b.lengths[2];
+  }
+
+
+
+  void
+  ParticleStudy::Implementation::begin_segment(const uint64_t first_step)
+  {
+    // The run is a chain of segments that begin at step 0 and at every
+    // restart. Each segment defines every fix afresh, seeds the noise from
+    // the step it starts at (LAMMPS' generator states are not in its
+    // restart file) and starts LAMMPS' run at that step with its full
+    // set-up. A run resumed from the restart of a step thus repeats what
+    // the uninterrupted run did there, to the bit on one rank (on several,
+    // read_restart may order the atoms differently: the same process, a
+    // different path).
+    const bool   sheared = p.shear_rate > 0;
+    const double T       = p.temperature;
+    const auto   num     = [](const double x) { return number_to_string(x); };
+    if (fixes_defined)
+      {
+        command("unfix integrate");
+        command("unfix translational_bath");
+        if (p.langevin_parameter > 0)
+          command("unfix field");
+        command("unfix rotational_bath");
+        if (sheared)
+          command("unfix shear");
+      }
+    // The seed of LAMMPS' generator: positive and at most 9e8; at step 0
+    // the one of the runs before restarts existed.
+    const uint64_t translational_seed =
+      1 + (p.random_seed + 97ull * first_step) % 900000000ull;
+
+    command("fix integrate all nve/sphere update dipole");
+    // Translational bath: Gamma_T = M / (damp ratio_type) in LAMMPS.
+    const double damp = p.mass(0) / p.translational(0);
+    const double ratio_large =
+      p.mass(1) / (damp * p.translational(1)); // Gamma_Tl = M_l/(damp r)
+    command("fix translational_bath all langevin " + num(T) + " " + num(T) +
+            " " + num(damp) + " " + std::to_string(translational_seed) +
+            " scale 2 " + num(ratio_large));
+    if (p.langevin_parameter > 0)
+      command("fix field all efield " + num(p.field_strength * direction[0]) +
+              " " + num(p.field_strength * direction[1]) + " 0.0");
+    command("fix rotational_bath all external pf/callback 1 1");
+    if (sheared)
+      {
+        // fix deform shears the box it finds when the segment's run starts.
+        command("fix shear all deform 1 xy erate " + num(p.shear_rate) +
+                " remap v flip yes");
+        if (!fixes_defined)
+          {
+            command("compute peculiar all temp/deform");
+            command("thermo_modify temp peculiar");
+          }
+        command("fix_modify translational_bath temp peculiar");
+      }
+    fixes_defined = true;
+
     bath.generator.seed(p.random_seed +
                         1000003ull *
-                          Utilities::MPI::this_mpi_process(mpi_communicator));
+                          Utilities::MPI::this_mpi_process(mpi_communicator) +
+                        15485863ull * first_step);
+    bath.normal.reset();
     const FixExternalFnPtr callback = &rotational_bath_callback;
     lammps_set_fix_external_callback(lammps,
                                      "rotational_bath",
                                      callback,
                                      &bath);
-
-    saturation_sum      = p.n_small * p.dipole(0) + p.n_large * p.dipole(1);
-    const PeriodicBox b = box();
-    volume              = b.lengths[0] * b.lengths[1] * b.lengths[2];
+    run_start = first_step;
+    first_run = true;
   }
 
 
@@ -375,15 +442,173 @@ namespace ferroslosh
 
 
 
+  std::string
+  ParticleStudy::Implementation::fingerprint() const
+  {
+    // Everything that determines the trajectory and the measurements; a
+    // restart from a run that differs in any of these is refused.
+    std::ostringstream f;
+    f << std::setprecision(17) << p.n_particles << ' ' << p.n_large << ' '
+      << p.volume_fraction << ' ' << p.large_volume_fraction << ' '
+      << p.size_ratio << ' ' << p.dipolar_coupling << ' '
+      << p.langevin_parameter << ' ' << p.field_angle << ' ' << p.shear_rate
+      << ' ' << p.translational_friction << ' ' << p.rotational_friction << ' '
+      << p.large_translational_friction << ' ' << p.large_rotational_friction
+      << ' ' << p.temperature << ' ' << p.time_step << ' '
+      << p.equilibration_steps << ' ' << p.sampling_steps << ' '
+      << p.sample_interval << ' ' << p.n_blocks << ' ' << p.cluster_interval
+      << ' ' << p.snapshot_interval << ' ' << p.random_seed << ' '
+      << p.dipolar_solver << ' ' << p.solver_accuracy << ' '
+      << p.real_space_cutoff << ' ' << p.vorticity_torque;
+    return f.str();
+  }
+
+
+
+  void
+  ParticleStudy::Implementation::save_checkpoint(const double elapsed)
+  {
+    // LAMMPS writes its restart file (one file, from its first rank); it
+    // goes into the checkpoint's state with the samples, so that the pair
+    // is replaced in one rename (Checkpoint::write).
+    const std::string restart = writer.directory() + "/lammps.restart.new";
+    command("write_restart " + restart);
+    Archive shared;
+    if (root)
+      {
+        std::ifstream      in(restart, std::ios::binary);
+        std::ostringstream bytes;
+        bytes << in.rdbuf();
+        AssertThrow(in && !bytes.str().empty(),
+                    ExcMessage("LAMMPS did not write its restart file <" +
+                               restart + "> (see log.lammps)."));
+        const auto flatten = [](const auto &rows) {
+          std::vector<double> flat;
+          for (const auto &row : rows)
+            flat.insert(flat.end(), row.begin(), row.end());
+          return flat;
+        };
+        std::vector<double> snapshot_times;
+        std::string         snapshot_files;
+        for (const auto &[time, file] : snapshot_records)
+          {
+            snapshot_times.push_back(time);
+            snapshot_files += file + '\n';
+          }
+        shared.put(fingerprint())
+          .put(std::uint64_t(step))
+          .put(elapsed)
+          .put(wall_equilibration)
+          .put(wall_analysis)
+          .put(flatten(samples))
+          .put(std::vector<double>(bin_velocity.begin(), bin_velocity.end()))
+          .put(std::vector<double>(bin_count.begin(), bin_count.end()))
+          .put(flatten(cluster_rows))
+          .put(size_histogram)
+          .put(std::uint64_t(n_snapshots))
+          .put(snapshot_times)
+          .put(snapshot_files)
+          .put(magnetization_csv.str())
+          .put(bytes.str());
+      }
+    Checkpoint::write(mpi_communicator, writer.directory(), shared, Archive());
+    // A new segment, as a run resumed from here begins one (write_restart
+    // may also move atoms between ranks: LAMMPS needs its full set-up).
+    begin_segment(step);
+    if (root)
+      std::filesystem::remove(restart);
+    if (root)
+      out << "  restart written at step " << step
+          << " (t* = " << fixed(step * p.time_step, 3) << ") to "
+          << writer.directory() << "/checkpoint/" << std::endl;
+  }
+
+
+
+  bool
+  ParticleStudy::Implementation::load_checkpoint()
+  {
+    Archive shared;
+    if (!p.resume || !Checkpoint::read_shared(writer.directory(), shared))
+      return false;
+    const std::string folder = writer.directory() + "/checkpoint";
+    if (shared.get_string() != fingerprint())
+      throw InputError(
+        "The checkpoint in <" + folder +
+        "> belongs to another particle run (an entry of <Particles> "
+        "differs); remove the folder, or set <Checkpoint/Resume> = false, "
+        "to start afresh.");
+    step                 = shared.get_integer();
+    wall_before          = shared.get_double();
+    wall_equilibration   = shared.get_double();
+    wall_analysis        = shared.get_double();
+    const auto unflatten = [](const std::vector<double> &flat, auto &rows) {
+      using Row = typename std::decay_t<decltype(rows)>::value_type;
+      const std::size_t width = std::tuple_size<Row>::value;
+      AssertThrow(flat.size() % width == 0,
+                  ExcMessage("A corrupt particle checkpoint."));
+      rows.resize(flat.size() / width);
+      for (std::size_t r = 0; r < rows.size(); ++r)
+        std::copy_n(flat.begin() + r * width, width, rows[r].begin());
+    };
+    unflatten(shared.get_vector(), samples);
+    const std::vector<double> velocity = shared.get_vector(),
+                              count    = shared.get_vector();
+    AssertThrow(velocity.size() == n_bins && count.size() == n_bins,
+                ExcMessage("A corrupt particle checkpoint."));
+    std::copy(velocity.begin(), velocity.end(), bin_velocity.begin());
+    std::copy(count.begin(), count.end(), bin_count.begin());
+    unflatten(shared.get_vector(), cluster_rows);
+    size_histogram                  = shared.get_vector();
+    n_snapshots                     = shared.get_integer();
+    const std::vector<double> times = shared.get_vector();
+    std::vector<std::string>  files;
+    std::istringstream        names(shared.get_string());
+    for (std::string name; std::getline(names, name);)
+      files.push_back(name);
+    AssertThrow(times.size() == files.size(),
+                ExcMessage("A corrupt particle checkpoint."));
+    snapshot_records.clear();
+    for (std::size_t i = 0; i < times.size(); ++i)
+      snapshot_records.emplace_back(times[i], files[i]);
+    magnetization_csv.str(shared.get_string());
+    magnetization_csv.seekp(0, std::ios_base::end);
+
+    // LAMMPS reads the restart file from its first rank.
+    const std::string restart = writer.directory() + "/lammps.restart.resume";
+    const std::string bytes   = shared.get_string();
+    if (root)
+      {
+        std::ofstream f(restart, std::ios::binary);
+        f.write(bytes.data(), bytes.size());
+        AssertThrow(f, ExcMessage("Could not write <" + restart + ">."));
+      }
+    MPI_Barrier(mpi_communicator);
+    command("atom_modify map array");
+    command("read_restart " + restart);
+    MPI_Barrier(mpi_communicator);
+    if (root)
+      std::filesystem::remove(restart);
+    if (root)
+      out << "Resumed from the restart of step " << step
+          << " (t* = " << fixed(step * p.time_step, 3) << ", " << samples.size()
+          << " samples) in " << folder << "/" << std::endl;
+    return true;
+  }
+
+
+
   void
   ParticleStudy::Implementation::run_steps(const unsigned int n_steps)
   {
-    // One run from step 0 to the end, in pieces: `start/stop` keep fix
-    // deform's strain continuous, and `pre yes` on the first piece
-    // initialises every fix (doc/particles_research.md).
+    // One run from this process' first step (0, or the step of the restart
+    // it resumed from) to the end, in pieces: `start/stop` keep fix
+    // deform's strain continuous (it shears the box it finds at `start`),
+    // and `pre yes` on the first piece initialises every fix
+    // (doc/particles_research.md).
     std::ostringstream c;
-    c << "run " << n_steps << " start 0 stop " << total_steps << " pre "
-      << (first_run ? "yes" : "no") << " post no";
+    c << "run " << n_steps << " start " << run_start << " stop " << total_steps
+      << " pre " << (first_run ? "yes" : "no") << " post no";
     command(c.str());
     first_run = false;
     step += n_steps;
@@ -926,19 +1151,29 @@ namespace ferroslosh
     s.writer.create_directory();
     s.open_lammps();
     s.total_steps = uint64_t(p.equilibration_steps) + p.sampling_steps;
-    s.set_up_system();
-    s.magnetization_csv
-      << "# M (over M_sat = sum |m_i|) along x, y, z, theta, theta - pi/2 "
-         "and the mean spin omega_z, every <Sample interval> steps\n"
-      << "step,t,Mx,My,Mz,M_theta,M_theta_minus_pi_half,omega_z\n";
-
-    s.write_snapshot();
+    if (!p.resume)
+      Checkpoint::remove(s.mpi_communicator, s.writer.directory());
+    const bool resumed = s.load_checkpoint();
+    if (!resumed)
+      s.create_system();
+    s.set_up_interactions();
+    s.begin_segment(s.step);
+    if (!resumed)
+      {
+        s.magnetization_csv
+          << "# M (over M_sat = sum |m_i|) along x, y, z, theta, theta - pi/2 "
+             "and the mean spin omega_z, every <Sample interval> steps\n"
+          << "step,t,Mx,My,Mz,M_theta,M_theta_minus_pi_half,omega_z\n";
+        s.write_snapshot();
+      }
     const auto clock   = [] { return std::chrono::steady_clock::now(); };
     const auto seconds = [](const auto a, const auto b) {
       return std::chrono::duration<double>(b - a).count();
     };
-    const uint64_t neq = p.equilibration_steps;
-    const auto     t0  = clock();
+    const uint64_t neq      = p.equilibration_steps;
+    const uint64_t interval = p.checkpoint_interval;
+    const auto     t0       = clock();
+    const auto elapsed = [&] { return s.wall_before + seconds(t0, clock()); };
     while (s.step < s.total_steps)
       {
         uint64_t next = s.total_steps;
@@ -956,9 +1191,11 @@ namespace ferroslosh
           next = std::min<uint64_t>(next,
                                     s.step + p.snapshot_interval -
                                       s.step % p.snapshot_interval);
+        if (interval > 0)
+          next = std::min(next, s.step + interval - s.step % interval);
         s.run_steps(next - s.step);
         if (s.step == neq)
-          s.wall_equilibration = seconds(t0, clock());
+          s.wall_equilibration = elapsed();
         if (s.step > neq)
           {
             const uint64_t since = s.step - neq;
@@ -970,9 +1207,26 @@ namespace ferroslosh
         if (p.snapshot_interval > 0 && s.step % p.snapshot_interval == 0 &&
             s.step < s.total_steps)
           s.write_snapshot();
+        if (interval > 0 && s.step % interval == 0 && s.step < s.total_steps)
+          {
+            s.save_checkpoint(elapsed());
+            if (s.step == p.stop_after_step)
+              {
+                if (s.root)
+                  s.out << "Stopped after the restart of step " << s.step
+                        << " (<Checkpoint/Stop after step>); run the scene "
+                           "again to continue."
+                        << std::endl;
+                Result result;
+                result.stopped = true;
+                return result;
+              }
+          }
       }
-    s.wall_sampling = seconds(t0, clock()) - s.wall_equilibration;
+    s.wall_sampling = elapsed() - s.wall_equilibration;
     s.write_snapshot();
-    return s.report();
+    const Result result = s.report();
+    Checkpoint::remove(s.mpi_communicator, s.writer.directory());
+    return result;
   }
 } // namespace ferroslosh

@@ -82,6 +82,14 @@ namespace ferroslosh
          Archive           &shared,
          Archive           &local);
 
+    /**
+     * Read only the shared state of the checkpoint in `directory`, whatever
+     * number of ranks wrote it (for states that do not depend on the
+     * partition, such as a particle run's); false if there is none.
+     */
+    bool
+    read_shared(const std::string &directory, Archive &shared);
+
     /** Remove the checkpoint of a finished run (rank 0). */
     void
     remove(const MPI_Comm mpi_communicator, const std::string &directory);

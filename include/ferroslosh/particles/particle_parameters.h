@@ -78,6 +78,16 @@ namespace ferroslosh
     std::vector<double> ladder_values;
     unsigned int        replicas = 1;
 
+    /**
+     * Restart pieces, from the scene's `Checkpoint` subsection (set by
+     * HarvesterParameters): LAMMPS' restart file and the samples every
+     * this many MD steps (0: never), whether a run finding one continues
+     * from it, and the step after whose restart the run stops (0: none).
+     */
+    unsigned int checkpoint_interval = 0;
+    bool         resume              = true;
+    unsigned int stop_after_step     = 0;
+
     // Derived by parse_parameters().
     unsigned int n_small = 0, n_large = 0, lattice_cells = 0;
     double       box_length = 0., dipole_small = 0., dipole_large = 0.;

@@ -73,9 +73,21 @@ namespace ferroslosh
       /** The Langevin law and MMF2 for the same system. */
       double langevin_law = 0, mmf2 = 0;
       double ms_per_step = 0;
+      /**
+       * The run stopped after a restart (Checkpoint/Stop after step): the
+       * figures above are not set, and running the scene again continues
+       * it.
+       */
+      bool stopped = false;
     };
 
-    /** Run the study, write its files and return its figures. */
+    /**
+     * Run the study, write its files and return its figures. With
+     * Checkpoint/Interval > 0 LAMMPS' restart file and the samples so far
+     * go to <Output directory>/checkpoint/ every so many steps (replaced
+     * atomically, removed at the end); a run finding one there continues
+     * from it (Checkpoint/Resume), on any number of ranks.
+     */
     Result
     run();
 

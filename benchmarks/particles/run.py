@@ -16,10 +16,11 @@
       points spread over the ranks); a killed ladder resumes. Its
       ladder_mean.csv is copied to particles_ladder_NAME.csv.
   run.py plot-ladders
-      Figs. 4.5, 4.7 and 4.3 (machine-sized) from the committed
-      particles_ladder_*.csv: M_x, M_y against alpha per shear rate, the
-      magnetization components against the field angle, M against phi_l
-      (particles_ladders.png).
+      Figs. 4.5-4.7, 4.10 and 4.3 (machine-sized) from the committed
+      particles_ladder_*.csv: M_x, M_y against alpha per shear rate and the
+      magnetization components against the field angle, for small and for
+      large particles; M against phi_l and against alpha per phi_l with
+      MMF2 (particles_ladders.png).
   run.py error RUN_DIR [--blocks 10]
       Standard error of M_theta against the length of the sampled run, from
       one run's magnetization.csv.
@@ -225,30 +226,41 @@ def plot_ladders(a):
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    fig, axes = plt.subplots(2, 3, figsize=(13, 7.6))
+    axes = axes.flatten()
+
     # Errors: the block errors (one replica per point), 1 SE bars.
     def bars(ax, rows, x, key, label, fmt):
         ax.errorbar([r[x] for r in rows], [r[key] for r in rows],
                     yerr=[r[key + '_se_blocks'] for r in rows], fmt=fmt,
                     capsize=3, label=label)
-    for name, style in (('shear_field_gamma0.1', '-'), ('shear_field_gamma1', '--')):
+
+    def shear_field(ax, prefix, title):
+        for name, style in ((prefix + 'gamma0.1', '-'), (prefix + 'gamma1', '--')):
+            rows = read_ladder(name)
+            if rows:
+                gamma = name.split('gamma')[1]
+                bars(ax, rows, 'value', 'Mx', 'M_x, gamma* = %s' % gamma, 'o' + style)
+                bars(ax, rows, 'value', 'My', 'M_y, gamma* = %s' % gamma, 's' + style)
+        ax.set_xlabel('alpha')
+        ax.set_ylabel('M / M_sat')
+        ax.set_title(title, fontsize=9)
+        ax.legend(fontsize=7)
+
+    def field_direction(ax, name, title):
         rows = read_ladder(name)
         if rows:
-            gamma = name.split('gamma')[1]
-            bars(axes[0], rows, 'value', 'Mx', 'M_x, gamma* = %s' % gamma, 'o' + style)
-            bars(axes[0], rows, 'value', 'My', 'M_y, gamma* = %s' % gamma, 's' + style)
-    axes[0].set_xlabel('alpha')
-    axes[0].set_ylabel('M / M_sat')
-    axes[0].set_title('Sec. 4.3.1: lambda_s = 1.32, phi = 0.1, H along y')
-    axes[0].legend(fontsize=7)
-    rows = read_ladder('field_direction_gamma0.1')
-    if rows:
-        for key, fmt in (('Mx', 'o-'), ('My', 's-'), ('M_theta', '^-'),
-                         ('M_theta_minus_pi_half', 'v-'), ('M_magnitude', 'd-')):
-            bars(axes[1], rows, 'value', key, key, fmt)
-    axes[1].set_xlabel('theta (deg)')
-    axes[1].set_title('Sec. 4.3.2: alpha = 1, gamma* = 0.1')
-    axes[1].legend(fontsize=7)
+            for key, fmt in (('Mx', 'o-'), ('My', 's-'), ('M_theta', '^-'),
+                             ('M_theta_minus_pi_half', 'v-'), ('M_magnitude', 'd-')):
+                bars(ax, rows, 'value', key, key, fmt)
+        ax.set_xlabel('theta (deg)')
+        ax.set_title(title, fontsize=9)
+        ax.legend(fontsize=7)
+
+    shear_field(axes[0], 'shear_field_',
+                'Sec. 4.3.1 small: lambda_s = 1.32, phi = 0.1, H along y')
+    field_direction(axes[1], 'field_direction_gamma0.1',
+                    'Sec. 4.3.2 small: alpha = 1, gamma* = 0.1')
     rows = read_ladder('bidisperse_alpha1')
     if rows:
         bars(axes[2], rows, 'value', 'M_theta', 'MD', 'o')
@@ -257,8 +269,23 @@ def plot_ladders(a):
         axes[2].plot([r['value'] for r in rows], [r['langevin_law'] for r in rows],
                      '+:', label='Langevin')
     axes[2].set_xlabel('phi_l')
-    axes[2].set_title('Sec. 4.2.2: phi = 0.07, alpha = 1')
+    axes[2].set_title('Sec. 4.2.2: phi = 0.07, alpha = 1', fontsize=9)
     axes[2].legend(fontsize=7)
+    shear_field(axes[3], 'large_shear_field_',
+                'Sec. 4.3.1 large: lambda_l = 5.41, phi_l = 0.1, N = 216')
+    field_direction(axes[4], 'large_field_direction_alpha4_gamma1',
+                    'Sec. 4.3.2 large: alpha = 4, gamma* = 1, N = 216')
+    ax = axes[5]
+    for phil, fmt in (('0', 'o'), ('0.035', 's'), ('0.07', '^')):
+        rows = read_ladder('bidisperse_phil%s_alpha' % phil)
+        if rows:
+            bars(ax, rows, 'value', 'M_theta', 'MD, phi_l = %s' % phil, fmt)
+            ax.plot([r['value'] for r in rows], [r['mmf2'] for r in rows],
+                    fmt[0] + '--', mfc='none', label='MMF2, phi_l = %s' % phil)
+    ax.set_xlabel('alpha')
+    ax.set_ylabel('M / M_sat')
+    ax.set_title('Fig. 4.3: phi = 0.07, N = 1000', fontsize=9)
+    ax.legend(fontsize=7)
     plt.tight_layout()
     plt.savefig(os.path.join(results, 'particles_ladders.png'), dpi=110)
 

@@ -472,7 +472,10 @@ namespace ferroslosh
     // goes into the checkpoint's state with the samples, so that the pair
     // is replaced in one rename (Checkpoint::write).
     const std::string restart = writer.directory() + "/lammps.restart.new";
-    command("write_restart " + restart);
+    // `noinit`: the system is initialised by the run just done; the init
+    // would repeat the kspace set-up (~1.5 s with pppm/dipole at N = 1000)
+    // that the segment's `pre yes` does anyway.
+    command("write_restart " + restart + " noinit");
     Archive shared;
     if (root)
       {

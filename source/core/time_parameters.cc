@@ -57,8 +57,8 @@ namespace ferroslosh
                       "uninterrupted run (a flow run: on the same number of "
                       "MPI ranks; a particle run: on any, continuing the "
                       "same stochastic process with fresh noise seeds); "
-                      "false: start afresh (the checkpoint is "
-                      "overwritten).");
+                      "false: start afresh (an existing checkpoint is "
+                      "discarded).");
     prm.declare_entry("Stop after step",
                       std::to_string(defaults.stop_after_step),
                       Patterns::Integer(0),

@@ -150,7 +150,8 @@ namespace ferroslosh
                                  point_output,
                                  log)
                      .run();
-    point.wall_time = wall_clock.wall_time();
+    point.wall_time =
+      wall_clock.wall_time() + point.result.wall_time_before_resume;
     // A point stopped after its restart (Checkpoint/Stop after step) stays
     // without point.csv: the next run continues it.
     if (point.result.stopped)
@@ -192,7 +193,15 @@ namespace ferroslosh
           point.value   = value;
           point.replica = r;
           if (!read_point(value, r, point))
-            pending.push_back(points.size());
+            {
+              // A stopped point's checkpoint must be its own: refused here,
+              // on every rank, rather than inside one group.
+              ParticleStudy::check_checkpoint(parameters.ladder_point(entry,
+                                                                      value,
+                                                                      r),
+                                              point_directory(value, r));
+              pending.push_back(points.size());
+            }
           points.push_back(point);
         }
 

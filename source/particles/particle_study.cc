@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -72,6 +73,100 @@ namespace ferroslosh
         }
     }
 
+    /**
+     * Everything that determines a particle run's trajectory and its
+     * measurements, as "<entry> = value" lines: a restart from a run that
+     * differs in any of them is refused, naming the entry.
+     */
+    std::string
+    fingerprint(const ParticleParameters &p)
+    {
+      std::ostringstream f;
+      f << std::setprecision(17);
+      const auto line = [&f](const char *entry, const auto &value) {
+        f << entry << " = " << value << '\n';
+      };
+      line("Number of particles", p.n_particles);
+      line("Volume fraction", p.volume_fraction);
+      line("Large particle volume fraction", p.large_volume_fraction);
+      line("Size ratio", p.size_ratio);
+      line("Dipolar coupling", p.dipolar_coupling);
+      line("Langevin parameter", p.langevin_parameter);
+      line("Field angle", p.field_angle);
+      line("Shear rate", p.shear_rate);
+      line("Translational friction", p.translational_friction);
+      line("Rotational friction", p.rotational_friction);
+      line("Large translational friction", p.large_translational_friction);
+      line("Large rotational friction", p.large_rotational_friction);
+      line("Temperature", p.temperature);
+      line("Time step", p.time_step);
+      line("Equilibration steps", p.equilibration_steps);
+      line("Sampling steps", p.sampling_steps);
+      line("Sample interval", p.sample_interval);
+      line("Number of blocks", p.n_blocks);
+      line("Cluster interval", p.cluster_interval);
+      line("Snapshot interval", p.snapshot_interval);
+      line("Random seed", p.random_seed);
+      line("Dipolar solver", p.dipolar_solver);
+      line("Solver accuracy", p.solver_accuracy);
+      line("Real-space cutoff", p.real_space_cutoff);
+      line("Vorticity torque", p.vorticity_torque ? "true" : "false");
+      return f.str();
+    }
+
+    /**
+     * Read the checkpoint in `directory` (on every rank) and check that it
+     * belongs to the run of `p`; false if there is none or `p` does not
+     * resume.
+     */
+    bool
+    read_particle_checkpoint(const ParticleParameters &p,
+                             const std::string        &directory,
+                             Archive                  &shared)
+    {
+      if (!p.resume || !Checkpoint::read_shared(directory, shared))
+        return false;
+      const std::string written  = shared.get_string(),
+                        expected = fingerprint(p);
+      if (written == expected)
+        return true;
+      std::istringstream a(written), b(expected);
+      std::string        there, here;
+      while (std::getline(a, there) && std::getline(b, here) && there == here)
+        ;
+      // The value of an "<entry> = value" line, numbers in 12 digits.
+      const auto value = [](const std::string &line) {
+        const auto        equals = line.find(" = ");
+        const std::string text =
+          equals == std::string::npos ? line : line.substr(equals + 3);
+        char        *end    = nullptr;
+        const double number = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0')
+          return text;
+        std::ostringstream short_form;
+        short_form << std::setprecision(12) << number;
+        return short_form.str();
+      };
+      const std::string entry = here.substr(0, here.find(" = "));
+      throw InputError("The checkpoint in <" + directory +
+                       "/checkpoint> belongs to another particle run: "
+                       "<Particles/" +
+                       entry + "> was " + value(there) + " there and is " +
+                       value(here) +
+                       " here. Remove the folder, or set <Checkpoint/"
+                       "Resume> = false, to start afresh.");
+    }
+
+    /** Throw `message` on every rank if `ok` is false on any. */
+    void
+    require_on_all_ranks(const MPI_Comm     communicator,
+                         const bool         ok,
+                         const std::string &message)
+    {
+      if (Utilities::MPI::min(ok ? 1 : 0, communicator) == 0)
+        AssertThrow(false, ExcMessage(message));
+    }
+
     ParticleStudy::Estimate
     block_estimate(const std::vector<double> &blocks)
     {
@@ -128,12 +223,12 @@ namespace ferroslosh
     set_up_interactions();
     void
     begin_segment(const uint64_t first_step);
-    std::string
-    fingerprint() const;
     void
     save_checkpoint(const double elapsed);
     bool
     load_checkpoint();
+    void
+    read_restart(const std::string &file);
     void
     run_steps(const unsigned int n_steps);
     void
@@ -163,7 +258,7 @@ namespace ferroslosh
     RotationalBath           bath;
     uint64_t                 step           = 0;
     uint64_t                 total_steps    = 0;
-    uint64_t                 run_start      = 0; // first step of this process
+    uint64_t                 run_start      = 0; // first step of the segment
     bool                     fixes_defined  = false;
     double                   wall_before    = 0; // of the pieces before
     bool                     first_run      = true;
@@ -355,13 +450,13 @@ namespace ferroslosh
   ParticleStudy::Implementation::begin_segment(const uint64_t first_step)
   {
     // The run is a chain of segments that begin at step 0 and at every
-    // restart. Each segment defines every fix afresh, seeds the noise from
-    // the step it starts at (LAMMPS' generator states are not in its
-    // restart file) and starts LAMMPS' run at that step with its full
-    // set-up. A run resumed from the restart of a step thus repeats what
-    // the uninterrupted run did there, to the bit on one rank (on several,
-    // read_restart may order the atoms differently: the same process, a
-    // different path).
+    // restart, from the restart file (save_checkpoint()). Each segment
+    // defines every fix afresh, seeds the noise from the step it starts at
+    // (LAMMPS' generator states are not in its restart file) and starts
+    // LAMMPS' run at that step with its full set-up. A run resumed from the
+    // restart of a step thus repeats the uninterrupted run to the bit on
+    // the same number of ranks; on another number it continues the same
+    // stochastic process on another path.
     const bool   sheared = p.shear_rate > 0;
     const double T       = p.temperature;
     const auto   num     = [](const double x) { return number_to_string(x); };
@@ -375,10 +470,11 @@ namespace ferroslosh
         if (sheared)
           command("unfix shear");
       }
-    // The seed of LAMMPS' generator: positive and at most 9e8; at step 0
-    // the one of the runs before restarts existed.
+    // The seed of LAMMPS' generator: positive and at most 9e8 after LAMMPS
+    // adds the rank to it; at step 0 the one of the runs before restarts
+    // existed.
     const uint64_t translational_seed =
-      1 + (p.random_seed + 97ull * first_step) % 900000000ull;
+      1 + (p.random_seed + 97ull * first_step) % (900000000ull - 65536);
 
     command("fix integrate all nve/sphere update dipole");
     // Translational bath: Gamma_T = M / (damp ratio_type) in LAMMPS.
@@ -442,29 +538,6 @@ namespace ferroslosh
 
 
 
-  std::string
-  ParticleStudy::Implementation::fingerprint() const
-  {
-    // Everything that determines the trajectory and the measurements; a
-    // restart from a run that differs in any of these is refused.
-    std::ostringstream f;
-    f << std::setprecision(17) << p.n_particles << ' ' << p.n_large << ' '
-      << p.volume_fraction << ' ' << p.large_volume_fraction << ' '
-      << p.size_ratio << ' ' << p.dipolar_coupling << ' '
-      << p.langevin_parameter << ' ' << p.field_angle << ' ' << p.shear_rate
-      << ' ' << p.translational_friction << ' ' << p.rotational_friction << ' '
-      << p.large_translational_friction << ' ' << p.large_rotational_friction
-      << ' ' << p.temperature << ' ' << p.time_step << ' '
-      << p.equilibration_steps << ' ' << p.sampling_steps << ' '
-      << p.sample_interval << ' ' << p.n_blocks << ' ' << p.cluster_interval
-      << ' ' << p.snapshot_interval << ' ' << p.random_seed << ' '
-      << p.dipolar_solver << ' ' << p.solver_accuracy << ' '
-      << p.real_space_cutoff << ' ' << p.vorticity_torque;
-    return f.str();
-  }
-
-
-
   void
   ParticleStudy::Implementation::save_checkpoint(const double elapsed)
   {
@@ -474,17 +547,22 @@ namespace ferroslosh
     const std::string restart = writer.directory() + "/lammps.restart.new";
     // `noinit`: the system is initialised by the run just done; the init
     // would repeat the kspace set-up (~1.5 s with pppm/dipole at N = 1000)
-    // that the segment's `pre yes` does anyway.
+    // that the segment's `pre yes` does anyway. It also skips the wrapping
+    // of the atoms into the box: read_restart remaps them.
     command("write_restart " + restart + " noinit");
-    Archive shared;
+    Archive            shared;
+    std::ostringstream bytes;
     if (root)
       {
-        std::ifstream      in(restart, std::ios::binary);
-        std::ostringstream bytes;
+        std::ifstream in(restart, std::ios::binary);
         bytes << in.rdbuf();
-        AssertThrow(in && !bytes.str().empty(),
-                    ExcMessage("LAMMPS did not write its restart file <" +
-                               restart + "> (see log.lammps)."));
+      }
+    require_on_all_ranks(mpi_communicator,
+                         !root || !bytes.str().empty(),
+                         "LAMMPS did not write its restart file <" + restart +
+                           "> (see log.lammps).");
+    if (root)
+      {
         const auto flatten = [](const auto &rows) {
           std::vector<double> flat;
           for (const auto &row : rows)
@@ -498,7 +576,7 @@ namespace ferroslosh
             snapshot_times.push_back(time);
             snapshot_files += file + '\n';
           }
-        shared.put(fingerprint())
+        shared.put(fingerprint(p))
           .put(std::uint64_t(step))
           .put(elapsed)
           .put(wall_equilibration)
@@ -515,15 +593,21 @@ namespace ferroslosh
           .put(bytes.str());
       }
     Checkpoint::write(mpi_communicator, writer.directory(), shared, Archive());
-    // A new segment, as a run resumed from here begins one (write_restart
-    // may also move atoms between ranks: LAMMPS needs its full set-up).
+    // The next segment starts from the restart file just written, exactly
+    // as a run resumed from it does: read_restart maps the atoms into the
+    // box (through the box coordinates of a tilted box, which changes the
+    // last bits) and orders them; from the same state with the same seeds
+    // the two runs are then one on the same number of ranks.
+    command("clear");
+    read_restart(restart);
     begin_segment(step);
     if (root)
-      std::filesystem::remove(restart);
-    if (root)
-      out << "  restart written at step " << step
-          << " (t* = " << fixed(step * p.time_step, 3) << ") to "
-          << writer.directory() << "/checkpoint/" << std::endl;
+      {
+        std::filesystem::remove(restart);
+        out << "  restart written at step " << step
+            << " (t* = " << fixed(step * p.time_step, 3) << ") to "
+            << writer.directory() << "/checkpoint/" << std::endl;
+      }
   }
 
 
@@ -532,24 +616,22 @@ namespace ferroslosh
   ParticleStudy::Implementation::load_checkpoint()
   {
     Archive shared;
-    if (!p.resume || !Checkpoint::read_shared(writer.directory(), shared))
+    if (!read_particle_checkpoint(p, writer.directory(), shared))
       return false;
     const std::string folder = writer.directory() + "/checkpoint";
-    if (shared.get_string() != fingerprint())
-      throw InputError(
-        "The checkpoint in <" + folder +
-        "> belongs to another particle run (an entry of <Particles> "
-        "differs); remove the folder, or set <Checkpoint/Resume> = false, "
-        "to start afresh.");
+    const std::string corrupt =
+      "The checkpoint in <" + folder +
+      "> is incomplete or from another version of ferroslosh; remove the "
+      "folder, or set <Checkpoint/Resume> = false, to start afresh.";
     step                 = shared.get_integer();
     wall_before          = shared.get_double();
     wall_equilibration   = shared.get_double();
     wall_analysis        = shared.get_double();
-    const auto unflatten = [](const std::vector<double> &flat, auto &rows) {
+    const auto unflatten = [&corrupt](const std::vector<double> &flat,
+                                      auto                      &rows) {
       using Row = typename std::decay_t<decltype(rows)>::value_type;
       const std::size_t width = std::tuple_size<Row>::value;
-      AssertThrow(flat.size() % width == 0,
-                  ExcMessage("A corrupt particle checkpoint."));
+      AssertThrow(flat.size() % width == 0, ExcMessage(corrupt));
       rows.resize(flat.size() / width);
       for (std::size_t r = 0; r < rows.size(); ++r)
         std::copy_n(flat.begin() + r * width, width, rows[r].begin());
@@ -558,7 +640,7 @@ namespace ferroslosh
     const std::vector<double> velocity = shared.get_vector(),
                               count    = shared.get_vector();
     AssertThrow(velocity.size() == n_bins && count.size() == n_bins,
-                ExcMessage("A corrupt particle checkpoint."));
+                ExcMessage(corrupt));
     std::copy(velocity.begin(), velocity.end(), bin_velocity.begin());
     std::copy(count.begin(), count.end(), bin_count.begin());
     unflatten(shared.get_vector(), cluster_rows);
@@ -569,8 +651,7 @@ namespace ferroslosh
     std::istringstream        names(shared.get_string());
     for (std::string name; std::getline(names, name);)
       files.push_back(name);
-    AssertThrow(times.size() == files.size(),
-                ExcMessage("A corrupt particle checkpoint."));
+    AssertThrow(times.size() == files.size(), ExcMessage(corrupt));
     snapshot_records.clear();
     for (std::size_t i = 0; i < times.size(); ++i)
       snapshot_records.emplace_back(times[i], files[i]);
@@ -580,23 +661,41 @@ namespace ferroslosh
     // LAMMPS reads the restart file from its first rank.
     const std::string restart = writer.directory() + "/lammps.restart.resume";
     const std::string bytes   = shared.get_string();
+    bool              written = true;
     if (root)
       {
         std::ofstream f(restart, std::ios::binary);
         f.write(bytes.data(), bytes.size());
-        AssertThrow(f, ExcMessage("Could not write <" + restart + ">."));
+        written = static_cast<bool>(f);
       }
-    MPI_Barrier(mpi_communicator);
-    command("atom_modify map array");
-    command("read_restart " + restart);
-    MPI_Barrier(mpi_communicator);
+    require_on_all_ranks(mpi_communicator,
+                         written,
+                         "Could not write <" + restart + ">.");
+    read_restart(restart);
     if (root)
-      std::filesystem::remove(restart);
-    if (root)
-      out << "Resumed from the restart of step " << step
-          << " (t* = " << fixed(step * p.time_step, 3) << ", " << samples.size()
-          << " samples) in " << folder << "/" << std::endl;
+      {
+        std::filesystem::remove(restart);
+        out << "Resumed from the restart of step " << step
+            << " (t* = " << fixed(step * p.time_step, 3) << ", "
+            << samples.size() << " samples) in " << folder << "/" << std::endl;
+      }
     return true;
+  }
+
+
+
+  void
+  ParticleStudy::Implementation::read_restart(const std::string &file)
+  {
+    // Into an empty LAMMPS (a new process, or after `clear`): the box and
+    // the atoms; then the interactions, and the fixes of the next segment.
+    command("atom_modify map array");
+    // `remap`: the restart was written without wrapping the atoms that
+    // left the box since the last reneighbouring (write_restart noinit).
+    command("read_restart " + file + " remap");
+    MPI_Barrier(mpi_communicator);
+    fixes_defined = false;
+    set_up_interactions();
   }
 
 
@@ -604,10 +703,10 @@ namespace ferroslosh
   void
   ParticleStudy::Implementation::run_steps(const unsigned int n_steps)
   {
-    // One run from this process' first step (0, or the step of the restart
-    // it resumed from) to the end, in pieces: `start/stop` keep fix
-    // deform's strain continuous (it shears the box it finds at `start`),
-    // and `pre yes` on the first piece initialises every fix
+    // One run from the segment's first step (0, or the step of its
+    // restart) to the end, in pieces: `start/stop` keep fix deform's strain
+    // continuous (it shears the box it finds at `start`), and `pre yes` on
+    // the segment's first piece initialises every fix
     // (doc/particles_research.md).
     std::ostringstream c;
     c << "run " << n_steps << " start " << run_start << " stop " << total_steps
@@ -765,8 +864,10 @@ namespace ferroslosh
     // VTK XML polydata: one vertex per particle; ParaView's Glyph filter
     // shows the dipoles as arrows and the diameters as sphere sizes.
     const unsigned int n = x.size();
+    // All digits: the snapshot is the exact state (the restart test
+    // compares them).
     std::ostringstream f;
-    f << std::setprecision(8);
+    f << std::setprecision(17);
     f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" "
          "version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
       << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
@@ -1078,16 +1179,17 @@ namespace ferroslosh
           << (output.write_graphics ? ", particles.pvd" : "") << std::endl;
 
     Result result;
-    result.m_x             = mx;
-    result.m_y             = my;
-    result.m_theta         = m_theta;
-    result.m_perpendicular = m_perp;
-    result.m_magnitude     = m_abs;
-    result.spin            = spin;
-    result.cluster_size    = cluster_size;
-    result.langevin_law    = langevin_law;
-    result.mmf2            = mmf2;
-    result.ms_per_step     = 1e3 * (wall_equilibration + wall_sampling) /
+    result.m_x                     = mx;
+    result.m_y                     = my;
+    result.m_theta                 = m_theta;
+    result.m_perpendicular         = m_perp;
+    result.m_magnitude             = m_abs;
+    result.spin                    = spin;
+    result.cluster_size            = cluster_size;
+    result.langevin_law            = langevin_law;
+    result.mmf2                    = mmf2;
+    result.wall_time_before_resume = wall_before;
+    result.ms_per_step = 1e3 * (wall_equilibration + wall_sampling) /
                          std::max<uint64_t>(total_steps, 1);
     return result;
   }
@@ -1110,6 +1212,16 @@ namespace ferroslosh
 
 
   ParticleStudy::~ParticleStudy() = default;
+
+
+
+  void
+  ParticleStudy::check_checkpoint(const ParticleParameters &p,
+                                  const std::string        &directory)
+  {
+    Archive shared;
+    read_particle_checkpoint(p, directory, shared);
+  }
 
 
 
@@ -1158,8 +1270,10 @@ namespace ferroslosh
       Checkpoint::remove(s.mpi_communicator, s.writer.directory());
     const bool resumed = s.load_checkpoint();
     if (!resumed)
-      s.create_system();
-    s.set_up_interactions();
+      {
+        s.create_system();
+        s.set_up_interactions();
+      }
     s.begin_segment(s.step);
     if (!resumed)
       {

@@ -4,13 +4,17 @@
 # - Ideal dipoles in shear (N = 216, 2000 + 20000 steps, a restart every 4000):
 #   the run stopped after the restart of step 12000 (<Checkpoint/Stop after
 #   step>, as a killed batch job) and run again resumes there, removes its
-#   checkpoint and writes magnetization.csv, clusters.csv and
-#   velocity_profile.csv equal to the bit to the uninterrupted run's with the
-#   same interval (every restart begins a segment with its own seeds, so the
-#   resumed run repeats it exactly on one rank).
+#   checkpoint and writes magnetization.csv, clusters.csv,
+#   velocity_profile.csv and the final snapshot (positions, dipoles and
+#   velocities to 17 digits) equal to the uninterrupted run's with the same
+#   interval (every restart begins a segment from the restart file with its
+#   own seeds, so the resumed run repeats it exactly).
+# - The same without shear (orthogonal box: atoms that left the box since
+#   the last reneighbouring are remapped by read_restart).
 # - The same with the dipolar sums (ewald/disp, lambda = 1.32, sheared
 #   triclinic box with flips): the long-range solver and fix deform continue
 #   exactly.
+# - The same on 2 ranks (stopped and resumed on 2).
 # - A 1-rank restart resumed on 2 ranks: the same process on another path;
 #   M_x, M_y, the spin and the streaming profile stay within 3 standard
 #   errors of the linear response and of gamma.
@@ -36,6 +40,7 @@ subsection Particles
 end
 subsection Output
   set Output directory = $work/$1
+  set Write graphics   = true
 end
 $2
 PRM
@@ -63,8 +68,8 @@ check() { # description, command...
   if "$@" > check.log 2>&1; then echo "ok   $what"; else echo "FAIL $what"; cat check.log; fail=1; fi
 }
 same_files() { # dir1 dir2
-  for f in magnetization clusters velocity_profile; do
-    cmp "$1/$f.csv" "$2/$f.csv" || return 1
+  for f in magnetization.csv clusters.csv velocity_profile.csv particles-0001.vtp; do
+    cmp "$1/$f" "$2/$f" || return 1
   done
 }
 mpirun2=($mpiexec --allow-run-as-root --oversubscribe -np 2)
@@ -82,6 +87,20 @@ check "resumes at step 12000 with its 1000 samples" grep -q "Resumed from the re
 check "the finished run removed its checkpoint" bash -c "[ ! -e part/checkpoint ] && [ -f part/summary.json ]"
 check "the resumed run's samples equal the uninterrupted run's" same_files full part
 
+# Without shear.
+unsheared="subsection Particles
+  set Shear rate = 0
+end"
+scene ufull "$unsheared
+$every"
+scene upart "$unsheared
+$stop"
+"$harvester" ufull.prm > ufull.log 2>&1 || { echo "FAIL uninterrupted unsheared run"; cat ufull.log; exit 1; }
+"$harvester" upart.prm > ustop.log 2>&1
+"$harvester" upart.prm > uresume.log 2>&1
+check "unsheared: resumes at step 12000" grep -q "Resumed from the restart of step 12000" uresume.log
+check "unsheared: the resumed run's samples and state equal the uninterrupted run's" same_files ufull upart
+
 # The dipolar sums in the sheared box.
 scene dfull "$dipolar
 end"
@@ -93,6 +112,15 @@ end"
 "$harvester" dpart.prm > dresume.log 2>&1
 check "dipolar: resumes at step 1000" grep -q "Resumed from the restart of step 1000" dresume.log
 check "dipolar: the resumed run's samples equal the uninterrupted run's" same_files dfull dpart
+
+# Two ranks, stopped and resumed on two.
+scene full2 "$every"
+scene part2 "$stop"
+"${mpirun2[@]}" "$harvester" full2.prm > full2.log 2>&1 || { echo "FAIL uninterrupted 2-rank run"; cat full2.log; exit 1; }
+"${mpirun2[@]}" "$harvester" part2.prm > stop2.log 2>&1
+"${mpirun2[@]}" "$harvester" part2.prm > resume2.log 2>&1
+check "2 ranks: resumes at step 12000" grep -q "Resumed from the restart of step 12000" resume2.log
+check "2 ranks: the resumed run's samples and state equal the uninterrupted run's" same_files full2 part2
 
 # One rank's restart resumed on two.
 scene wide "$stop"
@@ -114,7 +142,7 @@ PRM
 "$harvester" other.prm > other.log 2>&1
 status=$?
 check "a checkpoint of another run is refused (exit 1)" \
-  bash -c "[ $status -eq 1 ] && grep -q 'belongs to another particle run' other.log && [ ! -e other/summary.json ]"
+  bash -c "[ $status -eq 1 ] && grep -q 'belongs to another particle run: <Particles/Langevin parameter> was 0.25 there and is 0.3 here' other.log && [ ! -e other/summary.json ]"
 scene fresh "$stop"
 "$harvester" fresh.prm > fresh_stop.log 2>&1
 cat > fresh2.prm <<PRM

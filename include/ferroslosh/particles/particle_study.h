@@ -79,7 +79,18 @@ namespace ferroslosh
        * it.
        */
       bool stopped = false;
+      /** The wall time of the earlier pieces of a resumed run (s). */
+      double wall_time_before_resume = 0;
     };
+
+    /**
+     * Check, on every rank, that a checkpoint in `directory` (if `p`
+     * resumes) belongs to the run of `p`: an InputError naming the first
+     * entry that differs if not. The run does it itself; a ladder checks
+     * all its points before the first starts.
+     */
+    static void
+    check_checkpoint(const ParticleParameters &p, const std::string &directory);
 
     /**
      * Run the study, write its files and return its figures. With

@@ -40,6 +40,10 @@ add_test(NAME scripts/checkpoint_resume
   COMMAND bash ${_scripts}/checkpoint_resume.sh $<TARGET_FILE:harvester>
           ${CMAKE_CURRENT_SOURCE_DIR}/harvester/harvester_config1_01.prm
           ${DEAL_II_MPIEXEC})
+add_test(NAME scripts/free_oscillation
+  COMMAND bash ${_scripts}/free_oscillation.sh $<TARGET_FILE:harvester>
+          ${CMAKE_SOURCE_DIR}/prm/free_oscillation.prm
+          ${CMAKE_SOURCE_DIR}/benchmarks/sloshing/frequency.py)
 add_test(NAME scripts/hdf5_readback
   COMMAND ${PYTHON_WITH_VTK} ${_scripts}/hdf5_readback.py
           $<TARGET_FILE:harvester>
@@ -51,7 +55,7 @@ add_test(NAME scripts/particles_restart
           ${DEAL_II_MPIEXEC})
 set_tests_properties(scripts/bad_input_exit_status scripts/vtu_readback
   scripts/sweep_resume scripts/checkpoint_resume scripts/hdf5_readback
-  scripts/particles_restart
+  scripts/particles_restart scripts/free_oscillation
   scripts/interface_vtu_readback
   scripts/magnet_pair_serial_vs_mpi PROPERTIES
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

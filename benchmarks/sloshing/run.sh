@@ -50,7 +50,7 @@ elif scene == "free_oscillation":
     r = subprocess.run([sys.executable, os.path.join(here, "frequency.py"),
                         os.path.join(out, "probes.csv")], capture_output=True,
                        text=True).stdout.split()
-    name, value = "frequency_Hz", float(r[-2])
+    name, value = "frequency_Hz", float(r[2])
 elif scene == "laplace_droplet":
     name, value = "spurious_velocity", s["max_velocity"] * 0.8 ** 0.5
 else:

@@ -249,7 +249,13 @@ namespace ferroslosh
     double       time = 0, max_volume_error = 0, f_min = 1, f_max = 0;
     double       max_velocity_run = 0;
     unsigned int step             = 0;
-    const auto   track            = [&]() {
+    // The last step's vertex velocities and step, for the extrapolated
+    // advection velocity (Flow/Interface velocity).
+    std::vector<Tensor<1, dim>> previous_velocity;
+    double                      previous_step = 0;
+    const bool                  extrapolate =
+      parameters.flow.interface_velocity == "extrapolated";
+    const auto track = [&]() {
       if (!has_interface)
         {
           f_min = f_max = 1;
@@ -344,8 +350,16 @@ namespace ferroslosh
         segment_records << t << ' ' << file << '\n';
       shared.put(segment_records.str());
       if (has_interface)
-        shared.put(interface->get_volume_fractions())
-          .put(std::uint64_t(interface->n_advances()));
+        {
+          std::vector<double> velocity;
+          for (const auto &v : previous_velocity)
+            for (unsigned int d = 0; d < dim; ++d)
+              velocity.push_back(v[d]);
+          shared.put(interface->get_volume_fractions())
+            .put(std::uint64_t(interface->n_advances()))
+            .put(previous_step)
+            .put(velocity);
+        }
       local.put(sloshing->get_state());
       if (magnetic)
         {
@@ -403,6 +417,12 @@ namespace ferroslosh
             {
               interface->set_volume_fractions(shared.get_vector());
               interface->set_n_advances(shared.get_integer());
+              previous_step       = shared.get_double();
+              const auto velocity = shared.get_vector();
+              previous_velocity.resize(velocity.size() / dim);
+              for (unsigned int k = 0; k < previous_velocity.size(); ++k)
+                for (unsigned int d = 0; d < dim; ++d)
+                  previous_velocity[k][d] = velocity[dim * k + d];
             }
           sloshing->set_state(local.get_vector());
           if (magnetic)
@@ -481,11 +501,26 @@ namespace ferroslosh
                                "undamped modes."));
 
         // Fig. 2.10: the interface moves with the last velocity, then the
-        // surface tension of the new interface, then the flow.
+        // surface tension of the new interface, then the flow. With the
+        // last velocity alone the explicit kinematic update feeds energy
+        // into the surface waves (growth dt omega^2 / 4 per unit time,
+        // 0.06 1/s for the harvester tank at dt = 2e-3 s); extrapolated to
+        // the step's midpoint, u_n + dt/2 (u_n - u_{n-1}) / dt_{n-1}, it
+        // is second order and the growth drops to dt^3 terms.
         if (has_interface)
           {
             TimerOutput::Scope scope(timer, "interface: advection");
-            transfer_velocity_to_interface<dim>(tank, vertex_velocity, faces);
+            if (extrapolate && previous_step > 0)
+              {
+                auto         midpoint = vertex_velocity;
+                const double weight   = 0.5 * dt / previous_step;
+                for (unsigned int k = 0; k < midpoint.size(); ++k)
+                  midpoint[k] +=
+                    weight * (vertex_velocity[k] - previous_velocity[k]);
+                transfer_velocity_to_interface<dim>(tank, midpoint, faces);
+              }
+            else
+              transfer_velocity_to_interface<dim>(tank, vertex_velocity, faces);
             interface->make_divergence_free(faces);
             AssertThrow(interface->courant_number(faces,
                                                   dt,
@@ -537,6 +572,8 @@ namespace ferroslosh
         }
         time += dt;
         ++step;
+        previous_velocity = vertex_velocity;
+        previous_step     = dt;
         track();
         record_probes(time);
         const double current = sloshing->max_velocity();

@@ -54,14 +54,19 @@ namespace ferroslosh
                       "earlier Jacobian, refactorised when GMRES needs more "
                       "than 8 iterations), direct (Trilinos Amesos KLU every "
                       "correction) or gmres (ILU(2)-preconditioned).");
-    prm.declare_entry("Boundary conditions",
-                      defaults.boundary_conditions,
-                      Patterns::Selection(
-                        "no-slip|periodic x, slip y|periodic x, no-slip y"),
-                      "no-slip: all walls (Eq. 2.23); periodic x, slip y: "
-                      "periodic in x, no penetration at the top and bottom "
-                      "(capillary wave); periodic x, no-slip y: a channel "
-                      "(Poiseuille). Periodic scenes are flow only for now.");
+    prm.declare_entry(
+      "Boundary conditions",
+      defaults.boundary_conditions,
+      Patterns::Selection(
+        "no-slip|slip|periodic x, slip y|periodic x, no-slip y"),
+      "no-slip: all walls (Eq. 2.23); slip: no penetration "
+      "at every wall, the tangential velocity free (an "
+      "inviscid liquid's walls: no boundary layer, which a "
+      "coarse mesh would smear over its first cells); "
+      "periodic x, slip y: "
+      "periodic in x, no penetration at the top and bottom "
+      "(capillary wave); periodic x, no-slip y: a channel "
+      "(Poiseuille). Periodic scenes are flow only for now.");
     prm.declare_entry("Body acceleration",
                       defaults.body_acceleration,
                       Patterns::Anything(),
@@ -84,6 +89,18 @@ namespace ferroslosh
                       "with the density of the same bilinear H(f) "
                       "(doc/sloshing.md). "
                       "Scenes without an interface always use volume.");
+    prm.declare_entry(
+      "Interface velocity",
+      defaults.interface_velocity,
+      Patterns::Selection("extrapolated|last"),
+      "The velocity the VOF interface moves with over a step (Fig. 2.10 "
+      "advects it before the flow step): last: the last step's u_n, a "
+      "first-order kinematic update that feeds energy into surface waves "
+      "(an amplitude growth of dt omega^2 / 4 per second, e.g. 0.06 1/s for "
+      "the harvester tank at dt = 2e-3 s, which only the damping of a "
+      "coarse no-slip wall hides); extrapolated: u_n + (dt_n / 2)(u_n - "
+      "u_{n-1}) / dt_{n-1}, the midpoint velocity to second order "
+      "(doc/sloshing.md).");
     prm.declare_entry("Reference solution",
                       defaults.reference_solution,
                       Patterns::Selection(
@@ -151,6 +168,7 @@ namespace ferroslosh
     body_acceleration     = prm.get("Body acceleration");
     gravity               = prm.get_double("Gravity");
     body_force_form       = prm.get("Body force form");
+    interface_velocity    = prm.get("Interface velocity");
     probes                = prm.get("Probe positions");
     reference_solution    = prm.get("Reference solution");
     prm.leave_subsection();
@@ -276,7 +294,7 @@ namespace ferroslosh
   bool
   SloshingParameters::periodic_x() const
   {
-    return boundary_conditions != "no-slip";
+    return boundary_conditions.rfind("periodic x", 0) == 0;
   }
 
 

@@ -75,8 +75,9 @@ namespace ferroslosh
       },
       mpi_communicator);
 
-    // (2.23): no-slip walls. The constraints hold for the Newton increments
-    // (the acceleration and the pressure change), so they are homogeneous.
+    // (2.23): no-slip walls (or slip). The constraints hold for the Newton
+    // increments (the acceleration and the pressure change), so they are
+    // homogeneous.
     constraints.clear();
     constraints.reinit(locally_relevant_dofs);
     DoFTools::make_hanging_node_constraints(dof_handler, constraints);
@@ -104,12 +105,19 @@ namespace ferroslosh
       }
     else
       for (const auto id : triangulation.get_boundary_ids())
-        VectorTools::interpolate_boundary_values(dof_handler,
-                                                 id,
-                                                 Functions::ZeroFunction<dim>(
-                                                   dim + 1),
-                                                 constraints,
-                                                 fe.component_mask(velocities));
+        {
+          // Slip: on the walls 2d, 2d + 1 of the colorized tank only the
+          // normal component d is held.
+          const FEValuesExtractors::Scalar normal_velocity(id / 2);
+          VectorTools::interpolate_boundary_values(
+            dof_handler,
+            id,
+            Functions::ZeroFunction<dim>(dim + 1),
+            constraints,
+            parameters.boundary_conditions == "slip" ?
+              fe.component_mask(normal_velocity) :
+              fe.component_mask(velocities));
+        }
     if (locally_relevant_dofs.is_element(pinned))
       constraints.add_line(pinned);
     constraints.close();

@@ -22,7 +22,8 @@ namespace ferroslosh
     /** lagged direct (GMRES with an earlier step's KLU factorisation),
      * direct (Amesos KLU) or gmres (ILU(2) preconditioned). */
     std::string linear_solver = "gmres";
-    /** no-slip, or periodic x with slip or no-slip walls in y. */
+    /** no-slip, slip (no penetration) at every wall, or periodic x with
+     * slip or no-slip walls in y. */
     std::string boundary_conditions = "no-slip";
     /** A constant body acceleration (m/s^2) added to gravity. */
     std::string body_acceleration = "0, 0";
@@ -34,6 +35,10 @@ namespace ferroslosh
      * grad H, balanced by the pressure like the surface tension, and
      * the inertia with the density of the bilinear H(f)). */
     std::string body_force_form = "interface";
+    /** The velocity the interface is advected with over a step: last
+     * (u_n, Fig. 2.10) or extrapolated (to the step's midpoint from u_n
+     * and u_{n-1}). */
+    std::string interface_velocity = "extrapolated";
     /** none, linear sloshing (LinearSloshing, elevation_error_rms_rel)
      * or capillary wave (CapillaryWave, amplitude_error_rms_rel): the
      * first probe against the analytical solution. */

@@ -370,7 +370,7 @@ dimensions      [0 1 -1 0 0 0 0];
 internalField   uniform (0 0 0);
 boundaryField
 {
-    walls        { type noSlip; }
+    walls        { type slip; }
     frontAndBack { type empty; }
 }
 """, "volVectorField")

@@ -6,7 +6,7 @@
 #
 #   benchmarks/sloshing/run.sh [build] [quick|full]
 #
-# quick (default, about 30 minutes on one free core): the coarse levels
+# quick (default, about 1.5 h on one free core): the coarse levels
 # that fit a session; full adds the finest level of each ladder (100 x 80
 # Faltinsen over 10 s alone takes about 40 minutes, the 128^2 capillary
 # wave about 30).
@@ -73,17 +73,20 @@ mkdir -p "$here/../results"
   set Physics = flow, interface, surface tension
 end"
   for n in 25x20 50x40; do run faltinsen ${n%x*} ${n#*x} 2e-3 10; done
-  run faltinsen 50 40 1e-3 10
-  run faltinsen 50 40 4e-3 10
+  run faltinsen 50 40 1e-3 4
+  run faltinsen 50 40 2e-3 4
+  run faltinsen 50 40 4e-3 4
+  for n in 25x20 50x40; do run faltinsen_light_gas ${n%x*} ${n#*x} 2e-3 10; done
   if [ "$mode" = full ]; then
     run hydrostatic 80 80 5e-3 2
     run laplace_droplet 64 64 0.01 2
     run capillary_wave 128 128 0.01 25
-    run free_oscillation 80 80 1e-3 3
-    run free_oscillation 80 80 1e-3 3 "subsection Scene
+    run free_oscillation 80 80 2e-3 3
+    run free_oscillation 80 80 2e-3 3 "subsection Scene
   set Physics = flow, interface, surface tension
 end"
     run faltinsen 100 80 2e-3 10
+    run faltinsen_light_gas 100 80 2e-3 10
     run large_sloshing 57 35 2e-3 10
     run large_sloshing 114 70 2e-3 10
   fi

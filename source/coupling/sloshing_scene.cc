@@ -326,7 +326,9 @@ namespace ferroslosh
                 << end_time << ", frequency "
                 << parameters.flow.excitation_frequency << ", amplitude "
                 << parameters.flow.excitation_amplitude << ", Courant "
-                << tp.courant_number << " (" << tp.courant_velocity << ")";
+                << tp.courant_number << " (" << tp.courant_velocity
+                << "), interface velocity "
+                << parameters.flow.interface_velocity;
     const auto save_checkpoint = [&]() {
       TimerOutput::Scope scope(timer, "checkpoint");
       Archive            shared, local;

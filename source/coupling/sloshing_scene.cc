@@ -594,6 +594,10 @@ namespace ferroslosh
                   << std::setprecision(1) << max_volume_error
                   << std::defaultfloat << std::endl;
             next_report += 0.1 * end_time;
+            // The record so far, so that a long run stopped from outside
+            // keeps it (summary.json is written only at the end).
+            if (!probes.empty() && time < end_time * (1 - 1e-12))
+              writer.write_text_file("probes.csv", probe_csv.str());
           }
         if (graphics && tp.output_interval > 0 &&
             step % tp.output_interval == 0 && time < end_time)

@@ -20,6 +20,7 @@
 
 #include <deal.II/numerics/vector_tools.h>
 
+#include <Ifpack_Preconditioner.h>
 #include <cmath>
 #include <limits>
 
@@ -550,6 +551,30 @@ namespace ferroslosh
     TrilinosWrappers::SparseMatrix matrix;
     SolverControl                  control;
     TrilinosWrappers::SolverDirect solver;
+    /** The ILU(2) of the gmres solver. Its fill pattern depends only on
+     * the sparsity pattern, which never changes: it is built once and
+     * only the numerical factorisation is redone for each correction. */
+    TrilinosWrappers::PreconditionILU ilu;
+    bool                              ilu_pattern_valid = false;
+
+    /** The ILU(2) of the current values of @p jacobian (the same matrix
+     * object at every call). */
+    void
+    refactorize_ilu(const TrilinosWrappers::SparseMatrix &jacobian)
+    {
+      if (!ilu_pattern_valid)
+        {
+          ilu.initialize(jacobian,
+                         TrilinosWrappers::PreconditionILU::AdditionalData(2));
+          ilu_pattern_valid = true;
+          return;
+        }
+      auto &ifpack =
+        dynamic_cast<Ifpack_Preconditioner &>(ilu.trilinos_operator());
+      AssertThrow(ifpack.Compute() == 0,
+                  ExcMessage("The ILU factorisation of the flow Jacobian "
+                             "failed."));
+    }
 
     void
     factorize(const TrilinosWrappers::SparseMatrix &jacobian)
@@ -605,15 +630,15 @@ namespace ferroslosh
     if (parameters.linear_solver == "gmres")
       {
         // GMRES with ILU(2) on the Cuthill-McKee ordering: about 30
-        // iterations at 80^2 cells, the ILU built afresh for each
-        // correction (keeping it over corrections and steps saved nothing:
-        // the extra iterations cost what the builds did; doc/sloshing.md).
-        // Where it stalls (breaking waves at a large density ratio) the
-        // correction is solved directly.
-        Timer                             build;
-        TrilinosWrappers::PreconditionILU ilu;
-        ilu.initialize(system_matrix,
-                       TrilinosWrappers::PreconditionILU::AdditionalData(2));
+        // iterations at 80^2 cells, the ILU refactorised for each
+        // correction (keeping the factors over corrections and steps saved
+        // nothing: the extra iterations cost what the factorisations did;
+        // doc/sloshing.md), on a fill pattern computed once. Where it
+        // stalls (breaking waves at a large density ratio) the correction
+        // is solved directly.
+        Timer build;
+        factorization->refactorize_ilu(system_matrix);
+        const auto &ilu = factorization->ilu;
         ++statistics.preconditioner_builds;
         statistics.preconditioner_time += build.wall_time();
         SolverControl                 control(400, tolerance, false, false);

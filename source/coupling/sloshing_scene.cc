@@ -497,10 +497,14 @@ namespace ferroslosh
                                number_to_string(time) +
                                " s: max |V| = " + number_to_string(speed) +
                                " m/s makes the time step " +
-                               number_to_string(dt) +
-                               " s. A larger <Flow/Integration parameter> "
-                               "(e.g. 0.75) damps the trapezoidal rule's "
-                               "undamped modes."));
+                               number_to_string(dt) + " s. " +
+                               (parameters.flow.integration_parameter < 0.55 ?
+                                  "A larger <Flow/Integration parameter> "
+                                  "(e.g. 0.75) damps the trapezoidal "
+                                  "rule's undamped modes." :
+                                  "A smaller <Time/Courant number> or "
+                                  "<Time/Maximum time step>, or a finer "
+                                  "mesh, may carry it through.")));
 
         // Fig. 2.10: the interface moves with the last velocity, then the
         // surface tension of the new interface, then the flow. With the

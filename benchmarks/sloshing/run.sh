@@ -38,7 +38,9 @@ end
 $extra
 PRM
   "$build/harvester" "$work/run.prm" > "$work/log.txt"
-  /usr/bin/python3 - "$work/out" "$scene" "$nx" "$ny" "$dt" "$end" "$here" <<'PY'
+  local label=$scene
+  case "$extra" in *"surface tension"*) label=${scene}_st ;; esac
+  /usr/bin/python3 - "$work/out" "$label" "$nx" "$ny" "$dt" "$end" "$here" <<'PY'
 import json, os, subprocess, sys
 out, scene, nx, ny, dt, end, here = sys.argv[1:]
 s = json.load(open(os.path.join(out, "summary.json")))
@@ -46,7 +48,7 @@ if "elevation_error_rms_rel" in s:
     name, value = "elevation_error_rms_rel", s["elevation_error_rms_rel"]
 elif "amplitude_error_rms_rel" in s:
     name, value = "amplitude_error_rms_rel", s["amplitude_error_rms_rel"]
-elif scene == "free_oscillation":
+elif scene.startswith("free_oscillation"):
     r = subprocess.run([sys.executable, os.path.join(here, "frequency.py"),
                         os.path.join(out, "probes.csv")], capture_output=True,
                        text=True).stdout.split()
@@ -91,3 +93,28 @@ end"
     run large_sloshing 114 70 2e-3 10
   fi
 } | tee "$here/../results/sloshing_$mode.txt"
+
+# Observed orders between successive meshes of one scene, time step and
+# end time (error measures against a reference; for the frequency the
+# error against Eq. (3.1): 1.839 Hz without, 1.840 Hz with surface
+# tension).
+/usr/bin/python3 - "$here/../results/sloshing_$mode.txt" <<'PY' | tee -a "$here/../results/sloshing_$mode.txt"
+import math, sys
+rows = [l.split() for l in open(sys.argv[1]) if l.strip() and not l.startswith(("#", "scene"))]
+groups = {}
+for r in rows:
+    if len(r) < 10:
+        continue
+    scene, nx, dt, end, name, value = r[0], int(r[1]), r[4], r[5], r[6], float(r[7])
+    if name == "max_velocity":
+        continue
+    exact = 1.840 if scene.endswith("_st") else 1.839
+    error = abs(value - exact) / exact if name == "frequency_Hz" else abs(value)
+    groups.setdefault((scene, dt, end, name), []).append((nx, error))
+print("# observed orders p = log(e_coarse / e_fine) / log(n_fine / n_coarse)")
+for (scene, dt, end, name), levels in groups.items():
+    for (n1, e1), (n2, e2) in zip(levels, levels[1:]):
+        if n2 > n1 and e1 > 0 and e2 > 0:
+            p = math.log(e1 / e2) / math.log(n2 / n1)
+            print(f"# {scene:17s} {name:24s} dt {dt:>6s} end {end:>4s}: {n1} -> {n2} cells, p = {p:.2f}")
+PY

@@ -225,10 +225,10 @@ namespace ferroslosh
     // functions being N_a e_c (velocity) and N_a (pressure).
     constexpr unsigned int n_nodes = GeometryInfo<dim>::vertices_per_cell;
     const QGauss<dim>      quadrature(2);
-    const unsigned int     n_q    = quadrature.size();
-    const unsigned int     n_dofs = fe.n_dofs_per_cell();
-    const double beta_dt = parameters.integration_parameter * time_step;
-    const double cell_h  = [&]() {
+    const unsigned int     n_q     = quadrature.size();
+    const unsigned int     n_dofs  = fe.n_dofs_per_cell();
+    const double           beta_dt = step_beta * time_step;
+    const double           cell_h  = [&]() {
       double volume = 1;
       for (unsigned int d = 0; d < dim; ++d)
         volume *= tank.cell_size(d);
@@ -474,7 +474,14 @@ namespace ferroslosh
                                 const std::vector<double> &volume_fraction,
                                 const std::vector<Tensor<1, dim>> &cell_force)
   {
-    const double beta = parameters.integration_parameter;
+    // The first step is backward Euler (beta = 1), which does not use the
+    // rate a_n: a start from rest has a_0 = 0 stored, which is not the
+    // initial acceleration when a force acts at t = 0 (the Kelvin force, a
+    // displaced interface), and with beta < 1 that wrong a_0 would enter
+    // v_1 as dt (1 - beta) a_0 and make the run first order in dt
+    // (tests/sloshing/sloshing_startup_poiseuille_01).
+    const double beta = has_rate ? parameters.integration_parameter : 1.;
+    step_beta         = beta;
     // Predictor (87)-(90).
     for (const auto index : locally_owned_dofs)
       {
@@ -527,6 +534,7 @@ namespace ferroslosh
       }
     ghosted_solution = solution;
     ghosted_rate     = rate;
+    has_rate         = true;
     return relative_correction;
   }
 
@@ -732,6 +740,8 @@ namespace ferroslosh
     rate.compress(VectorOperation::insert);
     ghosted_solution = solution;
     ghosted_rate     = rate;
+    // A checkpoint is taken after a step: its rate is the real one.
+    has_rate = true;
   }
 
 

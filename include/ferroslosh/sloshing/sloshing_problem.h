@@ -186,6 +186,12 @@ namespace ferroslosh
     solve_linear_system(TrilinosWrappers::MPI::Vector &increment,
                         const double                   tolerance);
 
+    /** Whether rate holds the rate of a computed step (false before the
+     * first step, which is then taken with beta = 1). */
+    bool has_rate = false;
+    /** The integration parameter of the current step. */
+    double step_beta = 1;
+
     std::vector<double>         heaviside, curvature;
     std::vector<Tensor<1, dim>> interface_position;
     double                      sigma = 0;

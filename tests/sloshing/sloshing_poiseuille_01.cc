@@ -11,12 +11,10 @@
 
 #include <deal.II/base/mpi.h>
 
-#include <deal.II/grid/grid_generator.h>
-#include <deal.II/grid/grid_tools.h>
-
 #include <cmath>
 
 #include "../tests.h"
+#include "periodic_channel.h"
 
 using namespace ferroslosh;
 using dealii::deallog;
@@ -45,16 +43,7 @@ main(int argc, char *argv[])
       const Point<2> lower(-height / 2, -height / 2),
         upper(height / 2, height / 2);
       parallel::distributed::Triangulation<2> triangulation(MPI_COMM_WORLD);
-      GridGenerator::subdivided_hyper_rectangle(triangulation,
-                                                {2, n},
-                                                lower,
-                                                upper,
-                                                true);
-      std::vector<GridTools::PeriodicFacePair<
-        parallel::distributed::Triangulation<2>::cell_iterator>>
-        pairs;
-      GridTools::collect_periodic_faces(triangulation, 0, 1, 0, pairs);
-      triangulation.add_periodicity(pairs);
+      make_periodic_channel(triangulation, lower, upper, n);
       const TankBlock<2> tank(lower, upper, {2, n});
 
       SloshingProblem<2> flow(MPI_COMM_WORLD,

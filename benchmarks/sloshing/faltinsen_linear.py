@@ -12,13 +12,18 @@ eta_n = Q_n / (w_n^2 - w^2) (sin(w t) - (w / w_n) sin(w_n t)).
 The probe is the column sum of the first cell column, so the series is
 averaged over [0, dx]: cos(k_n xi) -> sin(k_n dx) / (k_n dx).
 
-usage: faltinsen_linear.py probes.csv L h A f [g] [dx] [n_modes]
-prints elevation_error_rms_rel = RMS_t(eta - eta_lin) / max|eta_lin|.
+usage: faltinsen_linear.py probes.csv L h A f [g] [dx] [n_modes] [--windows=T1,T2,..]
+prints elevation_error_rms_rel = RMS_t(eta - eta_lin) / max|eta_lin|, over
+the whole record and, with --windows, over each [0, T_i] (the peak taken
+over the same window).
 """
 import csv
 import math
 import sys
 
+windows = [float(v) for a in sys.argv if a.startswith("--windows=")
+           for v in a.split("=", 1)[1].split(",")]
+sys.argv = [a for a in sys.argv if not a.startswith("--windows=")]
 path = sys.argv[1]
 L, h, A, f = (float(v) for v in sys.argv[2:6])
 g = float(sys.argv[6]) if len(sys.argv) > 6 else 9.81
@@ -52,3 +57,11 @@ print(f"w_1 = {math.sqrt(g * math.pi / L * math.tanh(math.pi * h / L)):.6f} rad/
       f"w = {w:.6f} rad/s, {len(modes)} odd modes, {len(times)} samples to t = {times[-1]:.3f} s")
 print(f"max |eta_lin| = {peak:.6e} m, max |eta| = {max(abs(v) for v in numerical):.6e} m")
 print(f"elevation_error_rms_rel = {rms / peak:.4e}")
+for end in windows:
+    pairs = [(a, b) for t, a, b in zip(times, numerical, exact) if t <= end + 1e-12]
+    if not pairs or times[-1] < end - 1e-9:
+        print(f"[0, {end:g}]: not reached (record ends at t = {times[-1]:.3f} s)")
+        continue
+    window_peak = max(abs(b) for _, b in pairs)
+    window_rms = math.sqrt(sum((a - b) ** 2 for a, b in pairs) / len(pairs))
+    print(f"elevation_error_rms_rel[0, {end:g}] = {window_rms / window_peak:.4e}")

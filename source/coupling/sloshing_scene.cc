@@ -492,19 +492,21 @@ namespace ferroslosh
         if (landing - (time + dt) < 1e-12 * end_time)
           dt = landing - time;
         // A flow that blows up shows first as a time step that collapses.
-        AssertThrow(dt > 1e-9 * tp.maximum_time_step,
-                    ExcMessage("The flow solver diverged at t = " +
-                               number_to_string(time) +
-                               " s: max |V| = " + number_to_string(speed) +
-                               " m/s makes the time step " +
-                               number_to_string(dt) + " s. " +
-                               (parameters.flow.integration_parameter < 0.55 ?
-                                  "A larger <Flow/Integration parameter> "
-                                  "(e.g. 0.75) damps the trapezoidal "
-                                  "rule's undamped modes." :
-                                  "A smaller <Time/Courant number> or "
-                                  "<Time/Maximum time step>, or a finer "
-                                  "mesh, may carry it through.")));
+        AssertThrow(
+          dt > 1e-9 * tp.maximum_time_step,
+          ExcMessage(
+            "The flow solver diverged at t = " + number_to_string(time) +
+            " s: max |V| = " + number_to_string(speed) +
+            " m/s makes the time step " + number_to_string(dt) + " s. " +
+            (parameters.flow.time_integration == "theta" &&
+                 parameters.flow.integration_parameter < 0.55 ?
+               "<Flow/Time integration = generalized "
+               "alpha> damps the modes the trapezoidal "
+               "rule leaves undamped and stays second "
+               "order." :
+               "A smaller <Time/Courant number> or "
+               "<Time/Maximum time step>, or a finer "
+               "mesh, may carry it through.")));
 
         // Fig. 2.10: the interface moves with the last velocity, then the
         // surface tension of the new interface, then the flow. With the
@@ -747,7 +749,9 @@ namespace ferroslosh
     json.set("dofs", static_cast<unsigned long long>(sloshing->n_dofs()))
       .set("steps", step)
       .set("end_time_s", time)
+      .set("time_integration", parameters.flow.time_integration)
       .set("integration_parameter", parameters.flow.integration_parameter)
+      .set("spectral_radius", parameters.flow.spectral_radius)
       .set("nonlinear_iterations", parameters.flow.nonlinear_iterations);
     results.set("flow", json)
       .set("max_velocity", final_velocity)

@@ -35,6 +35,26 @@ namespace ferroslosh
   {
     const SloshingParameters defaults;
     prm.enter_subsection("Flow");
+    prm.declare_entry("Time integration",
+                      defaults.time_integration,
+                      Patterns::Selection("theta|generalized alpha"),
+                      "theta: the predictor-corrector of appendix B (Eqs. "
+                      "87-94) with <Integration parameter>, second order "
+                      "only at 0.5, which does not damp unresolved modes; "
+                      "generalized alpha: the same corrector with the "
+                      "inertia taken at t_n + alpha_m dt, second order for "
+                      "every <Spectral radius at infinity>, which sets how "
+                      "much the unresolved modes are damped (the "
+                      "Integration parameter is then not used).");
+    prm.declare_entry("Spectral radius at infinity",
+                      number_to_string(defaults.spectral_radius),
+                      Patterns::Double(),
+                      "rho_infinity of <Time integration = generalized "
+                      "alpha>, in [0, 1]: the factor by which a mode far "
+                      "above 1 / dt is multiplied per step (1 is the "
+                      "trapezoidal rule, 0 removes such modes in one step); "
+                      "gamma = 1 / (1 + rho_infinity), alpha_m = gamma + "
+                      "1/2.");
     prm.declare_entry("Integration parameter",
                       number_to_string(defaults.integration_parameter),
                       Patterns::Double(),
@@ -161,7 +181,9 @@ namespace ferroslosh
   SloshingParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Flow");
+    time_integration      = prm.get("Time integration");
     integration_parameter = prm.get_double("Integration parameter");
+    spectral_radius       = prm.get_double("Spectral radius at infinity");
     nonlinear_iterations  = prm.get_integer("Nonlinear iterations");
     linear_solver         = prm.get("Linear solver");
     boundary_conditions   = prm.get("Boundary conditions");
@@ -184,6 +206,10 @@ namespace ferroslosh
       throw_out_of_range("Flow/Integration parameter",
                          number_to_string(integration_parameter),
                          "[0.5, 1]");
+    if (!(spectral_radius >= 0 && spectral_radius <= 1))
+      throw_out_of_range("Flow/Spectral radius at infinity",
+                         number_to_string(spectral_radius),
+                         "[0, 1]");
     if (nonlinear_iterations < 2)
       throw_out_of_range("Flow/Nonlinear iterations",
                          std::to_string(nonlinear_iterations),

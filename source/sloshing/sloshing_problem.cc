@@ -418,8 +418,9 @@ namespace ferroslosh
 
                   for (unsigned int b = 0; b < n_nodes; ++b)
                     {
-                      const double transport = Nq[b] + beta_dt * s[b];
-                      const double GaGb      = Gq[a] * Gq[b];
+                      const double transport =
+                        step_alpha_m * Nq[b] + beta_dt * s[b];
+                      const double GaGb = Gq[a] * Gq[b];
                       for (unsigned int c = 0; c < dim; ++c)
                         {
                           const unsigned int i = u_index[c][a];
@@ -480,8 +481,32 @@ namespace ferroslosh
     // displaced interface), and with beta < 1 that wrong a_0 would enter
     // v_1 as dt (1 - beta) a_0 and make the run first order in dt
     // (tests/sloshing/sloshing_startup_poiseuille_01).
-    const double beta = has_rate ? parameters.integration_parameter : 1.;
-    step_beta         = beta;
+    //
+    // Generalized alpha (Jansen, Whiting and Hulbert 2000) with alpha_f = 1:
+    // the residual is (2.35) at t_{n+1} except for the inertia, which
+    // takes a_n + alpha_m (a_{n+1} - a_n). It is second order when beta =
+    // alpha_m - 1/2, and with beta = 1 / (1 + rho_inf) a mode far above
+    // 1 / dt is multiplied by rho_inf per step, while theta = beta > 1/2
+    // damps the resolved modes at first order too. alpha_f = 1 keeps the
+    // forces of the other classes (interface, curvature, Kelvin force),
+    // which are given at t_{n+1}, consistent with the rest of the residual.
+    double beta = 1, alpha_m = 1;
+    if (has_rate)
+      {
+        if (parameters.time_integration == "generalized alpha")
+          {
+            beta    = 1. / (1. + parameters.spectral_radius);
+            alpha_m = beta + 0.5;
+          }
+        else
+          beta = parameters.integration_parameter;
+      }
+    step_beta    = beta;
+    step_alpha_m = alpha_m;
+    // a_n, for the inertia of generalized alpha.
+    TrilinosWrappers::MPI::Vector previous_rate;
+    if (alpha_m != 1)
+      previous_rate = rate;
     // Predictor (87)-(90).
     for (const auto index : locally_owned_dofs)
       {
@@ -499,7 +524,15 @@ namespace ferroslosh
          ++iteration)
       {
         ghosted_solution = solution;
-        ghosted_rate     = rate;
+        if (alpha_m == 1)
+          ghosted_rate = rate;
+        else
+          {
+            // The inertia's acceleration a_n + alpha_m (a_{n+1} - a_n).
+            TrilinosWrappers::MPI::Vector inertia_rate(rate);
+            inertia_rate.sadd(alpha_m, 1 - alpha_m, previous_rate);
+            ghosted_rate = inertia_rate;
+          }
         Timer timer;
         assemble_system(time, time_step, volume_fraction, cell_force);
         statistics.assembly_time += timer.wall_time();

@@ -5,11 +5,13 @@
 //             - sum_k c_k cos(l_k y) exp(-nu l_k^2 t),
 //   l_k = (2k+1) pi / (2a),  c_k = 2 G (-1)^k / (nu a l_k^3).
 // On a fixed mesh (32 cells across) the solution at T = a^2 / (4 nu) is
-// computed with 8, 16, 32, 64 steps, for the integration parameter 1
-// (backward Euler) and 0.5 (trapezoidal). The differences between
-// successive step sizes remove the spatial error and give the temporal
-// order (expected 1 and 2); the error against the exact profile of the
-// finest run shows where the spatial error takes over.
+// computed with 8, 16, 32, 64 steps, for the theta scheme with the
+// integration parameter 1 (backward Euler) and 0.5 (trapezoidal), and for
+// generalized alpha with the spectral radius at infinity 0.5 and 0. The
+// differences between successive step sizes remove the spatial error and
+// give the temporal order (expected 1, then 2 for the other three); the
+// error against the exact profile of the finest run shows where the
+// spatial error takes over.
 
 #include <ferroslosh/core/harvester_mesh.h>
 #include <ferroslosh/core/parameters.h>
@@ -18,6 +20,9 @@
 #include <deal.II/base/mpi.h>
 
 #include <cmath>
+#include <sstream>
+#include <string>
+#include <utility>
 
 #include "../tests.h"
 #include "periodic_channel.h"
@@ -31,15 +36,22 @@ namespace
 
   // The x velocity at the middle vertex column, bottom to top.
   std::vector<double>
-  run(const double beta, const unsigned int steps, const double end_time)
+  run(const std::string &scheme,
+      const double       value,
+      const unsigned int steps,
+      const double       end_time)
   {
     const double       a = 0.01;
     MaterialParameters materials; // EFH3: 1420 kg/m^3, 0.012 Pa s
     SloshingParameters parameters;
-    parameters.boundary_conditions   = "periodic x, no-slip y";
-    parameters.body_acceleration     = "0.01, 0";
-    parameters.gravity               = 0;
-    parameters.integration_parameter = beta;
+    parameters.boundary_conditions = "periodic x, no-slip y";
+    parameters.body_acceleration   = "0.01, 0";
+    parameters.gravity             = 0;
+    parameters.time_integration    = scheme;
+    if (scheme == "theta")
+      parameters.integration_parameter = value;
+    else
+      parameters.spectral_radius = value;
 
     const Point<2>                          lower(-a, -a), upper(a, a);
     parallel::distributed::Triangulation<2> triangulation(MPI_COMM_WORLD);
@@ -110,11 +122,17 @@ main(int argc, char *argv[])
   deallog << "T = " << end_time << " s, " << n_across
           << " cells across, |u_exact(T)| = " << norm << std::endl;
 
-  for (const double beta : {1., 0.5})
+  const std::pair<std::string, double> schemes[] = {{"theta", 1.},
+                                                    {"theta", 0.5},
+                                                    {"generalized alpha", 0.5},
+                                                    {"generalized alpha", 0.}};
+  for (const auto &[scheme, value] : schemes)
     {
       std::vector<std::vector<double>> solutions;
       for (const unsigned int steps : {8u, 16u, 32u, 64u})
-        solutions.push_back(run(beta, steps, end_time));
+        solutions.push_back(run(scheme, value, steps, end_time));
+      std::ostringstream label;
+      label << scheme << " " << value;
       double previous = 0;
       for (unsigned int i = 0; i + 1 < solutions.size(); ++i)
         {
@@ -123,14 +141,14 @@ main(int argc, char *argv[])
             difference[j] = solutions[i][j] - solutions[i + 1][j];
           const double change =
             l2_norm(difference, [](const double) { return 0.; }) / norm;
-          deallog << "beta " << beta << ": steps " << (8u << i) << " -> "
+          deallog << label.str() << ": steps " << (8u << i) << " -> "
                   << (16u << i) << ", relative change " << change;
           if (previous > 0)
             deallog << ", temporal order " << std::log2(previous / change);
           deallog << std::endl;
           previous = change;
         }
-      deallog << "beta " << beta << ": 64 steps, relative error against "
+      deallog << label.str() << ": 64 steps, relative error against "
               << "the exact profile " << l2_norm(solutions.back(), exact) / norm
               << std::endl;
     }

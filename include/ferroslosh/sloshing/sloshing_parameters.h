@@ -15,8 +15,16 @@ namespace ferroslosh
    * (Sec. 2.2.2.2) and the shaker's motion x_b = A sin(2 pi f t). */
   struct SloshingParameters
   {
+    /** theta: the predictor-corrector of appendix B with
+     * `integration_parameter`; generalized alpha: the same corrector with
+     * the inertia at t_{n + alpha_m} (second order for every
+     * `spectral_radius`, doc/sloshing.md). */
+    std::string time_integration = "theta";
     /** beta of the predictor-corrector (Eqs. 87-94), in [0.5, 1]. */
     double integration_parameter = 0.5;
+    /** rho_infinity of `generalized alpha`, in [0, 1]: the amplification
+     * of the unresolved modes per step (1: the trapezoidal rule). */
+    double spectral_radius = 0.5;
     /** Newton iterations per step (Eqs. 99-100), >= 2. */
     unsigned int nonlinear_iterations = 2;
     /** lagged direct (GMRES with an earlier step's KLU factorisation),

@@ -189,8 +189,11 @@ namespace ferroslosh
     /** Whether rate holds the rate of a computed step (false before the
      * first step, which is then taken with beta = 1). */
     bool has_rate = false;
-    /** The integration parameter of the current step. */
-    double step_beta = 1;
+    /** The current step's integration parameters: v_{n+1} = v_n + dt
+     * ((1 - beta) a_n + beta a_{n+1}), and the inertia at a_n + alpha_m
+     * (a_{n+1} - a_n) (alpha_m = 1 for the theta scheme). */
+    double step_beta    = 1;
+    double step_alpha_m = 1;
 
     std::vector<double>         heaviside, curvature;
     std::vector<Tensor<1, dim>> interface_position;

@@ -77,6 +77,7 @@ namespace ferroslosh
                                                             ip.normal,
                                                             ip.curvature);
         interface->set_periodic_x(parameters.flow.periodic_x());
+        interface->set_heaviside_method(ip.heaviside);
         interface->set_volume_fractions(initial);
       }
     Tensor<1, dim> reference_position;

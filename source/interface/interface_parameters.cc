@@ -89,6 +89,17 @@ namespace ferroslosh
                       "corrected height function: the same with the leading "
                       "truncation error of the column sums removed "
                       "(doc/interface.md).");
+    prm.declare_entry("Heaviside",
+                      defaults.heaviside,
+                      Patterns::Selection("cell average|plic distance"),
+                      "The nodal H(f) whose bilinear interpolant carries the "
+                      "surface tension, the interface form of the body force "
+                      "and the mixture density: cell average: the mean f of "
+                      "the cells at a vertex (a transition over two to three "
+                      "cells); plic distance: at vertices of interface cells "
+                      "1/2 - d/w, d the signed distance to the PLIC line, w "
+                      "the cell's width along the normal (one to two cells; "
+                      "doc/sloshing.md, capillary wave).");
     prm.declare_entry("Prescribed velocity",
                       defaults.velocity,
                       Patterns::Anything(),
@@ -126,6 +137,7 @@ namespace ferroslosh
     prm.enter_subsection("Interface");
     normal                = prm.get("Normal");
     curvature             = prm.get("Curvature");
+    heaviside             = prm.get("Heaviside");
     velocity              = prm.get("Prescribed velocity");
     stream_function       = prm.get("Prescribed stream function");
     exact_curvature       = prm.get("Exact curvature");

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ferroslosh
 {
@@ -1186,6 +1187,18 @@ namespace ferroslosh
   // ------------------------------------------------------- surface tension
 
   template <int dim>
+  void
+  InterfaceTracker<dim>::set_heaviside_method(const std::string &method)
+  {
+    AssertThrow(method == "cell average" || method == "plic distance",
+                ExcMessage("Unknown Heaviside method <" + method +
+                           ">: cell average or plic distance."));
+    plic_distance_heaviside = method == "plic distance";
+  }
+
+
+
+  template <int dim>
   std::vector<double>
   InterfaceTracker<dim>::nodal_heaviside() const
   {
@@ -1204,6 +1217,37 @@ namespace ferroslosh
                   ++n;
                 }
           heaviside[i + (nx + 1) * j] = sum / n;
+          if (!plic_distance_heaviside)
+            continue;
+          // The signed distance from the vertex to the nearest PLIC line of
+          // its interface cells, spread over that cell's width along the
+          // normal: the transition is half as wide as the cell average's,
+          // with the same centroid.
+          Tensor<1, 2> vertex;
+          vertex[0]      = origin[0] + i * dx;
+          vertex[1]      = origin[1] + j * dy;
+          double nearest = std::numeric_limits<double>::max(), value = 0;
+          for (unsigned int b = (j > 0 ? j - 1 : 0); b <= std::min(j, ny - 1);
+               ++b)
+            for (const int a : {static_cast<int>(i) - 1, static_cast<int>(i)})
+              if (column_index(a) >= 0 &&
+                  is_partial(volume_fraction[column_index(a) + nx * b]))
+                {
+                  const unsigned int k = column_index(a) + nx * b;
+                  Tensor<1, 2>       x = segment_centre(k);
+                  x[0] += image_shift(a);
+                  const double d = normal[k][0] * (vertex[0] - x[0]) +
+                                   normal[k][1] * (vertex[1] - x[1]);
+                  if (std::abs(d) < nearest)
+                    {
+                      const double width = std::abs(normal[k][0]) * dx +
+                                           std::abs(normal[k][1]) * dy;
+                      nearest = std::abs(d);
+                      value   = std::clamp(0.5 - d / width, 0., 1.);
+                    }
+                }
+          if (nearest < std::numeric_limits<double>::max())
+            heaviside[i + (nx + 1) * j] = value;
         }
     return heaviside;
   }

@@ -21,6 +21,9 @@ namespace ferroslosh
     std::string normal = "youngs";
     /** height function (Eqs. 2.81-2.82) or corrected height function. */
     std::string curvature = "height function";
+    /** The nodal H(f) of the interfacial forces and the mixture
+     * density: cell average or plic distance. */
+    std::string heaviside = "cell average";
     /** Prescribed velocity "u; v" (m/s), muParser of x, y, t. */
     std::string velocity = "0; 0";
     /** Prescribed stream function (m^2/s), muParser of x, y, t; when not

@@ -176,8 +176,19 @@ namespace ferroslosh
     const std::vector<Tensor<1, 2>> &
     get_curvature_locations() const;
 
-    /** H(f) at the (n_x + 1)(n_y + 1) vertices of the tank block: the mean
-     * volume fraction of the cells sharing the vertex. */
+    /** How nodal_heaviside() is computed: cell average (the default) or
+     * plic distance. */
+    void
+    set_heaviside_method(const std::string &method);
+
+    /** H(f) at the (n_x + 1)(n_y + 1) vertices of the tank block. cell
+     * average: the mean volume fraction of the cells sharing the vertex,
+     * a transition over two to three cells; plic distance: at a vertex of
+     * an interface cell, 1/2 - d / w clamped to [0, 1], with d the signed
+     * distance (positive in the gas) to the nearest PLIC line of the
+     * vertex's interface cells and w that cell's width along the normal,
+     * a transition over one to two cells (doc/sloshing.md). Elsewhere both
+     * take the cell average. */
     std::vector<double>
     nodal_heaviside() const;
 
@@ -281,7 +292,8 @@ namespace ferroslosh
     const TankBlock<dim> &tank;
     const bool            use_elvira;
     const bool            corrected_heights;
-    bool                  periodic = false;
+    bool                  periodic                = false;
+    bool                  plic_distance_heaviside = false;
     unsigned int          nx, ny;
     double                dx, dy;
     Tensor<1, 2>          origin;

@@ -47,8 +47,12 @@ def write_prm(path, lines):
         f.write("\n".join(lines) + "\n")
 
 
+# Entries every scene of this run gets (--subcycles), set by main().
+COMMON = []
+
+
 def scene(config, out, cells, extra=()):
-    return ["include %s/prm/config%d.prm" % (root, config),
+    return ["include %s/prm/config%d.prm" % (root, config)] + COMMON + [
             "subsection Mesh", "  set Tank cells = %d, %d" % (cells, cells),
             "end",
             "subsection Output", "  set Output directory = %s" % out,
@@ -113,6 +117,11 @@ def phases(wall):
     return sums
 
 
+def subcycles_label(args):
+    return (", %d interface subcycles" % args.subcycles if args.subcycles
+            else "")
+
+
 def cost(args, work):
     out = os.path.join(work, "cost")
     prm = os.path.join(work, "cost.prm")
@@ -126,9 +135,11 @@ def cost(args, work):
     total = s["wall_time_s"]["total"]
     step_phases = p["interface"] + p["magnetics"] + p["flow"]
     lines = ["(c) one point of Config. 1 at %d^2 tank cells, %.4g Hz, cycles "
-             "%d-%d: %d steps, %.1f s simulated, wall %.1f s (%.3f s per step)"
+             "%d-%d%s: %d steps, %.1f s simulated, wall %.1f s (%.3f s per "
+             "step)"
              % (args.cells, args.frequency, args.cycles[0], args.cycles[1],
-                steps, s["flow"]["end_time_s"], wall, total / steps),
+                subcycles_label(args), steps, s["flow"]["end_time_s"], wall,
+                total / steps),
              "phase        |  total s | per step s | share of the step",
              ]
     for name in ("interface", "magnetics", "flow", "output", "other"):
@@ -178,7 +189,7 @@ def throughput(args, work):
 def curves(args, work):
     files = []
     lines = ["(a) EMF RMS (mV) over cycles 3-12 against frequency, %d^2 tank "
-             "cells" % args.cells]
+             "cells%s" % (args.cells, subcycles_label(args))]
     for config in args.configs:
         out = os.path.join(work, "config%d" % config)
         prm = os.path.join(work, "config%d.prm" % config)
@@ -291,16 +302,23 @@ def ladder(args, work):
             prm = os.path.join(work, name + ".prm")
             write_prm(prm, scene(1, out, cells, [
                 "subsection Time", "  set Courant number = %g" % courant,
-                "end"]) + excitation(frequency=args.frequency))
-            wall = run([args.harvester, prm], os.path.join(work, name + ".log"))
+                "end"]) + excitation(frequency=args.frequency,
+                                     rms_cycles="%d, %d" % tuple(args.cycles)))
+            if os.path.exists(os.path.join(out, "summary.json")):
+                wall = json.load(open(os.path.join(
+                    out, "summary.json")))["wall_time_s"]["total"]
+            else:
+                wall = run([args.harvester, prm],
+                           os.path.join(work, name + ".log"))
             emf = json.load(open(os.path.join(out, "summary.json")))["emf"]
             rows.append((cells, courant, emf["emf_rms_horizontal_V"],
                          emf["emf_rms_vertical_V"], wall))
             print(rows[-1], flush=True)
     finest = rows[-1]
-    lines = ["(b) Config. 1 at %.4g Hz, EMF RMS over cycles 3-12 against the "
-             "finest run (%d^2, Courant %g)" % (args.frequency, finest[0],
-                                                finest[1]),
+    lines = ["(b) Config. 1 at %.4g Hz%s, EMF RMS over cycles %d-%d against "
+             "the finest run (%d^2, Courant %g)" % (
+                 args.frequency, subcycles_label(args), args.cycles[0],
+                 args.cycles[1], finest[0], finest[1]),
              "cells | Courant | EMF H mV | vs finest | EMF V mV | vs finest "
              "| wall s"]
     for c, k, h, v, w in rows:
@@ -329,8 +347,14 @@ def main():
                         default=[0.5, 0.25, 0.125])
     parser.add_argument("--beta", type=float, default=None)
     parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--subcycles", type=int, default=None,
+                        help="<Time/Interface subcycles> of every run "
+                        "(default: the scene's)")
     parser.add_argument("--work", default=None)
     args = parser.parse_args()
+    if args.subcycles:
+        COMMON.extend(["subsection Time", "  set Interface subcycles = %d" %
+                       args.subcycles, "end"])
     if args.cells is None:
         args.cells = {"cost": 80, "throughput": 20, "curves": 20,
                       "findings": 20}.get(

@@ -31,6 +31,17 @@ namespace ferroslosh
                       number_to_string(defaults.maximum_time_step),
                       Patterns::Double(),
                       "Largest time step (s), > 0.");
+    prm.declare_entry(
+      "Interface subcycles",
+      std::to_string(defaults.interface_subcycles),
+      Patterns::Integer(),
+      "Substeps of the interface per flow step, in [1, 64]. The flow (and "
+      "the field) steps n times the step the Courant number allows, still "
+      "bounded by <Maximum time step> and the capillary limit; the VOF "
+      "advects in n substeps with the flow's velocity extrapolated to each "
+      "substep's midpoint, each within the Courant number. 1: one advection "
+      "per flow step. With Courant velocity = all only; doc/harvester.md "
+      "has the measured trade.");
     prm.declare_entry("Output interval",
                       std::to_string(defaults.output_interval),
                       Patterns::Integer(0),
@@ -79,7 +90,15 @@ namespace ferroslosh
     courant_number    = prm.get_double("Courant number");
     courant_velocity  = prm.get("Courant velocity");
     maximum_time_step = prm.get_double("Maximum time step");
-    output_interval   = prm.get_integer("Output interval");
+    {
+      const long subcycles = prm.get_integer("Interface subcycles");
+      if (subcycles < 1 || subcycles > 64)
+        throw_out_of_range("Time/Interface subcycles",
+                           std::to_string(subcycles),
+                           "[1, 64]");
+      interface_subcycles = subcycles;
+    }
+    output_interval = prm.get_integer("Output interval");
     prm.leave_subsection();
     prm.enter_subsection("Checkpoint");
     checkpoint_interval = prm.get_integer("Interval");
@@ -99,5 +118,11 @@ namespace ferroslosh
                          number_to_string(courant_number),
                          "(0, 1]");
     require_above("Time/Maximum time step", maximum_time_step, 0, true, "s");
+    if (interface_subcycles > 1 && courant_velocity != "all")
+      throw InputError(
+        "<Time/Interface subcycles> = " + std::to_string(interface_subcycles) +
+        " needs <Time/Courant velocity> = all: the band near "
+        "the liquid is found at the start of a step, and the "
+        "liquid may leave it within the substeps.");
   }
 } // namespace ferroslosh

@@ -330,6 +330,8 @@ namespace ferroslosh
                 << tp.courant_number << " (" << tp.courant_velocity
                 << "), interface velocity "
                 << parameters.flow.interface_velocity;
+    if (tp.interface_subcycles > 1)
+      fingerprint << ", interface subcycles " << tp.interface_subcycles;
     const auto save_checkpoint = [&]() {
       TimerOutput::Scope scope(timer, "checkpoint");
       Archive            shared, local;
@@ -488,8 +490,11 @@ namespace ferroslosh
         const double landing = landing_times[next_landing];
         double       dt =
           std::min({tp.maximum_time_step, landing - time, capillary_step});
+        // Time/Interface subcycles: the flow steps n times the VOF's step.
+        const unsigned int subcycles =
+          has_interface ? tp.interface_subcycles : 1;
         if (speed > 0)
-          dt = std::min(dt, tp.courant_number * h / speed);
+          dt = std::min(dt, subcycles * tp.courant_number * h / speed);
         if (landing - (time + dt) < 1e-12 * end_time)
           dt = landing - time;
         // A flow that blows up shows first as a time step that collapses.
@@ -519,26 +524,36 @@ namespace ferroslosh
         if (has_interface)
           {
             TimerOutput::Scope scope(timer, "interface: advection");
-            if (extrapolate && previous_step > 0)
+            // Substep k spans [t + k dt / n, t + (k + 1) dt / n]; the
+            // extrapolated velocity is taken at its midpoint.
+            const double substep = dt / subcycles;
+            for (unsigned int k = 0; k < subcycles; ++k)
               {
-                auto         midpoint = vertex_velocity;
-                const double weight   = 0.5 * dt / previous_step;
-                for (unsigned int k = 0; k < midpoint.size(); ++k)
-                  midpoint[k] +=
-                    weight * (vertex_velocity[k] - previous_velocity[k]);
-                transfer_velocity_to_interface<dim>(tank, midpoint, faces);
+                if (extrapolate && previous_step > 0)
+                  {
+                    auto         midpoint = vertex_velocity;
+                    const double weight   = (k + 0.5) * substep / previous_step;
+                    for (unsigned int v = 0; v < midpoint.size(); ++v)
+                      midpoint[v] +=
+                        weight * (vertex_velocity[v] - previous_velocity[v]);
+                    transfer_velocity_to_interface<dim>(tank, midpoint, faces);
+                  }
+                else if (k == 0)
+                  transfer_velocity_to_interface<dim>(tank,
+                                                      vertex_velocity,
+                                                      faces);
+                if (k == 0 || (extrapolate && previous_step > 0))
+                  interface->make_divergence_free(faces);
+                AssertThrow(interface->courant_number(faces,
+                                                      substep,
+                                                      near_fluid.empty() ?
+                                                        nullptr :
+                                                        &near_fluid) <= 1.,
+                            ExcMessage(
+                              "The VOF Courant number exceeds 1 at t = " +
+                              number_to_string(time) + " s."));
+                interface->advance(faces, substep);
               }
-            else
-              transfer_velocity_to_interface<dim>(tank, vertex_velocity, faces);
-            interface->make_divergence_free(faces);
-            AssertThrow(interface->courant_number(faces,
-                                                  dt,
-                                                  near_fluid.empty() ?
-                                                    nullptr :
-                                                    &near_fluid) <= 1.,
-                        ExcMessage("The VOF Courant number exceeds 1 at t = " +
-                                   number_to_string(time) + " s."));
-            interface->advance(faces, dt);
           }
         // Fig. 2.10: the field of the new interface, its flux and its
         // Kelvin force for the flow.
@@ -640,8 +655,10 @@ namespace ferroslosh
       finish_coil_emf();
 
     const double final_velocity = sloshing->max_velocity();
-    pcout << "Steps: " << step << ", end time " << std::setprecision(8) << time
-          << " s" << std::endl
+    pcout << "Steps: " << step;
+    if (has_interface && tp.interface_subcycles > 1)
+      pcout << " (" << tp.interface_subcycles << " interface substeps each)";
+    pcout << ", end time " << std::setprecision(8) << time << " s" << std::endl
           << "max_velocity = " << std::scientific << std::setprecision(3)
           << final_velocity << " m/s at the end, " << max_velocity_run
           << " m/s over the run" << std::endl
@@ -749,6 +766,7 @@ namespace ferroslosh
            static_cast<unsigned long long>(solver.iterations));
     json.set("dofs", static_cast<unsigned long long>(sloshing->n_dofs()))
       .set("steps", step)
+      .set("interface_subcycles", has_interface ? tp.interface_subcycles : 0u)
       .set("end_time_s", time)
       .set("time_integration", parameters.flow.time_integration)
       .set("integration_parameter", parameters.flow.integration_parameter)

@@ -21,6 +21,10 @@ namespace ferroslosh
     std::string courant_velocity = "all";
     /** Largest time step (s). */
     double maximum_time_step = 1.0e-2;
+    /** VOF substeps per flow step: the flow (and field) step is this many
+     * times the step the Courant number allows, the interface advances in
+     * as many substeps, each within the Courant number. */
+    unsigned int interface_subcycles = 1;
     /** Graphics every this many steps; 0: the first and last step only. */
     unsigned int output_interval = 0;
 

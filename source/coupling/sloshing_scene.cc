@@ -618,8 +618,17 @@ namespace ferroslosh
             next_report += 0.1 * end_time;
             // The record so far, so that a long run stopped from outside
             // keeps it (summary.json is written only at the end).
-            if (!probes.empty() && time < end_time * (1 - 1e-12))
-              writer.write_text_file("probes.csv", probe_csv.str());
+            if (time < end_time * (1 - 1e-12))
+              {
+                if (!probes.empty())
+                  writer.write_text_file("probes.csv", probe_csv.str());
+                if (magnetic)
+                  {
+                    writer.write_text_file("emf.csv", coil_emf->emf_csv());
+                    writer.write_text_file("flux_linkage.csv",
+                                           coil_emf->linkage_csv());
+                  }
+              }
           }
         if (graphics && tp.output_interval > 0 &&
             step % tp.output_interval == 0 && time < end_time)

@@ -1,0 +1,69 @@
+#!/usr/bin/env python3
+"""EMF RMS of both windings over excitation cycles [N1, N2] from a run's
+flux_linkage.csv, as CoilEmf computes it (Eqs. 2.14-2.19), for any window:
+
+  window_rms.py RUN_DIR FREQUENCY N1 N2 [RUN_DIR ...]
+
+The EMF of a step is the central difference of the linkage over it; a step
+cut by a window end counts with the part inside (the linkage taken linear
+over the step). A run that stopped before the window's end (a run in
+progress: the harvester rewrites flux_linkage.csv at every progress report)
+prints the part it has and says so. One line per run: the window, the
+EMF RMS horizontal and vertical (mV), the steps in the window.
+"""
+import math
+import os
+import sys
+
+
+def read_linkage(path):
+    times, linkage = [], []
+    for line in open(path):
+        if line.startswith("#") or line.startswith("t,"):
+            continue
+        t, h, v = (float(x) for x in line.split(","))
+        times.append(t)
+        linkage.append((h, v))
+    return times, linkage
+
+
+def window_rms(times, linkage, start, end):
+    sums = [0.0, 0.0]
+    duration, steps = 0.0, 0
+    for n in range(len(times) - 1):
+        t0, t1 = times[n], times[n + 1]
+        a, b = max(t0, start), min(t1, end)
+        if b <= a:
+            continue
+        dt = t1 - t0
+        for w in range(2):
+            rate = (linkage[n + 1][w] - linkage[n][w]) / dt
+            sums[w] += rate * rate * (b - a)
+        duration += b - a
+        steps += 1
+    if duration <= 0:
+        return float("nan"), float("nan"), 0, 0.0
+    return (math.sqrt(sums[0] / duration), math.sqrt(sums[1] / duration),
+            steps, duration)
+
+
+def main():
+    if len(sys.argv) < 5:
+        sys.exit(__doc__)
+    frequency = float(sys.argv[2])
+    first, last = int(sys.argv[3]), int(sys.argv[4])
+    if not (frequency > 0 and 0 <= first < last):
+        sys.exit("window_rms.py: need FREQUENCY > 0 and 0 <= N1 < N2")
+    start, end = first / frequency, last / frequency
+    for run in [sys.argv[1]] + sys.argv[5:]:
+        times, linkage = read_linkage(os.path.join(run, "flux_linkage.csv"))
+        h, v, steps, duration = window_rms(times, linkage, start, end)
+        partial = ("" if times and times[-1] >= end * (1 - 1e-9) else
+                   " (partial: the run has reached t = %.4f s)" %
+                   (times[-1] if times else 0))
+        print("%s: cycles %d-%d, EMF RMS H %.4f mV, V %.4f mV, %d steps%s" %
+              (run, first, last, 1e3 * h, 1e3 * v, steps, partial))
+
+
+if __name__ == "__main__":
+    main()

@@ -240,8 +240,11 @@ namespace ferroslosh
 
     const double h = std::min(tank.cell_size(0), tank.cell_size(1));
     // The capillary time-step limit (Brackbill et al.).
+    const bool implicit_tension =
+      capillarity &&
+      parameters.flow.surface_tension_integration == "semi-implicit";
     const double capillary_step =
-      capillarity && materials.surface_tension > 0 ?
+      capillarity && materials.surface_tension > 0 && !implicit_tension ?
         std::sqrt((materials.ferrofluid_density + materials.gas_density) * h *
                   h * h / (4 * numbers::PI * materials.surface_tension)) :
         std::numeric_limits<double>::max();
@@ -330,6 +333,8 @@ namespace ferroslosh
                 << tp.courant_number << " (" << tp.courant_velocity
                 << "), interface velocity "
                 << parameters.flow.interface_velocity;
+    if (implicit_tension)
+      fingerprint << ", semi-implicit surface tension";
     if (tp.interface_subcycles > 1)
       fingerprint << ", interface subcycles " << tp.interface_subcycles;
     const auto save_checkpoint = [&]() {
@@ -585,6 +590,17 @@ namespace ferroslosh
             sloshing->set_surface_tension(heaviside,
                                           interface->force_curvature(),
                                           materials.surface_tension);
+            if (implicit_tension)
+              {
+                // The velocity the interface moved with over the step (the
+                // mean over its substeps).
+                auto mean = vertex_velocity;
+                if (extrapolate && previous_step > 0)
+                  for (unsigned int v = 0; v < mean.size(); ++v)
+                    mean[v] += 0.5 * dt / previous_step *
+                               (vertex_velocity[v] - previous_velocity[v]);
+                sloshing->set_tension_velocity(mean);
+              }
           }
         {
           TimerOutput::Scope scope(timer, "flow: step");

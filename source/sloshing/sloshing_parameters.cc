@@ -121,6 +121,18 @@ namespace ferroslosh
       "coarse no-slip wall hides); extrapolated: u_n + (dt_n / 2)(u_n - "
       "u_{n-1}) / dt_{n-1}, the midpoint velocity to second order "
       "(doc/sloshing.md).");
+    prm.declare_entry(
+      "Surface tension integration",
+      defaults.surface_tension_integration,
+      Patterns::Selection("explicit|semi-implicit"),
+      "How the surface tension enters a flow step: explicit: the force "
+      "sigma kappa grad H of the advected interface, and the step stays "
+      "within the capillary limit sqrt((rho_1 + rho_2) h^3 / (4 pi "
+      "sigma)); semi-implicit: plus dt sigma int |grad H| grad_s(v - v*) : "
+      "grad_s w (grad_s the gradient along the interface, v* the velocity "
+      "the interface moved with), the response of the interface's position "
+      "to the new velocity; the capillary limit is then not applied "
+      "(doc/sloshing.md).");
     prm.declare_entry("Reference solution",
                       defaults.reference_solution,
                       Patterns::Selection(
@@ -181,18 +193,19 @@ namespace ferroslosh
   SloshingParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Flow");
-    time_integration      = prm.get("Time integration");
-    integration_parameter = prm.get_double("Integration parameter");
-    spectral_radius       = prm.get_double("Spectral radius at infinity");
-    nonlinear_iterations  = prm.get_integer("Nonlinear iterations");
-    linear_solver         = prm.get("Linear solver");
-    boundary_conditions   = prm.get("Boundary conditions");
-    body_acceleration     = prm.get("Body acceleration");
-    gravity               = prm.get_double("Gravity");
-    body_force_form       = prm.get("Body force form");
-    interface_velocity    = prm.get("Interface velocity");
-    probes                = prm.get("Probe positions");
-    reference_solution    = prm.get("Reference solution");
+    time_integration            = prm.get("Time integration");
+    integration_parameter       = prm.get_double("Integration parameter");
+    spectral_radius             = prm.get_double("Spectral radius at infinity");
+    nonlinear_iterations        = prm.get_integer("Nonlinear iterations");
+    linear_solver               = prm.get("Linear solver");
+    boundary_conditions         = prm.get("Boundary conditions");
+    body_acceleration           = prm.get("Body acceleration");
+    gravity                     = prm.get_double("Gravity");
+    body_force_form             = prm.get("Body force form");
+    interface_velocity          = prm.get("Interface velocity");
+    surface_tension_integration = prm.get("Surface tension integration");
+    probes                      = prm.get("Probe positions");
+    reference_solution          = prm.get("Reference solution");
     prm.leave_subsection();
     prm.enter_subsection("Excitation");
     excitation_amplitude   = prm.get_double("Amplitude");

@@ -176,6 +176,19 @@ namespace ferroslosh
 
   template <int dim>
   void
+  SloshingProblem<dim>::set_tension_velocity(
+    const std::vector<Tensor<1, dim>> &vertex_velocity)
+  {
+    AssertThrow(parameters.surface_tension_integration == "semi-implicit",
+                ExcMessage("set_tension_velocity() needs <Flow/Surface "
+                           "tension integration> = semi-implicit."));
+    tension_velocity = vertex_velocity;
+  }
+
+
+
+  template <int dim>
+  void
   SloshingProblem<dim>::set_interface_positions(
     const std::vector<double>         &nodal_heaviside,
     const std::vector<Tensor<1, dim>> &force_positions)
@@ -281,8 +294,12 @@ namespace ferroslosh
     FullMatrix<double>                   cell_matrix(n_dofs, n_dofs);
     Vector<double>                       cell_rhs(n_dofs);
     std::vector<types::global_dof_index> dof_indices(n_dofs);
-    std::array<Tensor<1, dim>, n_nodes>  U, Udot;
-    std::array<double, n_nodes>          P, H_vertex, s;
+    std::array<Tensor<1, dim>, n_nodes>  U, Udot, U_tension;
+    // The semi-implicit surface tension (set_tension_velocity()).
+    const bool implicit_tension =
+      !tension_velocity.empty() && !curvature.empty() && sigma > 0;
+    std::array<Tensor<1, dim>, n_nodes> PG;
+    std::array<double, n_nodes>         P, H_vertex, s;
 
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -323,7 +340,8 @@ namespace ferroslosh
           // to the interface then never meets that force with the bare gas
           // density.
           const bool need_H =
-            !heaviside.empty() && (coefficient != 0 || interfacial_body_force);
+            !heaviside.empty() &&
+            (coefficient != 0 || interfacial_body_force || implicit_tension);
           bool H_varies = false;
           if (need_H)
             for (const unsigned int v : cell->vertex_indices())
@@ -331,6 +349,10 @@ namespace ferroslosh
                 H_vertex[v] = heaviside[vertex_index(cell->vertex(v))];
                 H_varies    = H_varies || H_vertex[v] != H_vertex[0];
               }
+          const bool cell_tension = implicit_tension && H_varies;
+          if (cell_tension)
+            for (const unsigned int v : cell->vertex_indices())
+              U_tension[v] = tension_velocity[vertex_index(cell->vertex(v))];
 
           for (unsigned int q = 0; q < n_q; ++q)
             {
@@ -391,6 +413,24 @@ namespace ferroslosh
               const double lsic =
                 0.5 * h * speed * (reynolds <= 3 ? reynolds / 3 : 1.) * rho;
 
+              // Semi-implicit surface tension: the weight dt sigma |grad
+              // H|, the tangential projections P G_a of the shape
+              // gradients and grad (v - v*).
+              double         tension_weight = 0;
+              Tensor<2, dim> grad_slip;
+              if (cell_tension && grad_H.norm() > 0)
+                {
+                  const double         magnitude = grad_H.norm();
+                  const Tensor<1, dim> n         = grad_H / magnitude;
+                  tension_weight = time_step * sigma * magnitude;
+                  grad_slip      = grad_V;
+                  for (unsigned int a = 0; a < n_nodes; ++a)
+                    {
+                      PG[a] = Gq[a] - (n * Gq[a]) * n;
+                      grad_slip -= outer_product(U_tension[a], Gq[a]);
+                    }
+                }
+
               const Tensor<1, dim> inertia = rho * (A + grad_V * V);
               // Strong momentum residual; the viscous term vanishes for Q1.
               const Tensor<1, dim> strong  = inertia + grad_p - force;
@@ -406,10 +446,12 @@ namespace ferroslosh
                       double viscous = 0;
                       for (unsigned int n = 0; n < dim; ++n)
                         viscous += Gq[a][n] * (grad_V[c][n] + grad_V[n][c]);
-                      const double residual = Nq[a] * (inertia[c] - force[c]) -
-                                              p * Gq[a][c] + eta * viscous +
-                                              tau * s[a] * strong[c] +
-                                              lsic * Gq[a][c] * div_V;
+                      double residual = Nq[a] * (inertia[c] - force[c]) -
+                                        p * Gq[a][c] + eta * viscous +
+                                        tau * s[a] * strong[c] +
+                                        lsic * Gq[a][c] * div_V;
+                      if (tension_weight > 0)
+                        residual += tension_weight * (grad_slip[c] * PG[a]);
                       cell_rhs(u_index[c][a]) -= residual * w;
                     }
                   // Continuity with PSPG, test N_a.
@@ -434,6 +476,9 @@ namespace ferroslosh
                                   ((c == d ? GaGb : 0.) + Gq[a][d] * Gq[b][c]) +
                                 lsic * beta_dt * Gq[a][c] * Gq[b][d] +
                                 tau * beta_dt * Gq[a][d] * strong[c] * Nq[b];
+                              if (c == d && tension_weight > 0)
+                                entry +=
+                                  tension_weight * beta_dt * (PG[a] * Gq[b]);
                               cell_matrix(i, u_index[d][b]) += entry * w;
                             }
                           // Velocity test, pressure trial.

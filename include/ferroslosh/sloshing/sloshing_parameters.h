@@ -47,6 +47,12 @@ namespace ferroslosh
      * (u_n, Fig. 2.10) or extrapolated (to the step's midpoint from u_n
      * and u_{n-1}). */
     std::string interface_velocity = "extrapolated";
+    /** explicit (the force of the advected interface, within the
+     * capillary time-step limit) or semi-implicit (plus dt sigma int |grad
+     * H| grad_s(v - v*) : grad_s w, v* the velocity the interface moved
+     * with: the position's response to the new velocity, which lifts the
+     * capillary limit). */
+    std::string surface_tension_integration = "explicit";
     /** none, linear sloshing (LinearSloshing, elevation_error_rms_rel)
      * or capillary wave (CapillaryWave, amplitude_error_rms_rel): the
      * first probe against the analytical solution. */

@@ -103,6 +103,19 @@ namespace ferroslosh
                         const double               surface_tension);
 
     /**
+     * With `Flow/Surface tension integration = semi-implicit`: the velocity
+     * v* at the tank vertices that the interface of set_surface_tension()
+     * was advected with. The step then adds dt sigma int |grad H|
+     * grad_s(v - v*) : grad_s w, grad_s = grad (I - n n) with n = grad H /
+     * |grad H|: the surface force of the interface moved with the new
+     * velocity instead of v*, to first order (the Laplace-Beltrami form of
+     * sigma kappa n). It vanishes as v -> v* and lifts the capillary
+     * time-step limit.
+     */
+    void
+    set_tension_velocity(const std::vector<Tensor<1, dim>> &vertex_velocity);
+
+    /**
      * The interface for `Flow/Body force form = interface`: the nodal H(f)
      * and, per tank cell, the interface position x_Gamma its interfacial
      * body force uses (InterfaceTracker::force_positions()). The body
@@ -197,6 +210,8 @@ namespace ferroslosh
 
     std::vector<double>         heaviside, curvature;
     std::vector<Tensor<1, dim>> interface_position;
+    /** v* of set_tension_velocity(); empty: explicit surface tension. */
+    std::vector<Tensor<1, dim>> tension_velocity;
     double                      sigma = 0;
   };
 } // namespace ferroslosh

@@ -683,8 +683,14 @@ namespace ferroslosh
     pcout << "Steps: " << step;
     if (has_interface && tp.interface_subcycles > 1)
       pcout << " (" << tp.interface_subcycles << " interface substeps each)";
-    pcout << ", end time " << std::setprecision(8) << time << " s" << std::endl
-          << "max_velocity = " << std::scientific << std::setprecision(3)
+    pcout << ", end time " << std::setprecision(8) << time << " s" << std::endl;
+    if (parameters.flow.nonlinear_tolerance > 0 && step > 0)
+      pcout << "Newton corrections: " << sloshing->solver_statistics().solves
+            << ", " << std::setprecision(3)
+            << double(sloshing->solver_statistics().solves) / step
+            << " per step (Nonlinear tolerance "
+            << parameters.flow.nonlinear_tolerance << ")" << std::endl;
+    pcout << "max_velocity = " << std::scientific << std::setprecision(3)
           << final_velocity << " m/s at the end, " << max_velocity_run
           << " m/s over the run" << std::endl
           << "volume_error_rel = " << std::setprecision(2) << max_volume_error
@@ -796,7 +802,8 @@ namespace ferroslosh
       .set("time_integration", parameters.flow.time_integration)
       .set("integration_parameter", parameters.flow.integration_parameter)
       .set("spectral_radius", parameters.flow.spectral_radius)
-      .set("nonlinear_iterations", parameters.flow.nonlinear_iterations);
+      .set("nonlinear_iterations", parameters.flow.nonlinear_iterations)
+      .set("nonlinear_tolerance", parameters.flow.nonlinear_tolerance);
     results.set("flow", json)
       .set("max_velocity", final_velocity)
       .set("max_velocity_over_run", max_velocity_run)

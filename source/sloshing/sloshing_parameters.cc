@@ -66,6 +66,21 @@ namespace ferroslosh
                       Patterns::Integer(),
                       "Newton iterations per time step (Eqs. 99-100), >= 2 "
                       "(the first one starts from a zero acceleration).");
+    prm.declare_entry(
+      "Nonlinear tolerance",
+      number_to_string(defaults.nonlinear_tolerance),
+      Patterns::Double(),
+      "0: every step takes exactly <Nonlinear iterations> Newton "
+      "corrections. > 0: after those, more corrections while the last one, "
+      "relative to the acceleration, exceeds this value (e.g. 1e-3), up to "
+      "<Maximum nonlinear iterations> in all: for flow steps far beyond "
+      "the flow's Courant number 1 (interface subcycles), where two "
+      "corrections no longer converge. >= 0.");
+    prm.declare_entry("Maximum nonlinear iterations",
+                      std::to_string(defaults.maximum_nonlinear_iterations),
+                      Patterns::Integer(),
+                      "Most Newton corrections of a step with <Nonlinear "
+                      "tolerance> > 0, >= <Nonlinear iterations>.");
     prm.declare_entry("Linear solver",
                       defaults.linear_solver,
                       Patterns::Selection("lagged direct|direct|gmres"),
@@ -193,10 +208,20 @@ namespace ferroslosh
   SloshingParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Flow");
-    time_integration            = prm.get("Time integration");
-    integration_parameter       = prm.get_double("Integration parameter");
-    spectral_radius             = prm.get_double("Spectral radius at infinity");
-    nonlinear_iterations        = prm.get_integer("Nonlinear iterations");
+    time_integration      = prm.get("Time integration");
+    integration_parameter = prm.get_double("Integration parameter");
+    spectral_radius       = prm.get_double("Spectral radius at infinity");
+    nonlinear_iterations  = prm.get_integer("Nonlinear iterations");
+    nonlinear_tolerance   = prm.get_double("Nonlinear tolerance");
+    {
+      const long maximum = prm.get_integer("Maximum nonlinear iterations");
+      if (maximum < static_cast<long>(nonlinear_iterations) || maximum > 100)
+        throw_out_of_range("Flow/Maximum nonlinear iterations",
+                           std::to_string(maximum),
+                           "[<Flow/Nonlinear iterations> = " +
+                             std::to_string(nonlinear_iterations) + ", 100]");
+      maximum_nonlinear_iterations = maximum;
+    }
     linear_solver               = prm.get("Linear solver");
     boundary_conditions         = prm.get("Boundary conditions");
     body_acceleration           = prm.get("Body acceleration");
@@ -227,6 +252,11 @@ namespace ferroslosh
       throw_out_of_range("Flow/Nonlinear iterations",
                          std::to_string(nonlinear_iterations),
                          "[2, inf)");
+    require_above("Flow/Nonlinear tolerance",
+                  nonlinear_tolerance,
+                  0,
+                  false,
+                  "");
     require_above("Flow/Gravity", gravity, 0, false, "m/s^2");
     require_above("Excitation/Amplitude", excitation_amplitude, 0, false, "m");
     require_above("Excitation/Frequency", excitation_frequency, 0, true, "Hz");

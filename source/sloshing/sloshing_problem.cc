@@ -564,9 +564,16 @@ namespace ferroslosh
     TrilinosWrappers::MPI::Vector increment(locally_owned_dofs,
                                             mpi_communicator);
     double                        relative_correction = 0, first_residual = 0;
-    for (unsigned int iteration = 0;
-         iteration < parameters.nonlinear_iterations;
-         ++iteration)
+    // Nonlinear tolerance > 0: more corrections while the last one is
+    // large, up to the maximum.
+    const auto more = [&](const unsigned int iteration) {
+      if (iteration < parameters.nonlinear_iterations)
+        return true;
+      return parameters.nonlinear_tolerance > 0 &&
+             iteration < parameters.maximum_nonlinear_iterations &&
+             relative_correction > parameters.nonlinear_tolerance;
+    };
+    for (unsigned int iteration = 0; more(iteration); ++iteration)
       {
         ghosted_solution = solution;
         if (alpha_m == 1)

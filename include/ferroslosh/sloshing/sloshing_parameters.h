@@ -27,6 +27,12 @@ namespace ferroslosh
     double spectral_radius = 0.5;
     /** Newton iterations per step (Eqs. 99-100), >= 2. */
     unsigned int nonlinear_iterations = 2;
+    /** > 0: after `nonlinear_iterations`, further Newton corrections while
+     * the last one's norm relative to the acceleration exceeds this, up to
+     * `maximum_nonlinear_iterations` in all; 0: exactly
+     * `nonlinear_iterations`. */
+    double       nonlinear_tolerance          = 0;
+    unsigned int maximum_nonlinear_iterations = 8;
     /** lagged direct (GMRES with an earlier step's KLU factorisation),
      * direct (Amesos KLU) or gmres (ILU(2) preconditioned). */
     std::string linear_solver = "gmres";

@@ -297,7 +297,12 @@ def ladder(args, work):
     rows = []
     for cells in args.cells_ladder:
         for courant in args.courant:
-            name = "l%d_%g" % (cells, courant)
+            # Every setting that changes the run is in its name: a rerun
+            # with the same --work reuses only identical runs.
+            name = "l%d_%g_f%g_c%d-%d%s" % (
+                cells, courant, args.frequency, args.cycles[0],
+                args.cycles[1],
+                "_n%d" % args.subcycles if args.subcycles else "")
             out = os.path.join(work, name)
             prm = os.path.join(work, name + ".prm")
             write_prm(prm, scene(1, out, cells, [

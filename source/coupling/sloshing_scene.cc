@@ -390,6 +390,13 @@ namespace ferroslosh
             }
         }
       Checkpoint::write(mpi_communicator, writer.directory(), shared, local);
+      // The records so far, so that a stopped run's files reach its
+      // checkpoint (window_rms.py reads them).
+      if (magnetic)
+        {
+          writer.write_text_file("emf.csv", coil_emf->emf_csv());
+          writer.write_text_file("flux_linkage.csv", coil_emf->linkage_csv());
+        }
     };
     {
       Archive shared, local;

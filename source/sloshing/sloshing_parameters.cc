@@ -215,7 +215,10 @@ namespace ferroslosh
     nonlinear_tolerance   = prm.get_double("Nonlinear tolerance");
     {
       const long maximum = prm.get_integer("Maximum nonlinear iterations");
-      if (maximum < static_cast<long>(nonlinear_iterations) || maximum > 100)
+      // Checked only where it is used: an input with more fixed
+      // iterations than the default maximum and no tolerance stays valid.
+      if (nonlinear_tolerance > 0 &&
+          (maximum < static_cast<long>(nonlinear_iterations) || maximum > 100))
         throw_out_of_range("Flow/Maximum nonlinear iterations",
                            std::to_string(maximum),
                            "[<Flow/Nonlinear iterations> = " +

@@ -73,9 +73,10 @@ namespace ferroslosh
       "0: every step takes exactly <Nonlinear iterations> Newton "
       "corrections. > 0: after those, more corrections while the last one, "
       "relative to the acceleration, exceeds this value (e.g. 1e-3), up to "
-      "<Maximum nonlinear iterations> in all: for flow steps far beyond "
-      "the flow's Courant number 1 (interface subcycles), where two "
-      "corrections no longer converge. >= 0.");
+      "<Maximum nonlinear iterations> in all, for flows where two "
+      "corrections leave a large residual. (It does not stabilise the "
+      "harvester's steps at 16 interface subcycles: doc/harvester.md.) "
+      ">= 0.");
     prm.declare_entry("Maximum nonlinear iterations",
                       std::to_string(defaults.maximum_nonlinear_iterations),
                       Patterns::Integer(),

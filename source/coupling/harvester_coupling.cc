@@ -151,10 +151,19 @@ namespace ferroslosh
 
   template <int dim>
   void
-  CoupledHarvester<dim>::finish_coil_emf()
+  CoupledHarvester<dim>::write_coil_records()
   {
     writer.write_text_file("emf.csv", coil_emf->emf_csv());
     writer.write_text_file("flux_linkage.csv", coil_emf->linkage_csv());
+  }
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::finish_coil_emf()
+  {
+    write_coil_records();
     const auto rms         = coil_emf->rms();
     run_summary.emf_rms    = rms;
     const auto   peak      = coil_emf->peak();
@@ -203,6 +212,8 @@ namespace ferroslosh
   CoupledHarvester<2>::record_coil_flux(const double,
                                         const std::vector<double> &);
   template void
+  CoupledHarvester<2>::write_coil_records();
+  template void
   CoupledHarvester<2>::finish_coil_emf();
   template void
   CoupledHarvester<3>::setup_coupled_field(const std::vector<double> &,
@@ -218,6 +229,8 @@ namespace ferroslosh
   template void
   CoupledHarvester<3>::record_coil_flux(const double,
                                         const std::vector<double> &);
+  template void
+  CoupledHarvester<3>::write_coil_records();
   template void
   CoupledHarvester<3>::finish_coil_emf();
 } // namespace ferroslosh

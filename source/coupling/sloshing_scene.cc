@@ -393,10 +393,7 @@ namespace ferroslosh
       // The records so far, so that a stopped run's files reach its
       // checkpoint (window_rms.py reads them).
       if (magnetic)
-        {
-          writer.write_text_file("emf.csv", coil_emf->emf_csv());
-          writer.write_text_file("flux_linkage.csv", coil_emf->linkage_csv());
-        }
+        write_coil_records();
     };
     {
       Archive shared, local;
@@ -526,6 +523,16 @@ namespace ferroslosh
                "<Time/Maximum time step>, or a finer "
                "mesh, may carry it through.")));
 
+        // u_n + s (u_n - u_{n-1}) / dt_{n-1}: the velocity extrapolated to
+        // t_n + s.
+        const auto extrapolated_velocity = [&](const double s) {
+          auto         velocity = vertex_velocity;
+          const double weight   = s / previous_step;
+          for (unsigned int v = 0; v < velocity.size(); ++v)
+            velocity[v] += weight * (vertex_velocity[v] - previous_velocity[v]);
+          return velocity;
+        };
+
         // Fig. 2.10: the interface moves with the last velocity, then the
         // surface tension of the new interface, then the flow. With the
         // last velocity alone the explicit kinematic update feeds energy
@@ -542,14 +549,10 @@ namespace ferroslosh
             for (unsigned int k = 0; k < subcycles; ++k)
               {
                 if (extrapolate && previous_step > 0)
-                  {
-                    auto         midpoint = vertex_velocity;
-                    const double weight   = (k + 0.5) * substep / previous_step;
-                    for (unsigned int v = 0; v < midpoint.size(); ++v)
-                      midpoint[v] +=
-                        weight * (vertex_velocity[v] - previous_velocity[v]);
-                    transfer_velocity_to_interface<dim>(tank, midpoint, faces);
-                  }
+                  transfer_velocity_to_interface<dim>(tank,
+                                                      extrapolated_velocity(
+                                                        (k + 0.5) * substep),
+                                                      faces);
                 else if (k == 0)
                   transfer_velocity_to_interface<dim>(tank,
                                                       vertex_velocity,
@@ -601,12 +604,10 @@ namespace ferroslosh
               {
                 // The velocity the interface moved with over the step (the
                 // mean over its substeps).
-                auto mean = vertex_velocity;
-                if (extrapolate && previous_step > 0)
-                  for (unsigned int v = 0; v < mean.size(); ++v)
-                    mean[v] += 0.5 * dt / previous_step *
-                               (vertex_velocity[v] - previous_velocity[v]);
-                sloshing->set_tension_velocity(mean);
+                sloshing->set_tension_velocity(
+                  extrapolate && previous_step > 0 ?
+                    extrapolated_velocity(0.5 * dt) :
+                    vertex_velocity);
               }
           }
         {
@@ -646,11 +647,7 @@ namespace ferroslosh
                 if (!probes.empty())
                   writer.write_text_file("probes.csv", probe_csv.str());
                 if (magnetic)
-                  {
-                    writer.write_text_file("emf.csv", coil_emf->emf_csv());
-                    writer.write_text_file("flux_linkage.csv",
-                                           coil_emf->linkage_csv());
-                  }
+                  write_coil_records();
               }
           }
         if (graphics && tp.output_interval > 0 &&

@@ -115,7 +115,10 @@ namespace ferroslosh
     void
     record_coil_flux(const double               time,
                      const std::vector<double> &volume_fraction);
-    /** emf.csv, flux_linkage.csv and the EMF entries of summary.json. */
+    /** emf.csv and flux_linkage.csv of the record so far. */
+    void
+    write_coil_records();
+    /** write_coil_records() and the EMF entries of summary.json. */
     void
     finish_coil_emf();
     /** The linkages N W_t/H_t int B_y and N W_t/L_t int B_x of an integral

@@ -257,7 +257,11 @@ namespace ferroslosh
     // advection velocity (Flow/Interface velocity).
     std::vector<Tensor<1, dim>> previous_velocity;
     double                      previous_step = 0;
-    const bool                  extrapolate =
+    // Steps the extrapolated speed of the last interface substep cut.
+    std::uint64_t steps_cut_by_extrapolation = 0;
+    // The largest VOF Courant number of any (sub)step.
+    double     max_interface_courant = 0;
+    const bool extrapolate =
       parameters.flow.interface_velocity == "extrapolated";
     const auto track = [&]() {
       if (!has_interface)
@@ -369,6 +373,8 @@ namespace ferroslosh
             .put(std::uint64_t(interface->n_advances()))
             .put(previous_step)
             .put(velocity);
+          if (tp.interface_subcycles > 1)
+            shared.put(steps_cut_by_extrapolation).put(max_interface_courant);
         }
       local.put(sloshing->get_state());
       if (magnetic)
@@ -437,6 +443,11 @@ namespace ferroslosh
               for (unsigned int k = 0; k < previous_velocity.size(); ++k)
                 for (unsigned int d = 0; d < dim; ++d)
                   previous_velocity[k][d] = velocity[dim * k + d];
+              if (tp.interface_subcycles > 1)
+                {
+                  steps_cut_by_extrapolation = shared.get_integer();
+                  max_interface_courant      = shared.get_double();
+                }
             }
           sloshing->set_state(local.get_vector());
           if (magnetic)
@@ -474,26 +485,37 @@ namespace ferroslosh
     while (time < end_time * (1 - 1e-12))
       {
         const auto vertex_velocity = sloshing->vertex_velocities();
-        double     speed           = 0;
         // Time/Courant velocity = near fluid: the vertices of the cells
         // near the liquid only.
         std::vector<bool> near_fluid;
+        std::vector<bool> counted_vertex;
         if (has_interface && tp.courant_velocity == "near fluid")
           {
             near_fluid            = interface->near_fluid_cells();
             const unsigned int nx = tank.n_cells(0);
+            counted_vertex.assign(vertex_velocity.size(), false);
             for (unsigned int j = 0; j < tank.n_cells(1); ++j)
               for (unsigned int i = 0; i < nx; ++i)
                 if (near_fluid[i + nx * j])
                   for (unsigned int b = j; b <= j + 1; ++b)
                     for (unsigned int a = i; a <= i + 1; ++a)
-                      speed =
-                        std::max(speed,
-                                 vertex_velocity[a + (nx + 1) * b].norm());
+                      counted_vertex[a + (nx + 1) * b] = true;
           }
-        else
-          for (const auto &v : vertex_velocity)
-            speed = std::max(speed, v.norm());
+        // The largest |u_n + w (u_n - u_{n-1})| over the counted vertices.
+        const auto fastest = [&](const double w) {
+          double result = 0;
+          for (unsigned int v = 0; v < vertex_velocity.size(); ++v)
+            if (counted_vertex.empty() || counted_vertex[v])
+              result =
+                std::max(result,
+                         (w == 0 ?
+                            vertex_velocity[v] :
+                            vertex_velocity[v] +
+                              w * (vertex_velocity[v] - previous_velocity[v]))
+                           .norm());
+          return result;
+        };
+        const double speed = fastest(0);
         while (landing_times[next_landing] - time <= 1e-12 * end_time)
           ++next_landing;
         const double landing = landing_times[next_landing];
@@ -504,6 +526,22 @@ namespace ferroslosh
           has_interface ? tp.interface_subcycles : 1;
         if (speed > 0)
           dt = std::min(dt, subcycles * tp.courant_number * h / speed);
+        // With n > 1 substeps the last one advects with the velocity
+        // extrapolated (n - 1/2) / n of the step ahead: a flow that
+        // accelerates would exceed the Courant number there, so its speed
+        // bounds the step too (the bound shrinks with the step; a few
+        // passes reach it). n = 1 keeps the bound of u_n alone.
+        if (subcycles > 1 && extrapolate && previous_step > 0)
+          for (unsigned int pass = 0; pass < 4; ++pass)
+            {
+              const double late =
+                fastest((subcycles - 0.5) / subcycles * dt / previous_step);
+              if (late * dt <= subcycles * tp.courant_number * h)
+                break;
+              if (pass == 0)
+                ++steps_cut_by_extrapolation;
+              dt = subcycles * tp.courant_number * h / late;
+            }
         if (landing - (time + dt) < 1e-12 * end_time)
           dt = landing - time;
         // A flow that blows up shows first as a time step that collapses.
@@ -559,11 +597,14 @@ namespace ferroslosh
                                                       faces);
                 if (k == 0 || (extrapolate && previous_step > 0))
                   interface->make_divergence_free(faces);
-                AssertThrow(interface->courant_number(faces,
-                                                      substep,
-                                                      near_fluid.empty() ?
-                                                        nullptr :
-                                                        &near_fluid) <= 1.,
+                const double courant =
+                  interface->courant_number(faces,
+                                            substep,
+                                            near_fluid.empty() ? nullptr :
+                                                                 &near_fluid);
+                max_interface_courant =
+                  std::max(max_interface_courant, courant);
+                AssertThrow(courant <= 1.,
                             ExcMessage(
                               "The VOF Courant number exceeds 1 at t = " +
                               number_to_string(time) + " s."));
@@ -686,7 +727,11 @@ namespace ferroslosh
     const double final_velocity = sloshing->max_velocity();
     pcout << "Steps: " << step;
     if (has_interface && tp.interface_subcycles > 1)
-      pcout << " (" << tp.interface_subcycles << " interface substeps each)";
+      pcout << " (" << tp.interface_subcycles << " interface substeps each, "
+            << steps_cut_by_extrapolation
+            << " shortened for the extrapolated velocity of the last; "
+            << "largest VOF Courant number " << std::setprecision(4)
+            << max_interface_courant << ")";
     pcout << ", end time " << std::setprecision(8) << time << " s" << std::endl;
     if (parameters.flow.nonlinear_tolerance > 0 && step > 0)
       pcout << "Newton corrections: " << sloshing->solver_statistics().solves
@@ -802,6 +847,9 @@ namespace ferroslosh
     json.set("dofs", static_cast<unsigned long long>(sloshing->n_dofs()))
       .set("steps", step)
       .set("interface_subcycles", has_interface ? tp.interface_subcycles : 0u)
+      .set("max_interface_courant", max_interface_courant)
+      .set("steps_shortened_for_substep_velocity",
+           static_cast<unsigned long long>(steps_cut_by_extrapolation))
       .set("end_time_s", time)
       .set("time_integration", parameters.flow.time_integration)
       .set("integration_parameter", parameters.flow.integration_parameter)

@@ -376,6 +376,16 @@ namespace ferroslosh
           if (tp.interface_subcycles > 1)
             shared.put(steps_cut_by_extrapolation).put(max_interface_courant);
         }
+      {
+        // The flow solver's counters, so that a resumed run's totals (and
+        // its Newton corrections per step) are those of the whole run.
+        const auto &counters = sloshing->solver_statistics();
+        shared.put(std::vector<double>{double(counters.solves),
+                                       double(counters.factorizations),
+                                       double(counters.iterations),
+                                       double(counters.fallbacks),
+                                       double(counters.preconditioner_builds)});
+      }
       local.put(sloshing->get_state());
       if (magnetic)
         {
@@ -449,6 +459,19 @@ namespace ferroslosh
                   max_interface_courant      = shared.get_double();
                 }
             }
+          {
+            const auto counts = shared.get_vector();
+            AssertThrow(counts.size() == 5,
+                        ExcMessage("The checkpoint's solver counters are "
+                                   "damaged."));
+            typename SloshingProblem<dim>::SolverStatistics counters;
+            counters.solves                = counts[0];
+            counters.factorizations        = counts[1];
+            counters.iterations            = counts[2];
+            counters.fallbacks             = counts[3];
+            counters.preconditioner_builds = counts[4];
+            sloshing->continue_solver_counters(counters);
+          }
           sloshing->set_state(local.get_vector());
           if (magnetic)
             {

@@ -705,6 +705,20 @@ namespace ferroslosh
 
   template <int dim>
   void
+  SloshingProblem<dim>::continue_solver_counters(
+    const SolverStatistics &counters)
+  {
+    statistics.solves                = counters.solves;
+    statistics.factorizations        = counters.factorizations;
+    statistics.iterations            = counters.iterations;
+    statistics.fallbacks             = counters.fallbacks;
+    statistics.preconditioner_builds = counters.preconditioner_builds;
+  }
+
+
+
+  template <int dim>
+  void
   SloshingProblem<dim>::solve_linear_system(
     TrilinosWrappers::MPI::Vector &increment,
     const double                   tolerance)

@@ -6,7 +6,9 @@
 # flux-linkage and probe histories of the uninterrupted run to round-off
 # (1e-8 of each column's largest value; measured 1e-10: the restored field
 # matrix is assembled in one update instead of step by step). On 2 ranks the
-# same; and a 2-rank checkpoint refuses to resume on 1 rank.
+# same; and a 2-rank checkpoint refuses to resume on 1 rank. The flow
+# solver's counters in summary.json (solves, iterations, ...) are those of the
+# uninterrupted run.
 set -u
 harvester=$1
 prm=$2
@@ -55,6 +57,12 @@ for ranks in 1 2; do
     check "$ranks rank(s): $f.csv equals the uninterrupted run's" \
       /usr/bin/python3 "$compare" full_$ranks/$f.csv part_$ranks/$f.csv 1e-8
   done
+  check "$ranks rank(s): the flow solver's counters continue over the resume" \
+    /usr/bin/python3 -c "import json, sys
+full, part = (json.load(open(d + '/summary.json'))['flow'] for d in ('full_$ranks', 'part_$ranks'))
+keys = ('solves', 'factorizations', 'krylov_iterations', 'direct_fallbacks', 'preconditioner_builds')
+print([(k, full[k], part[k]) for k in keys])
+sys.exit(any(full[k] != part[k] for k in keys))"
 done
 [ $fail -eq 0 ] && echo "checkpoint resume: ok"
 exit $fail

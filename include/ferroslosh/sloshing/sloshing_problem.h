@@ -76,6 +76,11 @@ namespace ferroslosh
     };
     const SolverStatistics &
     solver_statistics() const;
+    /** Continue the counters of solver_statistics() from a checkpoint
+     * (solves, factorisations, iterations, fallbacks, preconditioner
+     * builds); the wall times restart with the process. */
+    void
+    continue_solver_counters(const SolverStatistics &counters);
 
     /**
      * Advance from t to t + dt with the cell-wise volume fraction

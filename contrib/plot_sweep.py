@@ -15,19 +15,25 @@ import matplotlib.pyplot as plt
 
 
 def read(path):
+    """frequencies, EMF RMS H and V (mV), and the scene's name (from the
+    header line "# frequency sweep <name>: ...", else the file's name)."""
     with open(path) as f:
-        rows = [r for r in csv.DictReader(l for l in f if not l.startswith("#"))]
+        lines = f.readlines()
+    name = os.path.splitext(os.path.basename(path))[0]
+    if lines and lines[0].startswith("# frequency sweep <"):
+        name = lines[0].split("<", 1)[1].split(">", 1)[0]
+    rows = list(csv.DictReader(l for l in lines if not l.startswith("#")))
     return ([float(r["frequency_Hz"]) for r in rows],
             [1e3 * float(r["emf_rms_horizontal_V"]) for r in rows],
-            [1e3 * float(r["emf_rms_vertical_V"]) for r in rows])
+            [1e3 * float(r["emf_rms_vertical_V"]) for r in rows], name)
 
 
-fig, ax = plt.subplots(figsize=(6, 4))
-for path in sys.argv[1:]:
-    f, h, v = read(path)
-    label = os.path.basename(os.path.dirname(os.path.abspath(path)))
-    ax.plot(f, h, "o-", label=label + " horizontal (H)")
-    ax.plot(f, v, "s--", label=label + " vertical (V)")
+fig, ax = plt.subplots(figsize=(6, 4) if len(sys.argv) <= 3 else (7.5, 5))
+for k, path in enumerate(sys.argv[1:]):
+    f, h, v, label = read(path)
+    colour = "C%d" % k
+    ax.plot(f, h, "o-", color=colour, label=label + " horizontal (H)")
+    ax.plot(f, v, "s--", color=colour, label=label + " vertical (V)")
 ax.set_xlabel("excitation frequency (Hz)")
 ax.set_ylabel("EMF RMS (mV)")
 ax.grid(alpha=0.3)

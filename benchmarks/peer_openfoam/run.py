@@ -417,10 +417,10 @@ def foam_environment():
     return env
 
 
-def run_logged(command, folder, log_name, env=None):
+def run_logged(command, folder, log_name, env=None, check=True):
     """Runs command in folder with its output in log_name; returns the wall
     time (s), the CPU time (s) and the peak resident memory (MiB) of the
-    process."""
+    process. A failing command ends the script, unless check is False."""
     # PWD as the folder: OpenFOAM warns when it differs from the cwd.
     env = dict(env if env is not None else os.environ, PWD=folder)
     start = time.perf_counter()
@@ -429,7 +429,7 @@ def run_logged(command, folder, log_name, env=None):
                                    stderr=subprocess.STDOUT, env=env)
         _, status, usage = os.wait4(process.pid, 0)
     elapsed = time.perf_counter() - start
-    if os.waitstatus_to_exitcode(status) != 0:
+    if check and os.waitstatus_to_exitcode(status) != 0:
         sys.exit(f"{' '.join(command)} failed "
                  f"({os.waitstatus_to_exitcode(status)}); see "
                  f"{os.path.join(folder, log_name)}")

@@ -88,7 +88,27 @@ def speed_split(folder, n):
     return np.array(sorted(rows))
 
 
-def run_interfoam(case, folder):
+def interfoam_record(folder, wall, memory):
+    """Steps, CPU time (the last ExecutionTime of the log) and the speeds
+    of a finished interFoam run."""
+    times, cpu = [], float("nan")
+    for line in open(os.path.join(folder, "log.interFoam")):
+        if re.fullmatch(r"Time = \S+\s*", line):
+            times.append(float(line.split()[2]))
+        elif line.startswith("ExecutionTime ="):
+            cpu = float(line.split()[2])
+    return dict(code="interFoam", t=np.array(times), wall=wall, cpu=cpu,
+                memory=memory, diverged=None)
+
+
+def run_interfoam(case, folder, reuse):
+    log = os.path.join(folder, "log.interFoam")
+    # interFoam's log ends with "End" when the run finished.
+    if reuse and os.path.exists(log) and open(log).read().rstrip().endswith(
+            "End"):
+        record = interfoam_record(folder, float("nan"), float("nan"))
+        record["split"] = speed_split(folder, case.cells[0])
+        return record
     if os.path.exists(folder):
         shutil.rmtree(folder)
     peer.write_interfoam_case(case, folder)
@@ -105,17 +125,34 @@ def run_interfoam(case, folder):
     env = peer.foam_environment()
     for tool in ("blockMesh", "setFields"):
         peer.run_logged([tool], folder, "log." + tool, env)
-    wall, cpu, memory = peer.run_logged(["interFoam"], folder,
-                                        "log.interFoam", env)
-    times = []
-    for line in open(os.path.join(folder, "log.interFoam")):
-        if re.fullmatch(r"Time = \S+\s*", line):
-            times.append(float(line.split()[2]))
-    return dict(code="interFoam", t=np.array(times), wall=wall, cpu=cpu,
-                memory=memory, split=speed_split(folder, case.cells[0]))
+    wall, _, memory = peer.run_logged(["interFoam"], folder,
+                                      "log.interFoam", env)
+    record = interfoam_record(folder, wall, memory)
+    record["split"] = speed_split(folder, case.cells[0])
+    return record
 
 
-def run_ours(case, harvester, folder):
+def ours_record(case, folder, wall, cpu, memory):
+    """Steps (probes.csv has a row per step, written at every progress
+    report) and, for a run that diverged, the time it diverged at."""
+    rows = np.loadtxt(os.path.join(folder, "out", "probes.csv"),
+                      delimiter=",", comments="#", skiprows=2, ndmin=2)
+    diverged = None
+    for line in open(os.path.join(folder, "log.txt")):
+        match = re.search(r"diverged at t = ([0-9.e+-]+) s", line)
+        if match:
+            diverged = float(match.group(1))
+    return dict(code="ferroslosh", t=rows[:, 0], wall=wall, cpu=cpu,
+                memory=memory, split=None, diverged=diverged)
+
+
+def run_ours(case, harvester, folder, reuse):
+    log = os.path.join(folder, "log.txt")
+    if reuse and os.path.exists(log) and (
+            os.path.exists(os.path.join(folder, "out", "summary.json")) or
+            "diverged at t =" in open(log).read()):
+        return ours_record(case, folder, float("nan"), float("nan"),
+                           float("nan"))
     if os.path.exists(folder):
         shutil.rmtree(folder)
     os.makedirs(folder)
@@ -145,13 +182,12 @@ subsection Output
 end
 """)
     env = dict(os.environ, DEAL_II_NUM_THREADS="1", OMP_NUM_THREADS="1")
+    # A run that diverges is reported as such, not as a failure of the
+    # comparison.
     wall, cpu, memory = peer.run_logged(
-        [os.path.abspath(harvester), "tank.prm"], folder, "log.txt", env)
-    # probes.csv has a row per step.
-    rows = np.loadtxt(os.path.join(out, "probes.csv"), delimiter=",",
-                      comments="#", skiprows=2, ndmin=2)
-    return dict(code="ferroslosh", t=rows[:, 0], wall=wall, cpu=cpu,
-                memory=memory, split=None)
+        [os.path.abspath(harvester), "tank.prm"], folder, "log.txt", env,
+        check=False)
+    return ours_record(case, folder, wall, cpu, memory)
 
 
 def report(case, runs, name, cycles):
@@ -165,9 +201,13 @@ def report(case, runs, name, cycles):
                  cycles, os.getloadavg()[0]),
              "code | steps | wall s | CPU s | CPU ms per step | peak MiB"]
     for r in runs:
-        lines.append("%s | %d | %.1f | %.1f | %.2f | %.0f" % (
+        lines.append("%s | %d | %.1f | %.1f | %.2f | %.0f%s" % (
             r["code"], len(r["t"]), r["wall"], r["cpu"],
-            1e3 * r["cpu"] / len(r["t"]), r["memory"]))
+            1e3 * r["cpu"] / len(r["t"]), r["memory"],
+            "" if r["diverged"] is None else
+            " | diverged at t = %.4f s (steps to the last record, t = %.4f "
+            "s)" % (r["diverged"], r["t"][-1])))
+    lines.append("(nan: not measured, the run was reused from its folder)")
     lines.append("steps per cycle: cycle | " +
                  " | ".join(r["code"] for r in runs))
     for c in range(cycles):
@@ -203,6 +243,11 @@ def main():
     parser.add_argument("--only", choices=("interfoam", "ours"))
     parser.add_argument("--work")
     parser.add_argument("--results")
+    parser.add_argument("--reuse", action="store_true",
+                        help="report the runs already in the work folder "
+                        "(finished or diverged) instead of running them "
+                        "again; their wall and CPU times are then what the "
+                        "logs hold")
     args = parser.parse_args()
     case = make_case(args.cells, args.frequency, args.cycles)
     work = args.work or tempfile.mkdtemp(prefix="tank_steps_")
@@ -210,10 +255,12 @@ def main():
     print("work folder", work, flush=True)
     runs = []
     if args.only != "ours":
-        runs.append(run_interfoam(case, os.path.join(work, "interfoam")))
+        runs.append(run_interfoam(case, os.path.join(work, "interfoam"),
+                                  args.reuse))
         print("interFoam: %.1f s" % runs[-1]["wall"], flush=True)
     if args.only != "interfoam":
-        runs.append(run_ours(case, args.harvester, os.path.join(work, "ours")))
+        runs.append(run_ours(case, args.harvester, os.path.join(work, "ours"),
+                             args.reuse))
         print("ferroslosh: %.1f s" % runs[-1]["wall"], flush=True)
     report(case, runs, args.results or "peer_tank_steps_%d" % args.cells,
            args.cycles)

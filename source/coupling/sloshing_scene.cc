@@ -524,7 +524,8 @@ namespace ferroslosh
                     for (unsigned int a = i; a <= i + 1; ++a)
                       counted_vertex[a + (nx + 1) * b] = true;
           }
-        // The largest |u_n + w (u_n - u_{n-1})| over the counted vertices.
+        // The largest |u_n + w (u_n - u_{n-1})| over the counted vertices
+        // (w = 0: u_n alone, which the first step, without u_{n-1}, uses).
         const auto fastest = [&](const double w) {
           double result = 0;
           for (unsigned int v = 0; v < vertex_velocity.size(); ++v)

@@ -461,9 +461,13 @@ namespace ferroslosh
             }
           {
             const auto counts = shared.get_vector();
-            AssertThrow(counts.size() == 5,
-                        ExcMessage("The checkpoint's solver counters are "
-                                   "damaged."));
+            if (counts.size() != 5)
+              throw InputError(
+                "The checkpoint in <" + writer.directory() +
+                "/checkpoint> has no flow solver counters: it was written "
+                "by an older harvester. Resume it with the harvester that "
+                "wrote it, or remove it (or set <Checkpoint/Resume> = "
+                "false).");
             typename SloshingProblem<dim>::SolverStatistics counters;
             counters.solves                = counts[0];
             counters.factorizations        = counts[1];

@@ -49,6 +49,9 @@ add_test(NAME scripts/hdf5_readback
           $<TARGET_FILE:harvester>
           ${CMAKE_CURRENT_SOURCE_DIR}/harvester/harvester_config1_01.prm
           ${DEAL_II_MPIEXEC})
+add_test(NAME scripts/step_log
+  COMMAND /usr/bin/python3 ${_scripts}/step_log.py $<TARGET_FILE:harvester>
+          ${CMAKE_CURRENT_SOURCE_DIR}/harvester/tank_sloshing_subcycles_01.prm)
 add_test(NAME scripts/particles_restart
   COMMAND bash ${_scripts}/particles_restart.sh $<TARGET_FILE:harvester>
           ${CMAKE_CURRENT_SOURCE_DIR}/harvester/particles_shear_ideal_01.prm
@@ -56,6 +59,6 @@ add_test(NAME scripts/particles_restart
 set_tests_properties(scripts/bad_input_exit_status scripts/vtu_readback
   scripts/sweep_resume scripts/checkpoint_resume scripts/hdf5_readback
   scripts/particles_restart scripts/free_oscillation
-  scripts/interface_vtu_readback
+  scripts/interface_vtu_readback scripts/step_log
   scripts/magnet_pair_serial_vs_mpi PROPERTIES
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

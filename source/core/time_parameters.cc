@@ -47,6 +47,15 @@ namespace ferroslosh
                       Patterns::Integer(0),
                       "Graphics every this many time steps (with <Output/Write "
                       "graphics>); 0 writes the first and the last step only.");
+    prm.declare_entry(
+      "Step log",
+      defaults.step_log ? "true" : "false",
+      Patterns::Bool(),
+      "Write steps.csv (flow scenes): per step the time, the step, the "
+      "largest node speed after it and that node's position, the last "
+      "Newton correction relative to the acceleration, and the largest VOF "
+      "Courant number of its substeps; rewritten at every progress report, "
+      "so a run that diverges keeps its history up to the last report.");
     prm.leave_subsection();
 
     prm.enter_subsection("Checkpoint");
@@ -99,6 +108,7 @@ namespace ferroslosh
       interface_subcycles = subcycles;
     }
     output_interval = prm.get_integer("Output interval");
+    step_log        = prm.get_bool("Step log");
     prm.leave_subsection();
     prm.enter_subsection("Checkpoint");
     checkpoint_interval = prm.get_integer("Interval");

@@ -260,7 +260,20 @@ namespace ferroslosh
     // Steps the extrapolated speed of the last interface substep cut.
     std::uint64_t steps_cut_by_extrapolation = 0;
     // The largest VOF Courant number of any (sub)step.
-    double     max_interface_courant = 0;
+    double max_interface_courant = 0;
+    // Time/Step log: steps.csv, one line per step.
+    std::ostringstream step_csv;
+    if (tp.step_log)
+      step_csv << "# per step: the step dt (s) ending at t (s), the largest "
+                  "node speed after it (m/s) and its node, the last Newton "
+                  "correction relative to the acceleration, the largest VOF "
+                  "Courant number of its substeps\n"
+               << "step,t,dt,max_speed," << (dim == 2 ? "x,y" : "x,y,z")
+               << ",newton_correction,interface_courant\n";
+    const auto write_step_log = [&]() {
+      if (tp.step_log)
+        writer.write_text_file("steps.csv", step_csv.str());
+    };
     const bool extrapolate =
       parameters.flow.interface_velocity == "extrapolated";
     const auto track = [&]() {
@@ -341,6 +354,8 @@ namespace ferroslosh
       fingerprint << ", semi-implicit surface tension";
     if (tp.interface_subcycles > 1)
       fingerprint << ", interface subcycles " << tp.interface_subcycles;
+    if (tp.step_log)
+      fingerprint << ", step log";
     const auto save_checkpoint = [&]() {
       TimerOutput::Scope scope(timer, "checkpoint");
       Archive            shared, local;
@@ -358,6 +373,8 @@ namespace ferroslosh
         .put(std::uint64_t(reference_samples))
         .put(probe_csv.str())
         .put(writer.series_records());
+      if (tp.step_log)
+        shared.put(step_csv.str());
       std::ostringstream segment_records;
       segment_records << std::setprecision(17);
       for (const auto &[t, file] : interface_records)
@@ -410,6 +427,7 @@ namespace ferroslosh
       // checkpoint (window_rms.py reads them).
       if (magnetic)
         write_coil_records();
+      write_step_log();
     };
     {
       Archive shared, local;
@@ -437,6 +455,11 @@ namespace ferroslosh
           probe_csv.str(std::string());
           probe_csv << shared.get_string();
           writer.restore_series_records(shared.get_string());
+          if (tp.step_log)
+            {
+              step_csv.str(std::string());
+              step_csv << shared.get_string();
+            }
           interface_records.clear();
           std::istringstream segment_records(shared.get_string());
           double             t;
@@ -573,6 +596,8 @@ namespace ferroslosh
         if (landing - (time + dt) < 1e-12 * end_time)
           dt = landing - time;
         // A flow that blows up shows first as a time step that collapses.
+        if (!(dt > 1e-9 * tp.maximum_time_step))
+          write_step_log();
         AssertThrow(
           dt > 1e-9 * tp.maximum_time_step,
           ExcMessage(
@@ -606,12 +631,14 @@ namespace ferroslosh
         // 0.06 1/s for the harvester tank at dt = 2e-3 s); extrapolated to
         // the step's midpoint, u_n + dt/2 (u_n - u_{n-1}) / dt_{n-1}, it
         // is second order and the growth drops to dt^3 terms.
+        double step_courant = 0;
         if (has_interface)
           {
             TimerOutput::Scope scope(timer, "interface: advection");
             // Substep k spans [t + k dt / n, t + (k + 1) dt / n]; the
             // extrapolated velocity is taken at its midpoint.
             const double substep = dt / subcycles;
+            step_courant         = 0;
             for (unsigned int k = 0; k < subcycles; ++k)
               {
                 if (extrapolate && previous_step > 0)
@@ -632,6 +659,7 @@ namespace ferroslosh
                                                                  &near_fluid);
                 max_interface_courant =
                   std::max(max_interface_courant, courant);
+                step_courant = std::max(step_courant, courant);
                 AssertThrow(courant <= 1.,
                             ExcMessage(
                               "The VOF Courant number exceeds 1 at t = " +
@@ -679,13 +707,16 @@ namespace ferroslosh
                     vertex_velocity);
               }
           }
+        double newton_correction = 0;
         {
           TimerOutput::Scope scope(timer, "flow: step");
-          sloshing->advance(time,
-                            dt,
-                            has_interface ? interface->get_volume_fractions() :
-                                            initial,
-                            force);
+          newton_correction =
+            sloshing->advance(time,
+                              dt,
+                              has_interface ?
+                                interface->get_volume_fractions() :
+                                initial,
+                              force);
         }
         time += dt;
         ++step;
@@ -694,6 +725,30 @@ namespace ferroslosh
         track();
         record_probes(time);
         const double current = sloshing->max_velocity();
+        if (tp.step_log)
+          {
+            // The fastest vertex (lexicographic numbering, x fastest).
+            const auto   velocity       = sloshing->vertex_velocities();
+            unsigned int fastest_vertex = 0;
+            for (unsigned int v = 1; v < velocity.size(); ++v)
+              if (velocity[v].norm() > velocity[fastest_vertex].norm())
+                fastest_vertex = v;
+            step_csv << step << ',' << std::setprecision(10) << time << ','
+                     << dt << ',' << std::setprecision(6)
+                     << velocity[fastest_vertex].norm();
+            unsigned int rest = fastest_vertex;
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                const unsigned int n = tank.n_cells(d) + 1;
+                step_csv << ','
+                         << tank.box().lower_bound(d) +
+                              (rest % n) * tank.cell_size(d);
+                rest /= n;
+              }
+            step_csv << ',' << newton_correction << ',' << step_courant << '\n';
+          }
+        if (!std::isfinite(current) || sloshing->has_non_finite())
+          write_step_log();
         AssertThrow(std::isfinite(current) && !sloshing->has_non_finite(),
                     ExcMessage("The flow solver diverged at t = " +
                                number_to_string(time) +
@@ -717,6 +772,7 @@ namespace ferroslosh
                   writer.write_text_file("probes.csv", probe_csv.str());
                 if (magnetic)
                   write_coil_records();
+                write_step_log();
               }
           }
         if (graphics && tp.output_interval > 0 &&
@@ -749,6 +805,7 @@ namespace ferroslosh
       write_interface_graphics(step, time);
     if (!probes.empty())
       writer.write_text_file("probes.csv", probe_csv.str());
+    write_step_log();
     if (magnetic)
       finish_coil_emf();
 

@@ -8,7 +8,7 @@
 # matrix is assembled in one update instead of step by step). On 2 ranks the
 # same; and a 2-rank checkpoint refuses to resume on 1 rank. The flow
 # solver's counters in summary.json (solves, iterations, ...) are those of the
-# uninterrupted run.
+# uninterrupted run, and so is the step log (steps.csv, <Time/Step log>).
 set -u
 harvester=$1
 prm=$2
@@ -23,6 +23,9 @@ include $prm
 subsection Output
   set Output directory = $work/$1
   set Write graphics = false
+end
+subsection Time
+  set Step log = true
 end
 $2
 PRM
@@ -53,7 +56,7 @@ for ranks in 1 2; do
   "${run[@]}" "$harvester" part_$ranks.prm > resume_$ranks.log 2>&1
   check "$ranks rank(s): resumes at step 80" grep -q "Resumed from the checkpoint of step 80" resume_$ranks.log
   check "$ranks rank(s): the finished run removed its checkpoint" bash -c "[ ! -e part_$ranks/checkpoint ] && [ -f part_$ranks/summary.json ]"
-  for f in emf flux_linkage probes; do
+  for f in emf flux_linkage probes steps; do
     check "$ranks rank(s): $f.csv equals the uninterrupted run's" \
       /usr/bin/python3 "$compare" full_$ranks/$f.csv part_$ranks/$f.csv 1e-8
   done

@@ -27,6 +27,10 @@ namespace ferroslosh
     unsigned int interface_subcycles = 1;
     /** Graphics every this many steps; 0: the first and last step only. */
     unsigned int output_interval = 0;
+    /** Write steps.csv: one line per step of a sloshing or harvester run
+     * (time step, fastest node and where, Newton correction, VOF Courant
+     * number), for diagnosing a run whose step collapses. */
+    bool step_log = false;
 
     /** Section `Checkpoint`. A checkpoint every this many steps; 0: none. */
     unsigned int checkpoint_interval = 0;

@@ -54,8 +54,8 @@ namespace ferroslosh
       "Write steps.csv (flow scenes): per step the time, the step, the "
       "largest node speed after it and that node's position, the last "
       "Newton correction relative to the acceleration, and the largest VOF "
-      "Courant number of its substeps; rewritten at every progress report, "
-      "so a run that diverges keeps its history up to the last report.");
+      "Courant number of its substeps; rewritten at every progress report "
+      "and when the run diverges, so a diverged run keeps its history.");
     prm.leave_subsection();
 
     prm.enter_subsection("Checkpoint");

@@ -638,7 +638,6 @@ namespace ferroslosh
             // Substep k spans [t + k dt / n, t + (k + 1) dt / n]; the
             // extrapolated velocity is taken at its midpoint.
             const double substep = dt / subcycles;
-            step_courant         = 0;
             for (unsigned int k = 0; k < subcycles; ++k)
               {
                 if (extrapolate && previous_step > 0)

@@ -132,7 +132,7 @@ def run_interfoam(case, folder, reuse):
     return record
 
 
-def ours_record(case, folder, wall, cpu, memory):
+def ours_record(folder, wall, cpu, memory):
     """Steps (probes.csv has a row per step, written at every progress
     report) and, for a run that diverged, the time it diverged at."""
     rows = np.loadtxt(os.path.join(folder, "out", "probes.csv"),
@@ -151,7 +151,7 @@ def run_ours(case, harvester, folder, reuse):
     if reuse and os.path.exists(log) and (
             os.path.exists(os.path.join(folder, "out", "summary.json")) or
             "diverged at t =" in open(log).read()):
-        return ours_record(case, folder, float("nan"), float("nan"),
+        return ours_record(folder, float("nan"), float("nan"),
                            float("nan"))
     if os.path.exists(folder):
         shutil.rmtree(folder)
@@ -187,7 +187,7 @@ end
     wall, cpu, memory = peer.run_logged(
         [os.path.abspath(harvester), "tank.prm"], folder, "log.txt", env,
         check=False)
-    return ours_record(case, folder, wall, cpu, memory)
+    return ours_record(folder, wall, cpu, memory)
 
 
 def report(case, runs, name, cycles):

@@ -624,6 +624,14 @@ namespace ferroslosh
           return velocity;
         };
 
+        // The energy-stable momentum form takes d rho/dt between the
+        // interfaces before and after the advection.
+        if (has_interface && parameters.flow.momentum_form == "energy-stable")
+          sloshing->set_previous_interface(interfacial_body_force ?
+                                             interface->nodal_heaviside() :
+                                             std::vector<double>(),
+                                           interface->get_volume_fractions());
+
         // Fig. 2.10: the interface moves with the last velocity, then the
         // surface tension of the new interface, then the flow. With the
         // last velocity alone the explicit kinematic update feeds energy

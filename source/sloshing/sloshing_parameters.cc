@@ -126,6 +126,23 @@ namespace ferroslosh
                       "(doc/sloshing.md). "
                       "Scenes without an interface always use volume.");
     prm.declare_entry(
+      "Momentum form",
+      defaults.momentum_form,
+      Patterns::Selection("advective|energy-stable"),
+      "advective: the inertia rho (a + (grad v) v) of Eq. (2.35); "
+      "energy-stable: plus (1/2) max(c, 0) v, c = d rho/dt + div(rho v), "
+      "which vanishes where the flow carries its density (mass "
+      "conservation). With the advective form alone the kinetic energy "
+      "changes by the work of the forces plus int c |v|^2 / 2, and where the "
+      "VOF-carried density and the velocity disagree (breaking waves, thin "
+      "films at a large density ratio) c > 0 feeds the gas until the run "
+      "diverges; the energy-stable form removes that source, and damps "
+      "breaking waves by several per cent (Config. 1 at 80^2: -6 % EMF over "
+      "the second cycle), which is why the scenes keep advective "
+      "(doc/sloshing.md). d rho/dt is taken between the interfaces before "
+      "and after the step's advection; with <Body force form = volume> "
+      "only from the cell fractions, without the jumps between cells.");
+    prm.declare_entry(
       "Interface velocity",
       defaults.interface_velocity,
       Patterns::Selection("extrapolated|last"),
@@ -231,6 +248,7 @@ namespace ferroslosh
     body_acceleration           = prm.get("Body acceleration");
     gravity                     = prm.get_double("Gravity");
     body_force_form             = prm.get("Body force form");
+    momentum_form               = prm.get("Momentum form");
     interface_velocity          = prm.get("Interface velocity");
     surface_tension_integration = prm.get("Surface tension integration");
     probes                      = prm.get("Probe positions");

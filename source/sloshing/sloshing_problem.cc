@@ -200,6 +200,18 @@ namespace ferroslosh
 
 
   template <int dim>
+  void
+  SloshingProblem<dim>::set_previous_interface(
+    const std::vector<double> &nodal_heaviside,
+    const std::vector<double> &volume_fraction)
+  {
+    previous_heaviside       = nodal_heaviside;
+    previous_volume_fraction = volume_fraction;
+  }
+
+
+
+  template <int dim>
   types::global_dof_index
   SloshingProblem<dim>::n_dofs() const
   {
@@ -299,7 +311,10 @@ namespace ferroslosh
     const bool implicit_tension =
       !tension_velocity.empty() && !curvature.empty() && sigma > 0;
     std::array<Tensor<1, dim>, n_nodes> PG;
-    std::array<double, n_nodes>         P, H_vertex, s;
+    std::array<double, n_nodes>         P, H_vertex, H_previous, s;
+    // Flow/Momentum form = energy-stable: the inertia gets (1/2) max(c, 0)
+    // v, c = d rho/dt + div(rho v) (below).
+    const bool energy_stable = parameters.momentum_form == "energy-stable";
 
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -350,6 +365,21 @@ namespace ferroslosh
                 H_varies    = H_varies || H_vertex[v] != H_vertex[0];
               }
           const bool cell_tension = implicit_tension && H_varies;
+          // The energy-stable form's density before the step: the nodal
+          // H(f) in the interface form, the cell's fraction in the volume
+          // form.
+          double previous_rho_cell = rho_cell;
+          if (energy_stable && !interfacial_body_force &&
+              !previous_volume_fraction.empty())
+            {
+              const double f0 = std::clamp(previous_volume_fraction[k], 0., 1.);
+              previous_rho_cell = f0 * rho_1 + (1 - f0) * rho_2;
+            }
+          const bool previous_H = energy_stable && interfacial_body_force &&
+                                  !previous_heaviside.empty();
+          if (previous_H)
+            for (const unsigned int v : cell->vertex_indices())
+              H_previous[v] = previous_heaviside[vertex_index(cell->vertex(v))];
           if (cell_tension)
             for (const unsigned int v : cell->vertex_indices())
               U_tension[v] = tension_velocity[vertex_index(cell->vertex(v))];
@@ -360,7 +390,7 @@ namespace ferroslosh
               const auto    &Gq = G[q];
               Tensor<1, dim> V, A, grad_p;
               Tensor<2, dim> grad_V;
-              double         p = 0, H_q = 0;
+              double         p = 0, H_q = 0, H0_q = 0;
               Tensor<1, dim> grad_H;
               for (unsigned int a = 0; a < n_nodes; ++a)
                 {
@@ -374,6 +404,8 @@ namespace ferroslosh
                       H_q += Nq[a] * H_vertex[a];
                       grad_H += H_vertex[a] * Gq[a];
                     }
+                  if (previous_H)
+                    H0_q += Nq[a] * H_previous[a];
                 }
               const double div_V = trace(grad_V);
               const double rho   = interfacial_body_force ?
@@ -431,6 +463,31 @@ namespace ferroslosh
                     }
                 }
 
+              // The energy-stable form. With the advective inertia alone,
+              // d/dt int rho |v|^2 / 2 is the work of the forces plus
+              // int c |v|^2 / 2, c = d rho/dt + div(rho v) (with v . n = 0
+              // at the walls): where the discrete density does not move
+              // with the discrete velocity, c != 0, and where c > 0 the
+              // kinetic energy grows by itself. (1/2) max(c, 0) v removes
+              // that source and keeps the sink (c < 0); it vanishes where
+              // the flow carries its density, so the form stays consistent.
+              double         mass_residual = 0;
+              Tensor<1, dim> grad_rho;
+              if (energy_stable)
+                {
+                  double rho_rate = 0;
+                  if (interfacial_body_force)
+                    {
+                      grad_rho = (rho_1 - rho_2) * grad_H;
+                      if (previous_H)
+                        rho_rate = (rho_1 - rho_2) * (H_q - H0_q) / time_step;
+                    }
+                  else
+                    rho_rate = (rho_cell - previous_rho_cell) / time_step;
+                  mass_residual =
+                    std::max(rho_rate + rho * div_V + grad_rho * V, 0.);
+                }
+
               const Tensor<1, dim> inertia = rho * (A + grad_V * V);
               // Strong momentum residual; the viscous term vanishes for Q1.
               const Tensor<1, dim> strong  = inertia + grad_p - force;
@@ -446,10 +503,11 @@ namespace ferroslosh
                       double viscous = 0;
                       for (unsigned int n = 0; n < dim; ++n)
                         viscous += Gq[a][n] * (grad_V[c][n] + grad_V[n][c]);
-                      double residual = Nq[a] * (inertia[c] - force[c]) -
-                                        p * Gq[a][c] + eta * viscous +
-                                        tau * s[a] * strong[c] +
-                                        lsic * Gq[a][c] * div_V;
+                      double residual =
+                        Nq[a] *
+                          (inertia[c] - force[c] + 0.5 * mass_residual * V[c]) -
+                        p * Gq[a][c] + eta * viscous + tau * s[a] * strong[c] +
+                        lsic * Gq[a][c] * div_V;
                       if (tension_weight > 0)
                         residual += tension_weight * (grad_slip[c] * PG[a]);
                       cell_rhs(u_index[c][a]) -= residual * w;
@@ -476,6 +534,12 @@ namespace ferroslosh
                                   ((c == d ? GaGb : 0.) + Gq[a][d] * Gq[b][c]) +
                                 lsic * beta_dt * Gq[a][c] * Gq[b][d] +
                                 tau * beta_dt * Gq[a][d] * strong[c] * Nq[b];
+                              if (mass_residual > 0)
+                                entry +=
+                                  0.5 * Nq[a] * beta_dt *
+                                  ((rho * Gq[b][d] + grad_rho[d] * Nq[b]) *
+                                     V[c] +
+                                   (c == d ? mass_residual * Nq[b] : 0.));
                               if (c == d && tension_weight > 0)
                                 entry +=
                                   tension_weight * beta_dt * (PG[a] * Gq[b]);

@@ -49,6 +49,11 @@ namespace ferroslosh
      * grad H, balanced by the pressure like the surface tension, and
      * the inertia with the density of the bilinear H(f)). */
     std::string body_force_form = "interface";
+    /** advective: the inertia rho (a + (grad v) v) of Eq. (2.35);
+     * energy-stable: plus (1/2) max(c, 0) v, c = d rho/dt + div(rho v),
+     * which removes the kinetic energy that a density moving otherwise
+     * than the velocity would create. */
+    std::string momentum_form = "advective";
     /** The velocity the interface is advected with over a step: last
      * (u_n, Fig. 2.10) or extrapolated (to the step's midpoint from u_n
      * and u_{n-1}). */

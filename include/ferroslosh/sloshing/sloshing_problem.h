@@ -132,6 +132,18 @@ namespace ferroslosh
     set_interface_positions(const std::vector<double>         &nodal_heaviside,
                             const std::vector<Tensor<1, dim>> &force_positions);
 
+    /**
+     * With `Flow/Momentum form = energy-stable`: the interface before the
+     * step's advection, its nodal H(f) (for the interface body-force
+     * form) and its cell volume fractions (for the volume form), from
+     * which d rho/dt of the term (1/2) max(c, 0) v, c = d rho/dt +
+     * div(rho v), is taken.
+     * Without it d rho/dt = 0 (flow-only scenes).
+     */
+    void
+    set_previous_interface(const std::vector<double> &nodal_heaviside,
+                           const std::vector<double> &volume_fraction);
+
     /** This rank's entries of (v, p) and of their rates, for a checkpoint. */
     std::vector<double>
     get_state() const;
@@ -213,7 +225,9 @@ namespace ferroslosh
     double step_beta    = 1;
     double step_alpha_m = 1;
 
-    std::vector<double>         heaviside, curvature;
+    std::vector<double> heaviside, curvature;
+    /** The interface before the step (set_previous_interface()). */
+    std::vector<double>         previous_heaviside, previous_volume_fraction;
     std::vector<Tensor<1, dim>> interface_position;
     /** v* of set_tension_velocity(); empty: explicit surface tension. */
     std::vector<Tensor<1, dim>> tension_velocity;

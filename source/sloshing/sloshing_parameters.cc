@@ -143,6 +143,18 @@ namespace ferroslosh
       "and after the step's advection; with <Body force form = volume> "
       "only from the cell fractions, without the jumps between cells.");
     prm.declare_entry(
+      "Energy-stable gas weighting",
+      number_to_string(defaults.energy_stable_gas_weighting),
+      Patterns::Double(),
+      "k >= 0: with <Momentum form = energy-stable> the term is multiplied by "
+      "(1 - H)^k, H the nodal H(f) at the point. 0 keeps the energy bound "
+      "everywhere; k > 0 confines the term to the gas side of the interface "
+      "band, where the relative source c / rho is about rho_1 / rho_2 times "
+      "that on the liquid side, and leaves the liquid side to the advective "
+      "form. k = 4 still carried the runs that diverged, and cut the damping "
+      "of Config. 1's waves at 80^2 from -6 % to -1.2 % (doc/sloshing.md). "
+      "Only with the interface body-force form.");
+    prm.declare_entry(
       "Interface velocity",
       defaults.interface_velocity,
       Patterns::Selection("extrapolated|last"),
@@ -249,6 +261,7 @@ namespace ferroslosh
     gravity                     = prm.get_double("Gravity");
     body_force_form             = prm.get("Body force form");
     momentum_form               = prm.get("Momentum form");
+    energy_stable_gas_weighting = prm.get_double("Energy-stable gas weighting");
     interface_velocity          = prm.get("Interface velocity");
     surface_tension_integration = prm.get("Surface tension integration");
     probes                      = prm.get("Probe positions");
@@ -270,6 +283,10 @@ namespace ferroslosh
       throw_out_of_range("Flow/Spectral radius at infinity",
                          number_to_string(spectral_radius),
                          "[0, 1]");
+    if (!(energy_stable_gas_weighting >= 0))
+      throw_out_of_range("Flow/Energy-stable gas weighting",
+                         number_to_string(energy_stable_gas_weighting),
+                         "[0, inf)");
     if (nonlinear_iterations < 2)
       throw_out_of_range("Flow/Nonlinear iterations",
                          std::to_string(nonlinear_iterations),

@@ -314,7 +314,8 @@ namespace ferroslosh
     std::array<double, n_nodes>         P, H_vertex, H_previous, s;
     // Flow/Momentum form = energy-stable: the inertia gets (1/2) max(c, 0)
     // v, c = d rho/dt + div(rho v) (below).
-    const bool energy_stable = parameters.momentum_form == "energy-stable";
+    const bool   energy_stable = parameters.momentum_form == "energy-stable";
+    const double gas_weighting = parameters.energy_stable_gas_weighting;
 
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -471,7 +472,7 @@ namespace ferroslosh
               // kinetic energy grows by itself. (1/2) max(c, 0) v removes
               // that source and keeps the sink (c < 0); it vanishes where
               // the flow carries its density, so the form stays consistent.
-              double         mass_residual = 0;
+              double         mass_residual = 0, mass_weight = 1;
               Tensor<1, dim> grad_rho;
               if (energy_stable)
                 {
@@ -486,6 +487,11 @@ namespace ferroslosh
                     rho_rate = (rho_cell - previous_rho_cell) / time_step;
                   mass_residual =
                     std::max(rho_rate + rho * div_V + grad_rho * V, 0.);
+                  // Flow/Energy-stable gas weighting: (1 - H)^k.
+                  if (gas_weighting > 0 && interfacial_body_force)
+                    mass_weight =
+                      std::pow(std::clamp(1 - H_q, 0., 1.), gas_weighting);
+                  mass_residual *= mass_weight;
                 }
 
               const Tensor<1, dim> inertia = rho * (A + grad_V * V);
@@ -537,7 +543,8 @@ namespace ferroslosh
                               if (mass_residual > 0)
                                 entry +=
                                   0.5 * Nq[a] * beta_dt *
-                                  ((rho * Gq[b][d] + grad_rho[d] * Nq[b]) *
+                                  (mass_weight *
+                                     (rho * Gq[b][d] + grad_rho[d] * Nq[b]) *
                                      V[c] +
                                    (c == d ? mass_residual * Nq[b] : 0.));
                               if (c == d && tension_weight > 0)

@@ -54,6 +54,9 @@ namespace ferroslosh
      * which removes the kinetic energy that a density moving otherwise
      * than the velocity would create. */
     std::string momentum_form = "advective";
+    /** k of the energy-stable term's weight (1 - H)^k: 0 everywhere, k > 0
+     * mostly on the gas side of the interface band. */
+    double energy_stable_gas_weighting = 0;
     /** The velocity the interface is advected with over a step: last
      * (u_n, Fig. 2.10) or extrapolated (to the step's midpoint from u_n
      * and u_{n-1}). */

@@ -532,6 +532,13 @@ namespace ferroslosh
         }
     }
 
+    // The nodal H of the interface the last step left (the energy-stable
+    // form's H before the next advection); empty at the start and after a
+    // resume, when it is computed from f.
+    std::vector<double> last_heaviside;
+    const bool          energy_stable =
+      has_interface && parameters.flow.momentum_form == "energy-stable";
+
     while (time < end_time * (1 - 1e-12))
       {
         const auto vertex_velocity = sloshing->vertex_velocities();
@@ -626,11 +633,13 @@ namespace ferroslosh
 
         // The energy-stable momentum form takes d rho/dt between the
         // interfaces before and after the advection.
-        if (has_interface && parameters.flow.momentum_form == "energy-stable")
-          sloshing->set_previous_interface(interfacial_body_force ?
-                                             interface->nodal_heaviside() :
-                                             std::vector<double>(),
-                                           interface->get_volume_fractions());
+        if (energy_stable)
+          {
+            if (interfacial_body_force && last_heaviside.empty())
+              last_heaviside = interface->nodal_heaviside();
+            sloshing->set_previous_interface(last_heaviside,
+                                             interface->get_volume_fractions());
+          }
 
         // Fig. 2.10: the interface moves with the last velocity, then the
         // surface tension of the new interface, then the flow. With the
@@ -687,6 +696,8 @@ namespace ferroslosh
         const std::vector<double> heaviside =
           interfacial_body_force || capillarity ? interface->nodal_heaviside() :
                                                   std::vector<double>();
+        if (energy_stable && interfacial_body_force)
+          last_heaviside = heaviside;
         if (interfacial_body_force)
           {
             // Positions relative to the initial mean interface: the shift

@@ -253,6 +253,10 @@ namespace ferroslosh
     double       time = 0, max_volume_error = 0, f_min = 1, f_max = 0;
     double       max_velocity_run = 0;
     unsigned int step             = 0;
+    // The liquid bodies but the largest (droplets, splashes) and their
+    // volume relative to the liquid's: time integrals and maxima.
+    double fragments_integral = 0, detached_integral = 0, max_fragments = 0,
+           max_detached = 0;
     // The last step's vertex velocities and step, for the extrapolated
     // advection velocity (Flow/Interface velocity).
     std::vector<Tensor<1, dim>> previous_velocity;
@@ -267,9 +271,11 @@ namespace ferroslosh
       step_csv << "# per step: the step dt (s) ending at t (s), the largest "
                   "node speed after it (m/s) and its node, the last Newton "
                   "correction relative to the acceleration, the largest VOF "
-                  "Courant number of its substeps\n"
+                  "Courant number of its substeps, the liquid bodies but the "
+                  "largest and their volume relative to the liquid's\n"
                << "step,t,dt,max_speed," << (dim == 2 ? "x,y" : "x,y,z")
-               << ",newton_correction,interface_courant\n";
+               << ",newton_correction,interface_courant,fragments,"
+                  "detached_volume_rel\n";
     const auto write_step_log = [&]() {
       if (tp.step_log)
         writer.write_text_file("steps.csv", step_csv.str());
@@ -371,6 +377,10 @@ namespace ferroslosh
         .put(reference_error2)
         .put(reference_peak)
         .put(std::uint64_t(reference_samples))
+        .put(fragments_integral)
+        .put(detached_integral)
+        .put(max_fragments)
+        .put(max_detached)
         .put(probe_csv.str())
         .put(writer.series_records());
       if (tp.step_log)
@@ -441,17 +451,21 @@ namespace ferroslosh
               "/checkpoint> belongs to another scene (" + found +
               "; this one: " + fingerprint.str() +
               "). Remove it, or set <Checkpoint/Resume> = false.");
-          time              = shared.get_double();
-          step              = shared.get_integer();
-          next_report       = shared.get_double();
-          max_volume_error  = shared.get_double();
-          f_min             = shared.get_double();
-          f_max             = shared.get_double();
-          max_velocity_run  = shared.get_double();
-          peak_elevation    = shared.get_double();
-          reference_error2  = shared.get_double();
-          reference_peak    = shared.get_double();
-          reference_samples = shared.get_integer();
+          time               = shared.get_double();
+          step               = shared.get_integer();
+          next_report        = shared.get_double();
+          max_volume_error   = shared.get_double();
+          f_min              = shared.get_double();
+          f_max              = shared.get_double();
+          max_velocity_run   = shared.get_double();
+          peak_elevation     = shared.get_double();
+          reference_error2   = shared.get_double();
+          reference_peak     = shared.get_double();
+          reference_samples  = shared.get_integer();
+          fragments_integral = shared.get_double();
+          detached_integral  = shared.get_double();
+          max_fragments      = shared.get_double();
+          max_detached       = shared.get_double();
           probe_csv.str(std::string());
           probe_csv << shared.get_string();
           writer.restore_series_records(shared.get_string());
@@ -742,6 +756,17 @@ namespace ferroslosh
         previous_step     = dt;
         track();
         record_probes(time);
+        double fragments = 0, detached = 0;
+        if (has_interface)
+          {
+            const auto bodies = interface->liquid_bodies();
+            fragments         = bodies.n_bodies > 0 ? bodies.n_bodies - 1. : 0.;
+            detached          = bodies.detached_volume / initial_volume;
+            fragments_integral += dt * fragments;
+            detached_integral += dt * detached;
+            max_fragments = std::max(max_fragments, fragments);
+            max_detached  = std::max(max_detached, detached);
+          }
         const double current = sloshing->max_velocity();
         if (tp.step_log)
           {
@@ -763,7 +788,8 @@ namespace ferroslosh
                               (rest % n) * tank.cell_size(d);
                 rest /= n;
               }
-            step_csv << ',' << newton_correction << ',' << step_courant << '\n';
+            step_csv << ',' << newton_correction << ',' << step_courant << ','
+                     << fragments << ',' << detached << '\n';
           }
         if (!std::isfinite(current) || sloshing->has_non_finite())
           write_step_log();
@@ -850,6 +876,14 @@ namespace ferroslosh
           << (max_volume_error <= 1e-12 ? "yes" : "no") << ")" << std::endl
           << "f_min = " << f_min << ", f_max = " << f_max << std::defaultfloat
           << std::endl;
+    if (has_interface && time > 0)
+      pcout << "liquid_fragments = " << std::fixed << std::setprecision(2)
+            << fragments_integral / time << " on average, "
+            << static_cast<unsigned int>(max_fragments)
+            << " at most; detached_volume_rel = " << std::scientific
+            << std::setprecision(2) << detached_integral / time
+            << " on average, " << max_detached << " at most"
+            << std::defaultfloat << std::endl;
 
     if (has_reference)
       {
@@ -965,6 +999,11 @@ namespace ferroslosh
       .set("volume_error_rel", max_volume_error)
       .set("f_min", f_min)
       .set("f_max", f_max);
+    if (has_interface && time > 0)
+      results.set("liquid_fragments_mean", fragments_integral / time)
+        .set("liquid_fragments_max", max_fragments)
+        .set("detached_volume_rel_mean", detached_integral / time)
+        .set("detached_volume_rel_max", max_detached);
     if (has_interface && !probes.empty())
       results.set("peak_elevation_m", peak_elevation);
     run_summary.peak_elevation = peak_elevation;

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace ferroslosh
 {
@@ -1386,6 +1387,62 @@ namespace ferroslosh
         sum = t;
       }
     return (sum + compensation) * dx * dy;
+  }
+
+
+
+  template <int dim>
+  typename InterfaceTracker<dim>::LiquidBodies
+  InterfaceTracker<dim>::liquid_bodies(const double threshold) const
+  {
+    LiquidBodies        result;
+    std::vector<bool>   visited(volume_fraction.size(), false);
+    std::vector<int>    stack;
+    std::vector<double> body_volume;
+    const auto          wet = [&](const int i, const int j) {
+      return volume_fraction[i + nx * j] > threshold;
+    };
+    for (unsigned int start = 0; start < volume_fraction.size(); ++start)
+      {
+        if (visited[start] || !(volume_fraction[start] > threshold))
+          continue;
+        // Flood fill from the first unvisited wet cell.
+        double volume  = 0;
+        visited[start] = true;
+        stack.assign(1, static_cast<int>(start));
+        while (!stack.empty())
+          {
+            const int k = stack.back();
+            stack.pop_back();
+            volume += volume_fraction[k];
+            const int i = k % static_cast<int>(nx),
+                      j = k / static_cast<int>(nx);
+            for (const auto &[di, dj] : {std::pair{-1, 0},
+                                         std::pair{1, 0},
+                                         std::pair{0, -1},
+                                         std::pair{0, 1}})
+              {
+                const int a = column_index(i + di), b = j + dj;
+                if (a < 0 || b < 0 || b >= static_cast<int>(ny))
+                  continue;
+                const int n = a + static_cast<int>(nx) * b;
+                if (!visited[n] && wet(a, b))
+                  {
+                    visited[n] = true;
+                    stack.push_back(n);
+                  }
+              }
+          }
+        body_volume.push_back(volume * dx * dy);
+      }
+    result.n_bodies = body_volume.size();
+    for (const double v : body_volume)
+      {
+        result.largest_volume = std::max(result.largest_volume, v);
+        result.detached_volume += v;
+      }
+    result.detached_volume -= result.largest_volume;
+    return result;
   }
 
 

@@ -72,6 +72,15 @@ namespace ferroslosh
       unsigned int failed           = 0;
     };
 
+    /** The liquid split into bodies (liquid_bodies()). Volumes in m^2
+     * (per unit depth). */
+    struct LiquidBodies
+    {
+      unsigned int n_bodies        = 0;
+      double       largest_volume  = 0;
+      double       detached_volume = 0;
+    };
+
     /** What one advection step did. */
     struct StepReport
     {
@@ -221,6 +230,14 @@ namespace ferroslosh
     /** Fluid volume sum f |K| (compensated summation). */
     double
     volume() const;
+
+    /** The bodies of liquid: the sets of cells with f > `threshold`
+     * connected through faces (and across a periodic boundary). The
+     * detached volume is that of every body but the largest (droplets,
+     * splashes); cells at or below the threshold (the flotsam of the
+     * advection) belong to none. */
+    LiquidBodies
+    liquid_bodies(const double threshold = 1e-3) const;
 
     /** Outward unit normal of each cell (zero where f is 0 or 1). */
     const std::vector<Tensor<1, dim>> &

@@ -6,7 +6,7 @@
 #
 #   benchmarks/sloshing/run.sh [build] [quick|full]
 #
-# quick (default, about 1.5 h on one free core): the coarse levels
+# quick (default, about 1.5-2 h on one free core): the coarse levels
 # that fit a session; full adds the finest level of each ladder (100 x 80
 # Faltinsen over 10 s alone takes about 40 minutes, the 128^2 capillary
 # wave about 30).
@@ -53,6 +53,8 @@ elif scene.startswith("free_oscillation"):
                         os.path.join(out, "probes.csv")], capture_output=True,
                        text=True).stdout.split()
     name, value = "frequency_Hz", float(r[2])
+elif scene == "large_sloshing":
+    name, value = "peak_elevation_m", s["peak_elevation_m"]
 elif scene == "laplace_droplet":
     name, value = "spurious_velocity", s["max_velocity"] * 0.8 ** 0.5
 else:
@@ -79,6 +81,13 @@ end"
   run faltinsen 50 40 2e-3 4
   run faltinsen 50 40 4e-3 4
   for n in 25x20 50x40; do run faltinsen_light_gas ${n%x*} ${n#*x} 2e-3 10; done
+  # Time-step ladders at the coarse meshes (the middle step is the row
+  # above; the capillary wave's step is also bounded by its capillary
+  # limit, which the scene prints).
+  for dt in 0.02 0.005; do run laplace_droplet 16 16 $dt 2; done
+  for dt in 0.02 0.005; do run capillary_wave 32 32 $dt 25; done
+  for dt in 4e-3 1e-3; do run free_oscillation 20 20 $dt 3; done
+  for dt in 4e-3 2e-3 1e-3; do run large_sloshing 38 24 $dt 10; done
   if [ "$mode" = full ]; then
     run hydrostatic 80 80 5e-3 2
     run laplace_droplet 64 64 0.01 2
@@ -106,7 +115,7 @@ for r in rows:
     if len(r) < 10:
         continue
     scene, nx, dt, end, name, value = r[0], int(r[1]), r[4], r[5], r[6], float(r[7])
-    if name == "max_velocity":
+    if name in ("max_velocity", "peak_elevation_m"):
         continue
     exact = 1.840 if scene.endswith("_st") else 1.839
     error = abs(value - exact) / exact if name == "frequency_Hz" else abs(value)
@@ -117,4 +126,22 @@ for (scene, dt, end, name), levels in groups.items():
         if n2 > n1 and e1 > 0 and e2 > 0:
             p = math.log(e1 / e2) / math.log(n2 / n1)
             print(f"# {scene:17s} {name:24s} dt {dt:>6s} end {end:>4s}: {n1} -> {n2} cells, p = {p:.2f}")
+# The same over the time steps of one mesh (large_sloshing has no reference:
+# its rows give the spread between steps, not an order).
+steps = {}
+for r in rows:
+    if len(r) < 10 or r[6] in ("max_velocity", "peak_elevation_m"):
+        continue
+    scene, nx, dt, end, name, value = r[0], int(r[1]), float(r[4]), r[5], r[6], float(r[7])
+    exact = 1.840 if scene.endswith("_st") else 1.839
+    error = abs(value - exact) / exact if name == "frequency_Hz" else abs(value)
+    steps.setdefault((scene, nx, end, name), {})[dt] = error
+print("# observed temporal orders p = log(e_large / e_small) / log(dt_large / dt_small)")
+for (scene, nx, end, name), levels in steps.items():
+    dts = sorted(levels, reverse=True)
+    for d1, d2 in zip(dts, dts[1:]):
+        e1, e2 = levels[d1], levels[d2]
+        if e1 > 0 and e2 > 0:
+            p = math.log(e1 / e2) / math.log(d1 / d2)
+            print(f"# {scene:17s} {name:24s} {nx} cells end {end:>4s}: dt {d1:g} -> {d2:g}, p = {p:.2f}")
 PY

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# The sloshing ladders of issue 4: every scene over meshes (and, for the
-# Faltinsen case, time steps), the error measure the scene reports against
+# The sloshing ladders of issue 4: every scene over meshes and time steps
+# (the finest levels in full mode), the error measure the scene reports against
 # its reference, the steps and the wall time, with the observed order
-# between successive levels. Results: benchmarks/results/sloshing.txt.
+# between successive levels. Results: benchmarks/results/sloshing_<mode>.txt.
 #
-#   benchmarks/sloshing/run.sh [build] [quick|full]
+#   benchmarks/sloshing/run.sh [build] [quick|full|steps]
 #
+# steps (about 15 minutes): the time-step ladders alone.
 # quick (default, about 1.5-2 h on one free core): the coarse levels
 # that fit a session; full adds the finest level of each ladder (100 x 80
 # Faltinsen over 10 s alone takes about 40 minutes, the 128^2 capillary
@@ -64,30 +65,41 @@ print(f"{scene:17s} {nx:>4s} x {ny:<4s} {dt:>8s} {end:>6s} {name:24s} {value:12.
 PY
 }
 
+# Time-step ladders at the coarse meshes: three steps each (the capillary
+# wave's step is also bounded by its capillary limit). The quick rows
+# already hold the middle one, so quick runs only the outer two.
+time_step_ladders() {
+  local pick='{print $1, $3}'
+  [ "$mode" = steps ] && pick='{print $1, $2, $3}'
+  for dt in $(echo 0.02 0.01 0.005 | awk "$pick"); do run laplace_droplet 16 16 $dt 2; done
+  for dt in $(echo 0.02 0.01 0.005 | awk "$pick"); do run capillary_wave 32 32 $dt 25; done
+  for dt in $(echo 4e-3 2e-3 1e-3 | awk "$pick"); do run free_oscillation 20 20 $dt 3; done
+  # large_sloshing is not in the quick rows: all three.
+  for dt in 4e-3 2e-3 1e-3; do run large_sloshing 38 24 $dt 10; done
+}
+
 mkdir -p "$here/../results"
 {
   echo "# benchmarks/sloshing ($mode), $(date -u +%Y-%m-%d), $(git -C "$here" rev-parse --short HEAD)"
   echo "# $(lscpu | grep 'Model name' | sed 's/  */ /g'), $(nproc) cores, load $(cut -d' ' -f1 /proc/loadavg)"
   printf "%-17s %11s %8s %6s %-24s %12s %7s %9s\n" scene cells max_dt end measure value steps wall_s
-  for n in 20 40; do run hydrostatic $n $n 5e-3 2; done
-  for n in 16 32; do run laplace_droplet $n $n 0.01 2; done
-  for n in 32 64; do run capillary_wave $n $n 0.01 25; done
-  for n in 20 40; do run free_oscillation $n $n 2e-3 3; done
-  run free_oscillation 40 40 2e-3 3 "subsection Scene
+  if [ "$mode" = steps ]; then
+    time_step_ladders
+  else
+    for n in 20 40; do run hydrostatic $n $n 5e-3 2; done
+    for n in 16 32; do run laplace_droplet $n $n 0.01 2; done
+    for n in 32 64; do run capillary_wave $n $n 0.01 25; done
+    for n in 20 40; do run free_oscillation $n $n 2e-3 3; done
+    run free_oscillation 40 40 2e-3 3 "subsection Scene
   set Physics = flow, interface, surface tension
 end"
-  for n in 25x20 50x40; do run faltinsen ${n%x*} ${n#*x} 2e-3 10; done
-  run faltinsen 50 40 1e-3 4
-  run faltinsen 50 40 2e-3 4
-  run faltinsen 50 40 4e-3 4
-  for n in 25x20 50x40; do run faltinsen_light_gas ${n%x*} ${n#*x} 2e-3 10; done
-  # Time-step ladders at the coarse meshes (the middle step is the row
-  # above; the capillary wave's step is also bounded by its capillary
-  # limit, which the scene prints).
-  for dt in 0.02 0.005; do run laplace_droplet 16 16 $dt 2; done
-  for dt in 0.02 0.005; do run capillary_wave 32 32 $dt 25; done
-  for dt in 4e-3 1e-3; do run free_oscillation 20 20 $dt 3; done
-  for dt in 4e-3 2e-3 1e-3; do run large_sloshing 38 24 $dt 10; done
+    for n in 25x20 50x40; do run faltinsen ${n%x*} ${n#*x} 2e-3 10; done
+    run faltinsen 50 40 1e-3 4
+    run faltinsen 50 40 2e-3 4
+    run faltinsen 50 40 4e-3 4
+    for n in 25x20 50x40; do run faltinsen_light_gas ${n%x*} ${n#*x} 2e-3 10; done
+    time_step_ladders
+  fi
   if [ "$mode" = full ]; then
     run hydrostatic 80 80 5e-3 2
     run laplace_droplet 64 64 0.01 2

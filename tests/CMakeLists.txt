@@ -14,6 +14,36 @@ set(DEAL_II_MPIEXEC_PREFLAGS --allow-run-as-root --oversubscribe)
 set(TEST_TARGET harvester)
 include_directories(${CMAKE_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
 
+# The serial and the N-rank variants of a test program share one
+# executable, and each builds it before running: under ctest -j one can
+# start it while another relinks it ("Text file busy", seen once in CI on
+# 2026-12-17). A lock per program keeps its variants apart (the .prm tests
+# run the harvester, built before ctest starts).
+function(ferroslosh_lock_variants)
+  file(GLOB _outputs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+    ${CMAKE_CURRENT_SOURCE_DIR}/*.mpirun=*.output)
+  get_filename_component(_area ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  foreach(_output ${_outputs})
+    string(REGEX REPLACE "\\.mpirun=.*$" "" _name ${_output})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_name}.cc)
+      foreach(_variant release debug)
+        file(GLOB _variants RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+          ${CMAKE_CURRENT_SOURCE_DIR}/${_name}.mpirun=*.output)
+        set(_tests "${_area}/${_name}.${_variant}")
+        foreach(_v ${_variants})
+          string(REGEX REPLACE "^.*\\.(mpirun=[0-9]+)\\.output$" "\\1" _n ${_v})
+          list(APPEND _tests "${_area}/${_name}.${_n}.${_variant}")
+        endforeach()
+        foreach(_test ${_tests})
+          if(TEST "${_test}")
+            set_tests_properties("${_test}" PROPERTIES RESOURCE_LOCK ${_name})
+          endif()
+        endforeach()
+      endforeach()
+    endif()
+  endforeach()
+endfunction()
+
 foreach(_area harvester core magnetic interface sloshing coupling particles)
   add_subdirectory(${_area})
 endforeach()

@@ -42,6 +42,19 @@ namespace ferroslosh
       "substep's midpoint, each within the Courant number. 1: one advection "
       "per flow step. With Courant velocity = all only; doc/harvester.md "
       "has the measured trade.");
+    prm.declare_entry(
+      "Step rejection",
+      number_to_string(defaults.step_rejection),
+      Patterns::Double(),
+      "Flow scenes: a step whose last Newton correction, relative to the "
+      "acceleration, exceeds this value, or whose flow is not finite, is "
+      "undone (flow, interface, field record) and retried with half the "
+      "step, up to 16 times. From the first rejection on, each next step is "
+      "at most dt (0.7 value / correction)^(1/2), within [0.5, 1.25] dt, "
+      "until that bound passes <Maximum time step>. A healthy step's last "
+      "correction is a few 1e-2; a step that blows up the flow (a gas jet "
+      "at a breaking crest) has about 1 (doc/harvester.md, \"Rejected "
+      "steps\"). 0: never reject. In [0, inf).");
     prm.declare_entry("Output interval",
                       std::to_string(defaults.output_interval),
                       Patterns::Integer(0),
@@ -107,6 +120,7 @@ namespace ferroslosh
                            "[1, 64]");
       interface_subcycles = subcycles;
     }
+    step_rejection  = prm.get_double("Step rejection");
     output_interval = prm.get_integer("Output interval");
     step_log        = prm.get_bool("Step log");
     prm.leave_subsection();
@@ -128,6 +142,10 @@ namespace ferroslosh
                          number_to_string(courant_number),
                          "(0, 1]");
     require_above("Time/Maximum time step", maximum_time_step, 0, true, "s");
+    if (!(step_rejection >= 0))
+      throw_out_of_range("Time/Step rejection",
+                         number_to_string(step_rejection),
+                         "[0, inf)");
     if (interface_subcycles > 1 && courant_velocity != "all")
       throw InputError(
         "<Time/Interface subcycles> = " + std::to_string(interface_subcycles) +

@@ -116,6 +116,19 @@ namespace ferroslosh
   }
 
 
+  void
+  CoilEmf::truncate(const unsigned int n)
+  {
+    AssertThrow(n <= times.size(),
+                dealii::ExcMessage("CoilEmf: cannot keep " + std::to_string(n) +
+                                   " of " + std::to_string(times.size()) +
+                                   " samples."));
+    times.resize(n);
+    linkages.resize(n);
+  }
+
+
+
   const std::vector<double> &
   CoilEmf::get_times() const
   {

@@ -15,10 +15,12 @@
 #include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
+#include <tuple>
 #include <unistd.h>
 
 namespace ferroslosh
@@ -265,6 +267,10 @@ namespace ferroslosh
     std::uint64_t steps_cut_by_extrapolation = 0;
     // The largest VOF Courant number of any (sub)step.
     double max_interface_courant = 0;
+    // Time/Step rejection: the steps undone, and the bound on the next
+    // step after one (none: the largest double).
+    std::uint64_t rejected_steps = 0;
+    double        step_cap       = std::numeric_limits<double>::max();
     // Time/Step log: steps.csv, one line per step.
     std::ostringstream step_csv;
     if (tp.step_log)
@@ -381,6 +387,8 @@ namespace ferroslosh
         .put(detached_integral)
         .put(max_fragments)
         .put(max_detached)
+        .put(rejected_steps)
+        .put(step_cap)
         .put(probe_csv.str())
         .put(writer.series_records());
       if (tp.step_log)
@@ -466,6 +474,8 @@ namespace ferroslosh
           detached_integral  = shared.get_double();
           max_fragments      = shared.get_double();
           max_detached       = shared.get_double();
+          rejected_steps     = shared.get_integer();
+          step_cap           = shared.get_double();
           probe_csv.str(std::string());
           probe_csv << shared.get_string();
           writer.restore_series_records(shared.get_string());
@@ -614,6 +624,7 @@ namespace ferroslosh
                 ++steps_cut_by_extrapolation;
               dt = subcycles * tp.courant_number * h / late;
             }
+        dt = std::min(dt, step_cap);
         if (landing - (time + dt) < 1e-12 * end_time)
           dt = landing - time;
         // A flow that blows up shows first as a time step that collapses.
@@ -645,111 +656,192 @@ namespace ferroslosh
           return velocity;
         };
 
-        // The energy-stable momentum form takes d rho/dt between the
-        // interfaces before and after the advection.
-        if (energy_stable)
-          {
-            if (interfacial_body_force && last_heaviside.empty())
-              last_heaviside = interface->nodal_heaviside();
-            sloshing->set_previous_interface(last_heaviside,
-                                             interface->get_volume_fractions());
-          }
+        // One attempt at the step from t to t + dt: the interface, the
+        // field and its force, the flow. It returns the last Newton
+        // correction and the step's largest VOF Courant number.
+        const auto attempt = [&](const double dt) {
+          // The energy-stable momentum form takes d rho/dt between the
+          // interfaces before and after the advection.
+          if (energy_stable)
+            {
+              if (interfacial_body_force && last_heaviside.empty())
+                last_heaviside = interface->nodal_heaviside();
+              sloshing->set_previous_interface(
+                last_heaviside,
+                interface->get_volume_fractions());
+            }
 
-        // Fig. 2.10: the interface moves with the last velocity, then the
-        // surface tension of the new interface, then the flow. With the
-        // last velocity alone the explicit kinematic update feeds energy
-        // into the surface waves (growth dt omega^2 / 4 per unit time,
-        // 0.06 1/s for the harvester tank at dt = 2e-3 s); extrapolated to
-        // the step's midpoint, u_n + dt/2 (u_n - u_{n-1}) / dt_{n-1}, it
-        // is second order and the growth drops to dt^3 terms.
-        double step_courant = 0;
-        if (has_interface)
+          // Fig. 2.10: the interface moves with the last velocity, then the
+          // surface tension of the new interface, then the flow. With the
+          // last velocity alone the explicit kinematic update feeds energy
+          // into the surface waves (growth dt omega^2 / 4 per unit time,
+          // 0.06 1/s for the harvester tank at dt = 2e-3 s); extrapolated to
+          // the step's midpoint, u_n + dt/2 (u_n - u_{n-1}) / dt_{n-1}, it
+          // is second order and the growth drops to dt^3 terms.
+          double step_courant = 0;
+          if (has_interface)
+            {
+              TimerOutput::Scope scope(timer, "interface: advection");
+              // Substep k spans [t + k dt / n, t + (k + 1) dt / n]; the
+              // extrapolated velocity is taken at its midpoint.
+              const double substep = dt / subcycles;
+              for (unsigned int k = 0; k < subcycles; ++k)
+                {
+                  if (extrapolate && previous_step > 0)
+                    transfer_velocity_to_interface<dim>(tank,
+                                                        extrapolated_velocity(
+                                                          (k + 0.5) * substep),
+                                                        faces);
+                  else if (k == 0)
+                    transfer_velocity_to_interface<dim>(tank,
+                                                        vertex_velocity,
+                                                        faces);
+                  if (k == 0 || (extrapolate && previous_step > 0))
+                    interface->make_divergence_free(faces);
+                  const double courant =
+                    interface->courant_number(faces,
+                                              substep,
+                                              near_fluid.empty() ? nullptr :
+                                                                   &near_fluid);
+                  max_interface_courant =
+                    std::max(max_interface_courant, courant);
+                  step_courant = std::max(step_courant, courant);
+                  AssertThrow(courant <= 1.,
+                              ExcMessage(
+                                "The VOF Courant number exceeds 1 at t = " +
+                                number_to_string(time) + " s."));
+                  interface->advance(faces, substep);
+                }
+            }
+          // Fig. 2.10: the field of the new interface, its flux and its
+          // Kelvin force for the flow.
+          if (magnetic)
+            {
+              const auto &f = interface->get_volume_fractions();
+              transfer_volume_fraction_to_field(f);
+              record_coil_flux(time + dt, f);
+              transfer_magnetic_force_to_fluid(f, force);
+            }
+          // The nodal H(f) of the new interface, for both interfacial forces.
+          const std::vector<double> heaviside =
+            interfacial_body_force || capillarity ?
+              interface->nodal_heaviside() :
+              std::vector<double>();
+          if (energy_stable && interfacial_body_force)
+            last_heaviside = heaviside;
+          if (interfacial_body_force)
+            {
+              // Positions relative to the initial mean interface: the shift
+              // only adds a multiple of H to the pressure, but it keeps the
+              // interfacial coefficient at the size of the dynamic pressure.
+              auto positions = interface->force_positions();
+              for (auto &x : positions)
+                x -= reference_position;
+              sloshing->set_interface_positions(heaviside, positions);
+            }
+          if (capillarity)
+            {
+              TimerOutput::Scope scope(timer, "interface: curvature");
+              interface->compute_curvature();
+              sloshing->set_surface_tension(heaviside,
+                                            interface->force_curvature(),
+                                            materials.surface_tension);
+              if (implicit_tension)
+                {
+                  // The velocity the interface moved with over the step (the
+                  // mean over its substeps).
+                  sloshing->set_tension_velocity(
+                    extrapolate && previous_step > 0 ?
+                      extrapolated_velocity(0.5 * dt) :
+                      vertex_velocity);
+                }
+            }
+          double newton_correction = 0;
           {
-            TimerOutput::Scope scope(timer, "interface: advection");
-            // Substep k spans [t + k dt / n, t + (k + 1) dt / n]; the
-            // extrapolated velocity is taken at its midpoint.
-            const double substep = dt / subcycles;
-            for (unsigned int k = 0; k < subcycles; ++k)
+            TimerOutput::Scope scope(timer, "flow: step");
+            newton_correction =
+              sloshing->advance(time,
+                                dt,
+                                has_interface ?
+                                  interface->get_volume_fractions() :
+                                  initial,
+                                force);
+          }
+          return std::make_pair(newton_correction, step_courant);
+        };
+
+        // Time/Step rejection: a step the flow does not carry (its last
+        // Newton correction about as large as the acceleration, or a
+        // non-finite flow) is undone and retried with half its size.
+        // It is what a breaking crest's gas jet does to a step near the
+        // Courant limit (doc/harvester.md, "Rejected steps").
+        const bool rejecting = tp.step_rejection > 0;
+        typename SloshingProblem<dim>::StepSnapshot flow_before;
+        std::vector<double>                         fraction_before;
+        std::vector<double>                         heaviside_before;
+        unsigned int advances_before = 0, samples_before = 0;
+        if (rejecting)
+          {
+            flow_before      = sloshing->snapshot();
+            heaviside_before = last_heaviside;
+            if (has_interface)
               {
-                if (extrapolate && previous_step > 0)
-                  transfer_velocity_to_interface<dim>(tank,
-                                                      extrapolated_velocity(
-                                                        (k + 0.5) * substep),
-                                                      faces);
-                else if (k == 0)
-                  transfer_velocity_to_interface<dim>(tank,
-                                                      vertex_velocity,
-                                                      faces);
-                if (k == 0 || (extrapolate && previous_step > 0))
-                  interface->make_divergence_free(faces);
-                const double courant =
-                  interface->courant_number(faces,
-                                            substep,
-                                            near_fluid.empty() ? nullptr :
-                                                                 &near_fluid);
-                max_interface_courant =
-                  std::max(max_interface_courant, courant);
-                step_courant = std::max(step_courant, courant);
-                AssertThrow(courant <= 1.,
-                            ExcMessage(
-                              "The VOF Courant number exceeds 1 at t = " +
-                              number_to_string(time) + " s."));
-                interface->advance(faces, substep);
+                fraction_before = interface->get_volume_fractions();
+                advances_before = interface->n_advances();
               }
+            if (magnetic)
+              samples_before = coil_emf->n_samples();
           }
-        // Fig. 2.10: the field of the new interface, its flux and its
-        // Kelvin force for the flow.
-        if (magnetic)
+        double newton_correction = 0, step_courant = 0;
+        std::tie(newton_correction, step_courant) = attempt(dt);
+        unsigned int retries                      = 0;
+        while (rejecting && !(newton_correction <= tp.step_rejection &&
+                              std::isfinite(sloshing->max_velocity()) &&
+                              !sloshing->has_non_finite()))
           {
-            const auto &f = interface->get_volume_fractions();
-            transfer_volume_fraction_to_field(f);
-            record_coil_flux(time + dt, f);
-            transfer_magnetic_force_to_fluid(f, force);
-          }
-        // The nodal H(f) of the new interface, for both interfacial forces.
-        const std::vector<double> heaviside =
-          interfacial_body_force || capillarity ? interface->nodal_heaviside() :
-                                                  std::vector<double>();
-        if (energy_stable && interfacial_body_force)
-          last_heaviside = heaviside;
-        if (interfacial_body_force)
-          {
-            // Positions relative to the initial mean interface: the shift
-            // only adds a multiple of H to the pressure, but it keeps the
-            // interfacial coefficient at the size of the dynamic pressure.
-            auto positions = interface->force_positions();
-            for (auto &x : positions)
-              x -= reference_position;
-            sloshing->set_interface_positions(heaviside, positions);
-          }
-        if (capillarity)
-          {
-            TimerOutput::Scope scope(timer, "interface: curvature");
-            interface->compute_curvature();
-            sloshing->set_surface_tension(heaviside,
-                                          interface->force_curvature(),
-                                          materials.surface_tension);
-            if (implicit_tension)
+            if (retries == 16)
+              write_step_log();
+            AssertThrow(
+              retries < 16,
+              ExcMessage(
+                "The flow solver diverged at t = " + number_to_string(time) +
+                " s: the step was halved 16 times to " + number_to_string(dt) +
+                " s and its last Newton correction is still " +
+                number_to_string(newton_correction) +
+                " of the acceleration (<Time/Step rejection> = " +
+                number_to_string(tp.step_rejection) + ")."));
+            sloshing->restore(flow_before);
+            last_heaviside = heaviside_before;
+            if (has_interface)
               {
-                // The velocity the interface moved with over the step (the
-                // mean over its substeps).
-                sloshing->set_tension_velocity(
-                  extrapolate && previous_step > 0 ?
-                    extrapolated_velocity(0.5 * dt) :
-                    vertex_velocity);
+                interface->set_volume_fractions(fraction_before);
+                interface->set_n_advances(advances_before);
               }
+            if (magnetic)
+              coil_emf->truncate(samples_before);
+            dt *= 0.5;
+            ++retries;
+            ++rejected_steps;
+            std::tie(newton_correction, step_courant) = attempt(dt);
           }
-        double newton_correction = 0;
-        {
-          TimerOutput::Scope scope(timer, "flow: step");
-          newton_correction =
-            sloshing->advance(time,
-                              dt,
-                              has_interface ?
-                                interface->get_volume_fractions() :
-                                initial,
-                              force);
-        }
+        // From the first rejected step on, the next step is at most
+        // dt (0.7 threshold / correction)^(1/2), within [0.5, 1.25] dt: it
+        // steers the steps below the threshold instead of running into it
+        // (the correction grows about as dt^2 where it matters). Once the
+        // bound passes the maximum step, no bound again.
+        if (retries > 0 || step_cap < std::numeric_limits<double>::max())
+          {
+            const double factor =
+              newton_correction > 0 ?
+                std::clamp(std::sqrt(0.7 * tp.step_rejection /
+                                     newton_correction),
+                           0.5,
+                           1.25) :
+                1.25;
+            step_cap = factor * dt > tp.maximum_time_step ?
+                         std::numeric_limits<double>::max() :
+                         factor * dt;
+          }
         time += dt;
         ++step;
         previous_velocity = vertex_velocity;
@@ -806,7 +898,10 @@ namespace ferroslosh
                   << " s, step " << step << ", max |V| " << std::scientific
                   << std::setprecision(3) << current << " m/s, volume error "
                   << std::setprecision(1) << max_volume_error
-                  << std::defaultfloat << std::endl;
+                  << std::defaultfloat;
+            if (rejected_steps > 0)
+              pcout << ", " << rejected_steps << " steps rejected";
+            pcout << std::endl;
             next_report += 0.1 * end_time;
             // The record so far, so that a long run stopped from outside
             // keeps it (summary.json is written only at the end).
@@ -862,6 +957,10 @@ namespace ferroslosh
             << "largest VOF Courant number " << std::setprecision(4)
             << max_interface_courant << ")";
     pcout << ", end time " << std::setprecision(8) << time << " s" << std::endl;
+    if (rejected_steps > 0)
+      pcout << "Rejected steps: " << rejected_steps
+            << " (each retried with half the step; <Time/Step rejection> = "
+            << tp.step_rejection << ")" << std::endl;
     if (parameters.flow.nonlinear_tolerance > 0 && step > 0)
       pcout << "Newton corrections: " << sloshing->solver_statistics().solves
             << ", " << std::setprecision(3)
@@ -987,6 +1086,7 @@ namespace ferroslosh
       .set("max_interface_courant", max_interface_courant)
       .set("steps_shortened_for_substep_velocity",
            static_cast<unsigned long long>(steps_cut_by_extrapolation))
+      .set("rejected_steps", static_cast<unsigned long long>(rejected_steps))
       .set("end_time_s", time)
       .set("time_integration", parameters.flow.time_integration)
       .set("integration_parameter", parameters.flow.integration_parameter)

@@ -917,6 +917,25 @@ namespace ferroslosh
 
 
   template <int dim>
+  typename SloshingProblem<dim>::StepSnapshot
+  SloshingProblem<dim>::snapshot() const
+  {
+    return {get_state(), has_rate};
+  }
+
+
+
+  template <int dim>
+  void
+  SloshingProblem<dim>::restore(const StepSnapshot &snapshot)
+  {
+    set_state(snapshot.state);
+    has_rate = snapshot.has_rate;
+  }
+
+
+
+  template <int dim>
   std::vector<Tensor<1, dim>>
   SloshingProblem<dim>::vertex_velocities() const
   {

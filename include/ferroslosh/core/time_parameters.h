@@ -25,6 +25,10 @@ namespace ferroslosh
      * times the step the Courant number allows, the interface advances in
      * as many substeps, each within the Courant number. */
     unsigned int interface_subcycles = 1;
+    /** A flow step whose last Newton correction relative to the
+     * acceleration exceeds this (or whose flow is not finite) is undone
+     * and retried with half the step; 0: steps are never rejected. */
+    double step_rejection = 0.5;
     /** Graphics every this many steps; 0: the first and last step only. */
     unsigned int output_interval = 0;
     /** Write steps.csv: one line per step of a sloshing or harvester run

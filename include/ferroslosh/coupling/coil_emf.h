@@ -61,6 +61,11 @@ namespace ferroslosh
     unsigned int
     n_samples() const;
 
+    /** Keep the first n samples only (a rejected time step takes its
+     * sample back), n <= n_samples(). */
+    void
+    truncate(const unsigned int n);
+
     /** The recorded times and linkages (a checkpoint re-adds them). */
     const std::vector<double> &
     get_times() const;

@@ -151,6 +151,18 @@ namespace ferroslosh
     void
     set_state(const std::vector<double> &state);
 
+    /** The state before a step, to undo it (a rejected step). */
+    struct StepSnapshot
+    {
+      std::vector<double> state;
+      bool                has_rate = false;
+    };
+    StepSnapshot
+    snapshot() const;
+    /** Undo the steps since `snapshot` was taken. */
+    void
+    restore(const StepSnapshot &snapshot);
+
     /** Velocity at the (n_x + 1)(n_y + 1) tank vertices, replicated. */
     std::vector<Tensor<1, dim>>
     vertex_velocities() const;

@@ -9,6 +9,10 @@
 # same; and a 2-rank checkpoint refuses to resume on 1 rank. The flow
 # solver's counters in summary.json (solves, iterations, ...) are those of the
 # uninterrupted run, and so is the step log (steps.csv, <Time/Step log>).
+# Variant 1r: 1 rank with <Time/Step rejection> = 0.04 (3 steps rejected,
+# the first at step 193), stopped after step 200, while the bound on the
+# steps after a rejection is in force: the resumed run must reject the same
+# steps (that bound is checkpointed).
 set -u
 harvester=$1
 prm=$2
@@ -30,42 +34,53 @@ end
 $2
 PRM
 }
-checkpoint="subsection Checkpoint
-  set Interval = 40
-  set Stop after step = 80
-end"
+checkpoint() { # the step to stop after
+  printf 'subsection Checkpoint\n  set Interval = 40\n  set Stop after step = %s\nend\n' "$1"
+}
 fail=0
 check() { # description, command...
   local what=$1; shift
   if "$@" > check.log 2>&1; then echo "ok   $what"; else echo "FAIL $what"; cat check.log; fail=1; fi
 }
-for ranks in 1 2; do
+rejection="subsection Time
+  set Step rejection = 0.04
+end"
+for variant in 1 2 1r; do
+  ranks=${variant%r}
+  extra=""
+  stop=80
+  [ "$variant" != "$ranks" ] && extra=$rejection && stop=200
   run=()
   [ "$ranks" -gt 1 ] && run=($mpiexec --allow-run-as-root --oversubscribe -np $ranks)
-  scene full_$ranks ""
-  scene part_$ranks "$checkpoint"
-  "${run[@]}" "$harvester" full_$ranks.prm > full_$ranks.log 2>&1 || { echo "FAIL uninterrupted run"; cat full_$ranks.log; exit 1; }
-  "${run[@]}" "$harvester" part_$ranks.prm > stop_$ranks.log 2>&1
-  check "$ranks rank(s): stops after the checkpoint of step 80" grep -q "Stopped after the checkpoint of step 80" stop_$ranks.log
-  check "$ranks rank(s): the stopped run wrote its checkpoint and no summary" \
-    bash -c "[ -f part_$ranks/checkpoint/state.bin ] && [ ! -e part_$ranks/summary.json ]"
-  if [ "$ranks" -eq 2 ]; then
-    "$harvester" part_$ranks.prm > wrong_ranks.log 2>&1
+  scene full_$variant "$extra"
+  scene part_$variant "$(checkpoint $stop)
+$extra"
+  "${run[@]}" "$harvester" full_$variant.prm > full_$variant.log 2>&1 || { echo "FAIL uninterrupted run"; cat full_$variant.log; exit 1; }
+  "${run[@]}" "$harvester" part_$variant.prm > stop_$variant.log 2>&1
+  check "$variant: stops after the checkpoint of step $stop" grep -q "Stopped after the checkpoint of step $stop" stop_$variant.log
+  check "$variant: the stopped run wrote its checkpoint and no summary" \
+    bash -c "[ -f part_$variant/checkpoint/state.bin ] && [ ! -e part_$variant/summary.json ]"
+  if [ "$variant" = 2 ]; then
+    "$harvester" part_$variant.prm > wrong_ranks.log 2>&1
     check "a 2-rank checkpoint is refused on 1 rank" grep -q "written by 2 MPI rank(s)" wrong_ranks.log
   fi
-  "${run[@]}" "$harvester" part_$ranks.prm > resume_$ranks.log 2>&1
-  check "$ranks rank(s): resumes at step 80" grep -q "Resumed from the checkpoint of step 80" resume_$ranks.log
-  check "$ranks rank(s): the finished run removed its checkpoint" bash -c "[ ! -e part_$ranks/checkpoint ] && [ -f part_$ranks/summary.json ]"
+  "${run[@]}" "$harvester" part_$variant.prm > resume_$variant.log 2>&1
+  check "$variant: resumes at step $stop" grep -q "Resumed from the checkpoint of step $stop" resume_$variant.log
+  check "$variant: the finished run removed its checkpoint" bash -c "[ ! -e part_$variant/checkpoint ] && [ -f part_$variant/summary.json ]"
   for f in emf flux_linkage probes steps; do
-    check "$ranks rank(s): $f.csv equals the uninterrupted run's" \
-      /usr/bin/python3 "$compare" full_$ranks/$f.csv part_$ranks/$f.csv 1e-8
+    check "$variant: $f.csv equals the uninterrupted run's" \
+      /usr/bin/python3 "$compare" full_$variant/$f.csv part_$variant/$f.csv 1e-8
   done
-  check "$ranks rank(s): the flow solver's counters continue over the resume" \
+  check "$variant: the flow solver's counters continue over the resume" \
     /usr/bin/python3 -c "import json, sys
-full, part = (json.load(open(d + '/summary.json'))['flow'] for d in ('full_$ranks', 'part_$ranks'))
-keys = ('solves', 'factorizations', 'krylov_iterations', 'direct_fallbacks', 'preconditioner_builds')
+full, part = (json.load(open(d + '/summary.json'))['flow'] for d in ('full_$variant', 'part_$variant'))
+keys = ('solves', 'factorizations', 'krylov_iterations', 'direct_fallbacks', 'preconditioner_builds', 'rejected_steps', 'steps')
 print([(k, full[k], part[k]) for k in keys])
 sys.exit(any(full[k] != part[k] for k in keys))"
+  if [ "$variant" = 1r ]; then
+    check "1r: the run rejects steps" /usr/bin/python3 -c "import json, sys
+sys.exit(json.load(open('full_1r/summary.json'))['flow']['rejected_steps'] == 0)"
+  fi
 done
 [ $fail -eq 0 ] && echo "checkpoint resume: ok"
 exit $fail

@@ -47,7 +47,8 @@ namespace ferroslosh
       number_to_string(defaults.step_rejection),
       Patterns::Double(),
       "Flow scenes: a step whose last Newton correction, relative to the "
-      "acceleration, exceeds this value, or whose flow is not finite, is "
+      "acceleration, exceeds this value, whose flow is not finite, or whose "
+      "VOF substep would exceed Courant number 1, is "
       "undone (flow, interface, field record) and retried with half the "
       "step, up to 16 times. From the first rejection on, each next step is "
       "at most dt (0.7 value / correction)^(1/2), within [0.5, 1.25] dt, "

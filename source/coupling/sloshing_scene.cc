@@ -271,6 +271,7 @@ namespace ferroslosh
     // step after one (none: the largest double).
     std::uint64_t rejected_steps = 0;
     double        step_cap       = std::numeric_limits<double>::max();
+    const bool    rejecting      = tp.step_rejection > 0;
     // Time/Step log: steps.csv, one line per step.
     std::ostringstream step_csv;
     if (tp.step_log)
@@ -625,8 +626,16 @@ namespace ferroslosh
               dt = subcycles * tp.courant_number * h / late;
             }
         dt = std::min(dt, step_cap);
+        // Land in one step, or in two equal ones when one step would leave
+        // a sliver: a step much shorter than the one before makes the
+        // next step's extrapolated velocity, u_n + s (u_n - u_{n-1}) /
+        // dt_{n-1}, amplify the flow solve's error in u_n - u_{n-1} by
+        // s / dt_{n-1} (a 5.6e-6 s sliver before cycle 3 put the VOF
+        // Courant number above 1 at 20^2, doc/harvester.md).
         if (landing - (time + dt) < 1e-12 * end_time)
           dt = landing - time;
+        else if (landing - time < 2 * dt)
+          dt = 0.5 * (landing - time);
         // A flow that blows up shows first as a time step that collapses.
         if (!(dt > 1e-9 * tp.maximum_time_step))
           write_step_log();
@@ -703,13 +712,19 @@ namespace ferroslosh
                                               substep,
                                               near_fluid.empty() ? nullptr :
                                                                    &near_fluid);
-                  max_interface_courant =
-                    std::max(max_interface_courant, courant);
                   step_courant = std::max(step_courant, courant);
+                  // A substep above 1 fails the step: rejected (below),
+                  // or the end of the run.
+                  if (courant > 1 && rejecting)
+                    return std::make_pair(
+                      std::numeric_limits<double>::infinity(),
+                      step_courant);
                   AssertThrow(courant <= 1.,
                               ExcMessage(
                                 "The VOF Courant number exceeds 1 at t = " +
                                 number_to_string(time) + " s."));
+                  max_interface_courant =
+                    std::max(max_interface_courant, courant);
                   interface->advance(faces, substep);
                 }
             }
@@ -775,7 +790,6 @@ namespace ferroslosh
         // non-finite flow) is undone and retried with half its size.
         // It is what a breaking crest's gas jet does to a step near the
         // Courant limit (doc/harvester.md, "Rejected steps").
-        const bool rejecting = tp.step_rejection > 0;
         typename SloshingProblem<dim>::StepSnapshot flow_before;
         std::vector<double>                         fraction_before;
         std::vector<double>                         heaviside_before;
@@ -806,9 +820,13 @@ namespace ferroslosh
               ExcMessage(
                 "The flow solver diverged at t = " + number_to_string(time) +
                 " s: the step was halved 16 times to " + number_to_string(dt) +
-                " s and its last Newton correction is still " +
-                number_to_string(newton_correction) +
-                " of the acceleration (<Time/Step rejection> = " +
+                " s and " +
+                (std::isinf(newton_correction) ?
+                   std::string("its VOF Courant number still exceeds 1") :
+                   "its last Newton correction is still " +
+                     number_to_string(newton_correction) +
+                     " of the acceleration") +
+                " (<Time/Step rejection> = " +
                 number_to_string(tp.step_rejection) + ")."));
             sloshing->restore(flow_before);
             last_heaviside = heaviside_before;

@@ -213,13 +213,20 @@ namespace ferroslosh
     MPI_Barrier(mpi_communicator);
     n_failed  = Utilities::MPI::sum(n_failed, mpi_communicator);
     n_stopped = Utilities::MPI::sum(n_stopped, mpi_communicator);
-    if (root && n_stopped > 0)
-      std::cout << n_stopped << " point(s) stopped after their checkpoint "
-                << "(<Checkpoint/Stop after step>); running the sweep again "
-                << "continues them." << std::endl;
     if (root && n_failed > 0)
       std::cout << n_failed << " point(s) failed; running the sweep again "
                 << "retries them." << std::endl;
+    // A stopped point has no result yet: the sweep's files wait for it
+    // rather than list it as NaN (an earlier sweep.csv stays as it was).
+    if (n_stopped > 0)
+      {
+        if (root)
+          std::cout << n_stopped << " point(s) stopped after their checkpoint "
+                    << "(<Checkpoint/Stop after step>); running the sweep "
+                    << "again continues them. No sweep.csv, sweep.png or "
+                    << "summary.json yet." << std::endl;
+        return n_failed;
+      }
 
     if (root)
       {

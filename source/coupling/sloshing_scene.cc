@@ -810,7 +810,6 @@ namespace ferroslosh
         std::tie(newton_correction, step_courant) = attempt(dt);
         unsigned int retries                      = 0;
         while (rejecting && !(newton_correction <= tp.step_rejection &&
-                              std::isfinite(sloshing->max_velocity()) &&
                               !sloshing->has_non_finite()))
           {
             if (retries == 16)

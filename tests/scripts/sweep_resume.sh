@@ -3,7 +3,8 @@
 # one point's point.csv (as if the run had been killed before it finished)
 # and run the same command again. The rerun must report one point done and
 # one to run, recompute only that one (the other's log.txt is untouched) and
-# write the same sweep.csv.
+# write the same sweep.csv. Then a run that stops that point after its
+# checkpoint must leave the sweep's files alone.
 set -eu
 harvester=$1
 prm=$2
@@ -33,5 +34,21 @@ grep -q "1 already done, 1 to run" second.log || { echo "FAIL: the rerun did not
 cut -d, -f1-5 first_sweep.csv > a.csv
 cut -d, -f1-5 out/sweep.csv > b.csv
 cmp -s a.csv b.csv || { echo "FAIL: sweep.csv differs after resuming"; diff a.csv b.csv; fail=1; }
+# A point stopped after its checkpoint is no result: the sweep's files
+# must stay as the finished sweep wrote them (no NaN row).
+rm "$removed/point.csv"
+stamp=$(stat -c %Y.%s out/sweep.csv)
+sleep 1
+cat > stop.prm <<PRM
+include sweep.prm
+subsection Checkpoint
+  set Interval        = 10
+  set Stop after step = 10
+end
+PRM
+"$harvester" stop.prm > third.log
+grep -q "1 point(s) stopped after their checkpoint" third.log || { echo "FAIL: the stopped point was not reported"; cat third.log; fail=1; }
+[ -f "$removed/checkpoint/state.bin" ] && [ ! -e "$removed/point.csv" ] || { echo "FAIL: the stopped point did not stop at its checkpoint"; fail=1; }
+[ "$(stat -c %Y.%s out/sweep.csv)" = "$stamp" ] || { echo "FAIL: a sweep with a stopped point rewrote sweep.csv"; cat out/sweep.csv; fail=1; }
 [ $fail -eq 0 ] && echo "sweep resume: ok"
 exit $fail

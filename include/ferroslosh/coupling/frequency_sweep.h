@@ -27,7 +27,8 @@ namespace ferroslosh
                    const HarvesterParameters &parameters);
 
     /** Run the sweep; returns the number of points that failed (they are
-     * NaN in sweep.csv and are retried by the next run). */
+     * NaN in sweep.csv and are retried by the next run). While a point is
+     * stopped after its checkpoint, no sweep files are written. */
     unsigned int
     run();
 

@@ -6,6 +6,7 @@
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/magnetic/magnetic_problem.h>
 
+#include <algorithm>
 #include <iomanip>
 #include <sstream>
 
@@ -20,20 +21,32 @@ namespace ferroslosh
   {
     make_mesh();
     setup_magnetics();
-    const std::string &coupling = parameters.scene.coupling;
-    typename MagneticProblem<dim>::SolverReport report;
+    const std::string &coupling  = parameters.scene.coupling;
+    const std::string &law       = parameters.magnetics.magnetization_law;
+    const bool         nonlinear = law != "linear";
+    typename MagneticProblem<dim>::PicardReport report{1, 0., 0, 0.};
     {
       // One-way coupling keeps the field of the magnets alone (no fluid).
       TimerOutput::Scope scope(timer, "magnetics: first solve");
-      magnetics->assemble_system(coupling == "one-way" ?
-                                   std::vector<double>(tank.n_cells(), 0.) :
-                                   volume_fraction);
-      magnetics->build_preconditioner();
-      report = magnetics->solve();
+      if (coupling == "one-way" || !nonlinear)
+        {
+          magnetics->assemble_system(coupling == "one-way" ?
+                                       std::vector<double>(tank.n_cells(), 0.) :
+                                       volume_fraction);
+          magnetics->build_preconditioner();
+          const auto cg        = magnetics->solve();
+          report.cg_iterations = cg.iterations;
+        }
+      else
+        report = magnetics->solve_nonlinear(volume_fraction);
     }
     pcout << "Magnetic solve (" << coupling
-          << " coupling): " << report.iterations << " CG iterations"
-          << std::endl;
+          << " coupling): " << report.cg_iterations << " CG iterations";
+    if (nonlinear && coupling != "one-way")
+      pcout << ", " << report.iterations << " Picard iterations (" << law
+            << " law), last relative change of chi " << std::scientific
+            << std::setprecision(1) << report.change << std::defaultfloat;
+    pcout << std::endl;
     if (coupling == "one-way")
       {
         const auto moments    = magnetics->cell_field_moments();
@@ -42,6 +55,13 @@ namespace ferroslosh
         magnet_flux_integral =
           magnetics->flux_integrals(layout.coil_region).flux_density;
         run_summary.magnet_flux_linkage = coil_linkages(magnet_flux_integral);
+        // M = chi(|H0|) H0: the law at each cell's mean field of the
+        // magnets, fixed for the run (chi itself for the linear law).
+        magnet_susceptibility.resize(tank.n_cells());
+        for (unsigned int c = 0; c < tank.n_cells(); ++c)
+          magnet_susceptibility[c] = parameters.magnetics.susceptibility(
+            magnet_field_integral[c].norm() / tank.cell_volume(),
+            parameters.materials.susceptibility);
       }
     coil_emf = std::make_unique<CoilEmf>(rms_start, rms_end);
   }
@@ -55,6 +75,19 @@ namespace ferroslosh
   {
     if (parameters.scene.coupling == "one-way")
       return;
+    if (parameters.magnetics.magnetization_law != "linear")
+      {
+        // Picard iterations on chi_1 from the last step's, each an update
+        // and a warm solve.
+        TimerOutput::Scope scope(timer, "magnetics: solve");
+        const auto         report = magnetics->resolve(volume_fraction);
+        field_solves += report.iterations;
+        field_solve_iterations += report.cg_iterations;
+        ++field_resolves;
+        max_picard_iterations =
+          std::max(max_picard_iterations, report.iterations);
+        return;
+      }
     {
       TimerOutput::Scope scope(timer, "magnetics: update");
       magnetics->update_volume_fraction(volume_fraction);
@@ -62,6 +95,7 @@ namespace ferroslosh
     TimerOutput::Scope scope(timer, "magnetics: solve");
     const auto         report = magnetics->solve();
     ++field_solves;
+    ++field_resolves;
     field_solve_iterations += report.iterations;
   }
 
@@ -85,11 +119,10 @@ namespace ferroslosh
     else
       {
         // M = chi H0 where the fluid is: mu0 chi f (H0 . grad) H0.
-        const double factor =
-          vacuum_permeability * parameters.materials.susceptibility;
         force.resize(tank.n_cells());
         for (unsigned int c = 0; c < tank.n_cells(); ++c)
-          force[c] = factor * volume_fraction[c] * magnet_field_gradient[c];
+          force[c] = vacuum_permeability * magnet_susceptibility[c] *
+                     volume_fraction[c] * magnet_field_gradient[c];
       }
   }
 
@@ -117,11 +150,9 @@ namespace ferroslosh
       {
         // The magnets' own flux plus mu0 chi int f H0 of the fluid's
         // magnetization; tank cells lie inside the coil region.
-        const double factor =
-          vacuum_permeability * parameters.materials.susceptibility;
         for (unsigned int c = 0; c < tank.n_cells(); ++c)
-          magnetization +=
-            factor * volume_fraction[c] * magnet_field_integral[c];
+          magnetization += vacuum_permeability * magnet_susceptibility[c] *
+                           volume_fraction[c] * magnet_field_integral[c];
         flux = magnet_flux_integral + magnetization;
       }
     else
@@ -191,6 +222,22 @@ namespace ferroslosh
       .set("emf_peak_vertical_V", peak[CoilEmf::vertical])
       .set("field_solves", field_solves)
       .set("field_cg_iterations_per_solve", mean_solve_its);
+    if (parameters.magnetics.magnetization_law != "linear" &&
+        parameters.scene.coupling != "one-way")
+      {
+        const double mean_picard =
+          field_resolves > 0 ? double(field_solves) / field_resolves : 0.;
+        pcout << "Nonlinear field re-solves (" << std::defaultfloat
+              << parameters.magnetics.magnetization_law
+              << " law): " << field_resolves << ", " << std::fixed
+              << std::setprecision(2) << mean_picard
+              << " Picard iterations on average, " << max_picard_iterations
+              << " at most" << std::defaultfloat << std::endl;
+        emf.set("magnetization_law", parameters.magnetics.magnetization_law)
+          .set("field_resolves", field_resolves)
+          .set("picard_iterations_per_resolve", mean_picard)
+          .set("picard_iterations_max", max_picard_iterations);
+      }
     results.set("emf", emf);
   }
 

@@ -111,12 +111,11 @@ namespace ferroslosh
       }
 
     particles.parse_parameters(prm);
-    if (magnetics.magnetization_law != "linear" &&
-        join(sorted, ", ") != "magnetics")
+    if (magnetics.magnetization_law != "linear" && !scene.has("magnetics"))
       throw InputError("The entry <Magnetics/Magnetization law> = " +
                        magnetics.magnetization_law +
-                       " (a nonlinear magnetic solve) is for scenes with "
-                       "<Scene/Physics> = magnetics in this version.");
+                       " (a nonlinear magnetic solve) needs a scene that "
+                       "solves the field: <Scene/Physics> with magnetics.");
     interface.parse_parameters(prm, scene.dimension);
     time.parse_parameters(prm);
     particles.checkpoint_interval = time.checkpoint_interval;

@@ -369,6 +369,13 @@ namespace ferroslosh
       fingerprint << ", interface subcycles " << tp.interface_subcycles;
     if (tp.step_log)
       fingerprint << ", step log";
+    // A nonlinear law's checkpoint holds its chi_1 as well.
+    const bool nonlinear_field =
+      magnetic && !one_way &&
+      parameters.magnetics.magnetization_law != "linear";
+    if (magnetic && parameters.magnetics.magnetization_law != "linear")
+      fingerprint << ", magnetization law "
+                  << parameters.magnetics.magnetization_law;
     const auto save_checkpoint = [&]() {
       TimerOutput::Scope scope(timer, "checkpoint");
       Archive            shared, local;
@@ -438,6 +445,11 @@ namespace ferroslosh
               shared.put(state.preconditioner_volume_fraction)
                 .put(state.convergence_rate_after_build)
                 .put(std::uint64_t(state.preconditioner_is_stale));
+              if (nonlinear_field)
+                shared.put(state.fluid_susceptibility)
+                  .put(state.preconditioner_fluid_susceptibility)
+                  .put(std::uint64_t(field_resolves))
+                  .put(std::uint64_t(max_picard_iterations));
               local.put(state.solution);
             }
         }
@@ -544,7 +556,15 @@ namespace ferroslosh
                   state.preconditioner_volume_fraction = shared.get_vector();
                   state.convergence_rate_after_build   = shared.get_double();
                   state.preconditioner_is_stale = shared.get_integer() != 0;
-                  state.solution                = local.get_vector();
+                  if (nonlinear_field)
+                    {
+                      state.fluid_susceptibility = shared.get_vector();
+                      state.preconditioner_fluid_susceptibility =
+                        shared.get_vector();
+                      field_resolves        = shared.get_integer();
+                      max_picard_iterations = shared.get_integer();
+                    }
+                  state.solution = local.get_vector();
                   TimerOutput::Scope scope(timer, "checkpoint");
                   magnetics->set_state(state,
                                        interface->get_volume_fractions());

@@ -64,8 +64,8 @@ namespace ferroslosh
                       "(chi is then the small-field susceptibility); table: "
                       "M/M_sat as a function of alpha from <Magnetization "
                       "table>. The last two make the magnetic solve "
-                      "nonlinear (Picard iterations on chi(H)); magnetics "
-                      "scenes only in this version.");
+                      "nonlinear (Picard iterations on chi(H) in every "
+                      "solve and re-solve).");
     prm.declare_entry("Saturation magnetization",
                       number_to_string(defaults.saturation_magnetization),
                       Patterns::Double(),

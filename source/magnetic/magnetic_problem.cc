@@ -309,6 +309,7 @@ namespace ferroslosh
     preconditioner->initialize(preconditioner_matrix, data);
     convergence_rate_after_build   = std::numeric_limits<double>::quiet_NaN();
     preconditioner_volume_fraction = tank_volume_fraction;
+    preconditioner_fluid_susceptibility = tank_fluid_susceptibility;
   }
 
 
@@ -775,8 +776,11 @@ namespace ferroslosh
     for (const auto i : locally_owned_dofs)
       state.solution.push_back(solution[i]);
     state.preconditioner_volume_fraction = preconditioner_volume_fraction;
-    state.convergence_rate_after_build   = convergence_rate_after_build;
-    state.preconditioner_is_stale        = preconditioner_is_stale;
+    state.fluid_susceptibility           = tank_fluid_susceptibility;
+    state.preconditioner_fluid_susceptibility =
+      preconditioner_fluid_susceptibility;
+    state.convergence_rate_after_build = convergence_rate_after_build;
+    state.preconditioner_is_stale      = preconditioner_is_stale;
     return state;
   }
 
@@ -789,13 +793,24 @@ namespace ferroslosh
   {
     AssertThrow(state.solution.size() == locally_owned_dofs.n_elements(),
                 ExcMessage("The checkpoint's field does not fit this mesh."));
+    // A nonlinear law's chi_1 enters the matrix with the fractions: each
+    // is set before the update to its fractions (empty: the linear law).
+    const auto set_fluid_susceptibility = [&](const std::vector<double> &chi) {
+      if (chi.empty())
+        return;
+      AssertThrow(chi.size() == tank.n_cells(),
+                  ExcMessage("The checkpoint's chi_1 does not fit the tank."));
+      tank_fluid_susceptibility = chi;
+    };
     if (!state.preconditioner_volume_fraction.empty())
       {
+        set_fluid_susceptibility(state.preconditioner_fluid_susceptibility);
         update_volume_fraction(state.preconditioner_volume_fraction);
         build_preconditioner();
       }
     convergence_rate_after_build = state.convergence_rate_after_build;
     preconditioner_is_stale      = state.preconditioner_is_stale;
+    set_fluid_susceptibility(state.fluid_susceptibility);
     update_volume_fraction(volume_fraction);
     unsigned int k = 0;
     for (const auto i : locally_owned_dofs)
@@ -924,9 +939,7 @@ namespace ferroslosh
   MagneticProblem<dim>::solve_nonlinear(
     const std::vector<double> &volume_fraction)
   {
-    PicardReport                report{0, 0., 0, 0.};
-    FEValues<dim>               fe_values(fe, QGauss<dim>(1), update_gradients);
-    std::vector<Tensor<1, dim>> gradient(1);
+    PicardReport report{0, 0., 0, 0.};
     for (unsigned int k = 1;; ++k)
       {
         assemble_system(volume_fraction);
@@ -941,35 +954,8 @@ namespace ferroslosh
         if (parameters.magnetization_law == "linear")
           return report;
 
-        // chi_1 <- chi(|H_1|) at each tank cell's centre, with
-        // |H_1| = chi_bar |H_bar| / (f chi_1), Eqs. (2.33)-(2.34).
-        std::vector<double> updated(tank.n_cells(), 0.);
-        double              change = 0;
-        for (const auto &cell : dof_handler.active_cell_iterators())
-          if (cell->is_locally_owned() &&
-              cell->material_id() == MaterialId::tank)
-            {
-              const unsigned int index = tank.index_of(cell->center());
-              fe_values.reinit(cell);
-              fe_values.get_function_gradients(locally_relevant_solution,
-                                               gradient);
-              const double f        = volume_fraction[index];
-              const double chi1_old = tank_fluid_susceptibility[index];
-              const double H_bar    = gradient[0].norm();
-              const double H1 =
-                (f > 0 && chi1_old > 0) ?
-                  tank_susceptibility[index] * H_bar / (f * chi1_old) :
-                  H_bar;
-              updated[index] =
-                parameters.susceptibility(H1, fluid_susceptibility);
-              if (f > 0 && chi1_old > 0)
-                change =
-                  std::max(change,
-                           std::abs(updated[index] - chi1_old) / chi1_old);
-            }
-        // Each tank cell is owned by one rank.
-        Utilities::MPI::sum(updated, mpi_communicator, updated);
-        report.change = Utilities::MPI::max(change, mpi_communicator);
+        auto [updated, change] = updated_fluid_susceptibility(volume_fraction);
+        report.change          = change;
         // Converged: keep the chi_1 the field was solved with, so that
         // every output is consistent with it.
         if (report.change <= parameters.picard_tolerance)
@@ -987,6 +973,81 @@ namespace ferroslosh
                       "). Raise <Magnetics/Picard iterations>."));
         tank_fluid_susceptibility = updated;
       }
+  }
+
+
+
+  template <int dim>
+  typename MagneticProblem<dim>::PicardReport
+  MagneticProblem<dim>::resolve(const std::vector<double> &volume_fraction)
+  {
+    PicardReport report{0, 0., 0, 0.};
+    for (unsigned int k = 1;; ++k)
+      {
+        // The matrix follows the fractions and, from the second iteration
+        // on, the cells' new chi_1; the solve starts from the last field.
+        update_volume_fraction(volume_fraction);
+        const SolverReport cg = solve();
+        report.iterations     = k;
+        report.cg_iterations += cg.iterations;
+        report.final_residual = cg.final_residual;
+        if (parameters.magnetization_law == "linear")
+          return report;
+
+        auto [updated, change] = updated_fluid_susceptibility(volume_fraction);
+        report.change          = change;
+        if (report.change <= parameters.picard_tolerance)
+          return report;
+        AssertThrow(k < parameters.picard_iterations,
+                    ExcMessage(
+                      "The nonlinear magnetic re-solve (<Magnetics/"
+                      "Magnetization law> = " +
+                      parameters.magnetization_law + ") did not converge in " +
+                      std::to_string(k) +
+                      " Picard iterations: the largest relative change of a "
+                      "cell's susceptibility is still " +
+                      std::to_string(report.change) + " (tolerance " +
+                      std::to_string(parameters.picard_tolerance) +
+                      "). Raise <Magnetics/Picard iterations> or <Magnetics/"
+                      "Picard tolerance>."));
+        tank_fluid_susceptibility = std::move(updated);
+      }
+  }
+
+
+
+  template <int dim>
+  std::pair<std::vector<double>, double>
+  MagneticProblem<dim>::updated_fluid_susceptibility(
+    const std::vector<double> &volume_fraction) const
+  {
+    // chi_1 <- chi(|H_1|) at each tank cell's centre, with
+    // |H_1| = chi_bar |H_bar| / (f chi_1), Eqs. (2.33)-(2.34).
+    FEValues<dim>               fe_values(fe, QGauss<dim>(1), update_gradients);
+    std::vector<Tensor<1, dim>> gradient(1);
+    std::vector<double>         updated(tank.n_cells(), 0.);
+    double                      change = 0;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->material_id() == MaterialId::tank)
+        {
+          const unsigned int index = tank.index_of(cell->center());
+          fe_values.reinit(cell);
+          fe_values.get_function_gradients(locally_relevant_solution, gradient);
+          const double f        = volume_fraction[index];
+          const double chi1_old = tank_fluid_susceptibility[index];
+          const double H_bar    = gradient[0].norm();
+          const double H1 =
+            (f > 0 && chi1_old > 0) ?
+              tank_susceptibility[index] * H_bar / (f * chi1_old) :
+              H_bar;
+          updated[index] = parameters.susceptibility(H1, fluid_susceptibility);
+          if (f > 0 && chi1_old > 0)
+            change =
+              std::max(change, std::abs(updated[index] - chi1_old) / chi1_old);
+        }
+    // Each tank cell is owned by one rank.
+    Utilities::MPI::sum(updated, mpi_communicator, updated);
+    return {updated, Utilities::MPI::max(change, mpi_communicator)};
   }
 
 

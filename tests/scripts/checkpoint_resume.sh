@@ -13,6 +13,10 @@
 # the first at step 193), stopped after step 200, while the bound on the
 # steps after a rejection is in force: the resumed run must reject the same
 # steps (that bound is checkpointed).
+# Variant 1n: 1 rank with the Langevin law (M_sat = 3.5e4 A/m: 4-6 Picard
+# iterations per field re-solve), stopped after step 80: the resumed run
+# must continue from the checkpointed chi_1 of every tank cell (and of the
+# AMG's build), with the same Picard iterations as the uninterrupted run.
 set -u
 harvester=$1
 prm=$2
@@ -45,11 +49,18 @@ check() { # description, command...
 rejection="subsection Time
   set Step rejection = 0.04
 end"
-for variant in 1 2 1r; do
-  ranks=${variant%r}
+langevin="subsection Magnetics
+  set Magnetization law        = langevin
+  set Saturation magnetization = 3.5e4
+end"
+for variant in 1 2 1r 1n; do
+  ranks=${variant%%[a-z]*}
   extra=""
   stop=80
-  [ "$variant" != "$ranks" ] && extra=$rejection && stop=200
+  case $variant in
+    *r) extra=$rejection; stop=200 ;;
+    *n) extra=$langevin ;;
+  esac
   run=()
   [ "$ranks" -gt 1 ] && run=($mpiexec --allow-run-as-root --oversubscribe -np $ranks)
   scene full_$variant "$extra"
@@ -77,6 +88,13 @@ full, part = (json.load(open(d + '/summary.json'))['flow'] for d in ('full_$vari
 keys = ('solves', 'factorizations', 'krylov_iterations', 'direct_fallbacks', 'preconditioner_builds', 'rejected_steps', 'steps')
 print([(k, full[k], part[k]) for k in keys])
 sys.exit(any(full[k] != part[k] for k in keys))"
+  if [ "$variant" = 1n ]; then
+    check "1n: the Picard iterations continue over the resume" /usr/bin/python3 -c "import json, sys
+full, part = (json.load(open(d + '/summary.json'))['emf'] for d in ('full_1n', 'part_1n'))
+keys = ('field_resolves', 'field_solves', 'picard_iterations_max')
+print([(k, full[k], part[k]) for k in keys])
+sys.exit(full['picard_iterations_max'] < 2 or any(full[k] != part[k] for k in keys))"
+  fi
   if [ "$variant" = 1r ]; then
     check "1r: the run rejects steps" /usr/bin/python3 -c "import json, sys
 sys.exit(json.load(open('full_1r/summary.json'))['flow']['rejected_steps'] == 0)"

@@ -153,9 +153,15 @@ namespace ferroslosh
     std::vector<Tensor<1, dim>> magnet_field_integral;
     std::vector<Tensor<1, dim>> magnet_field_gradient;
     Tensor<1, dim>              magnet_flux_integral;
-    /** Magnetic re-solves of the run and their CG iterations. */
+    /** ... and the fluid's chi per tank cell in that field. */
+    std::vector<double> magnet_susceptibility;
+    /** The field re-solves of the run (one per step attempt), their CG
+     * solves (more than one each with a nonlinear law: Picard iterations)
+     * and CG iterations, and the most Picard iterations of one re-solve. */
+    unsigned int                                field_resolves         = 0;
     unsigned int                                field_solves           = 0;
     unsigned long long                          field_solve_iterations = 0;
+    unsigned int                                max_picard_iterations  = 0;
     std::vector<std::pair<double, std::string>> interface_records;
     OutputWriter                                writer;
     JsonObject                                  results;

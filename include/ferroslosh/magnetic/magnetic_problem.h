@@ -250,6 +250,17 @@ namespace ferroslosh
     PicardReport
     solve_nonlinear(const std::vector<double> &volume_fraction);
 
+    /**
+     * The re-solve of a run whose fluid moves, with any <Magnetics/
+     * Magnetization law>: update_volume_fraction() and a warm solve(); with
+     * a nonlinear law then Picard iterations from the chi_1 of the last
+     * re-solve, each an incremental matrix update and a warm solve, until
+     * no cell's chi_1 changes by more than <Picard tolerance>. With the
+     * linear law this is update_volume_fraction() and solve().
+     */
+    PicardReport
+    resolve(const std::vector<double> &volume_fraction);
+
     types::global_dof_index
     n_dofs() const;
 
@@ -264,12 +275,15 @@ namespace ferroslosh
      * What a checkpoint of a run that updates the fluid (update_volume_
      * fraction() and warm re-solves) needs to continue as if it had not
      * stopped: this rank's entries of the solution, and the volume
-     * fractions and convergence state of the last AMG build.
+     * fractions and convergence state of the last AMG build; with a
+     * nonlinear law also the chi_1 per tank cell, now and at that build.
      */
     struct State
     {
       std::vector<double> solution;
       std::vector<double> preconditioner_volume_fraction;
+      std::vector<double> fluid_susceptibility;
+      std::vector<double> preconditioner_fluid_susceptibility;
       double              convergence_rate_after_build = 0;
       bool                preconditioner_is_stale      = false;
     };
@@ -284,6 +298,15 @@ namespace ferroslosh
     set_state(const State &state, const std::vector<double> &volume_fraction);
 
   private:
+    /**
+     * chi(|H_1|) of every tank cell for the present field (Eqs. 2.33-2.34
+     * at the cell centre), and the largest relative change against the
+     * chi_1 in use over the cells with fluid.
+     */
+    std::pair<std::vector<double>, double>
+    updated_fluid_susceptibility(
+      const std::vector<double> &volume_fraction) const;
+
     /** Evaluate H, B at reference point `unit_point` of a cell. */
     FieldSample
     sample_in_cell(const typename DoFHandler<dim>::active_cell_iterator &cell,
@@ -356,8 +379,9 @@ namespace ferroslosh
     std::vector<double> tank_susceptibility;
     /** Volume fraction per tank cell, as last assembled. */
     std::vector<double> tank_volume_fraction;
-    /** ... and as the AMG was last built from. */
+    /** ... and as the AMG was last built from, with its chi_1. */
     std::vector<double> preconditioner_volume_fraction;
+    std::vector<double> preconditioner_fluid_susceptibility;
 
     /** FEValues of the last quadrature kelvin_force() was asked for. */
     mutable std::unique_ptr<FEValues<dim>> kelvin_fe_values;

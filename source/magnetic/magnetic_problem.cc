@@ -939,14 +939,42 @@ namespace ferroslosh
   MagneticProblem<dim>::solve_nonlinear(
     const std::vector<double> &volume_fraction)
   {
+    return iterate_susceptibility(volume_fraction, false);
+  }
+
+
+
+  template <int dim>
+  typename MagneticProblem<dim>::PicardReport
+  MagneticProblem<dim>::resolve(const std::vector<double> &volume_fraction)
+  {
+    return iterate_susceptibility(volume_fraction, true);
+  }
+
+
+
+  template <int dim>
+  typename MagneticProblem<dim>::PicardReport
+  MagneticProblem<dim>::iterate_susceptibility(
+    const std::vector<double> &volume_fraction,
+    const bool                 incremental)
+  {
     PicardReport report{0, 0., 0, 0.};
     for (unsigned int k = 1;; ++k)
       {
-        assemble_system(volume_fraction);
-        // One AMG for all iterations: the matrix changes little between
-        // them, and solve() rebuilds it when CG slows down.
-        if (k == 1)
-          build_preconditioner();
+        if (incremental)
+          // The matrix follows the fractions and, from the second
+          // iteration on, the cells' new chi_1; the solve starts from the
+          // last field.
+          update_volume_fraction(volume_fraction);
+        else
+          {
+            assemble_system(volume_fraction);
+            // One AMG for all iterations: the matrix changes little between
+            // them, and solve() rebuilds it when CG slows down.
+            if (k == 1)
+              build_preconditioner();
+          }
         const SolverReport cg = solve();
         report.iterations     = k;
         report.cg_iterations += cg.iterations;
@@ -964,44 +992,6 @@ namespace ferroslosh
                     ExcMessage(
                       "The nonlinear magnetic solve (<Magnetics/Magnetization "
                       "law> = " +
-                      parameters.magnetization_law + ") did not converge in " +
-                      std::to_string(k) +
-                      " Picard iterations: the largest relative change of a "
-                      "cell's susceptibility is still " +
-                      std::to_string(report.change) + " (tolerance " +
-                      std::to_string(parameters.picard_tolerance) +
-                      "). Raise <Magnetics/Picard iterations>."));
-        tank_fluid_susceptibility = updated;
-      }
-  }
-
-
-
-  template <int dim>
-  typename MagneticProblem<dim>::PicardReport
-  MagneticProblem<dim>::resolve(const std::vector<double> &volume_fraction)
-  {
-    PicardReport report{0, 0., 0, 0.};
-    for (unsigned int k = 1;; ++k)
-      {
-        // The matrix follows the fractions and, from the second iteration
-        // on, the cells' new chi_1; the solve starts from the last field.
-        update_volume_fraction(volume_fraction);
-        const SolverReport cg = solve();
-        report.iterations     = k;
-        report.cg_iterations += cg.iterations;
-        report.final_residual = cg.final_residual;
-        if (parameters.magnetization_law == "linear")
-          return report;
-
-        auto [updated, change] = updated_fluid_susceptibility(volume_fraction);
-        report.change          = change;
-        if (report.change <= parameters.picard_tolerance)
-          return report;
-        AssertThrow(k < parameters.picard_iterations,
-                    ExcMessage(
-                      "The nonlinear magnetic re-solve (<Magnetics/"
-                      "Magnetization law> = " +
                       parameters.magnetization_law + ") did not converge in " +
                       std::to_string(k) +
                       " Picard iterations: the largest relative change of a "

@@ -298,6 +298,12 @@ namespace ferroslosh
     set_state(const State &state, const std::vector<double> &volume_fraction);
 
   private:
+    /** The Picard iterations of solve_nonlinear() (a full assembly each)
+     * and of resolve() (`incremental`: an update of the matrix each). */
+    PicardReport
+    iterate_susceptibility(const std::vector<double> &volume_fraction,
+                           const bool                 incremental);
+
     /**
      * chi(|H_1|) of every tank cell for the present field (Eqs. 2.33-2.34
      * at the cell centre), and the largest relative change against the

@@ -4,6 +4,7 @@
 // order of Fig. 2.10 (the time loop is in sloshing_scene.cc).
 
 #include <ferroslosh/coupling/coupled_harvester.h>
+#include <ferroslosh/interface/interface_tracker.h>
 #include <ferroslosh/magnetic/magnetic_problem.h>
 
 #include <algorithm>
@@ -105,15 +106,34 @@ namespace ferroslosh
   void
   CoupledHarvester<dim>::transfer_magnetic_force_to_fluid(
     const std::vector<double>   &volume_fraction,
-    std::vector<Tensor<1, dim>> &force)
+    std::vector<Tensor<1, dim>> &force,
+    std::vector<double>         &potential)
   {
     const std::string &coupling = parameters.scene.coupling;
+    force.clear();
+    potential.clear();
     if (coupling == "none")
+      return;
+    TimerOutput::Scope scope(timer, "magnetics: force");
+    if (parameters.flow.kelvin_force_form == "interface")
       {
-        force.clear();
+        // -phi_K grad H(f), phi_K = mu0 chi_1 |H_1|^2 / 2 (the flow solver
+        // adds it to the surface tension's coefficient of grad H).
+        if (coupling == "two-way")
+          potential =
+            magnetics->cell_kelvin_potentials(interface->get_normals());
+        else
+          {
+            // One-way: the magnets' field H0, the cell mean.
+            potential.resize(tank.n_cells());
+            for (unsigned int c = 0; c < tank.n_cells(); ++c)
+              potential[c] =
+                0.5 * vacuum_permeability * magnet_susceptibility[c] *
+                (magnet_field_integral[c] * magnet_field_integral[c]) /
+                (tank.cell_volume() * tank.cell_volume());
+          }
         return;
       }
-    TimerOutput::Scope scope(timer, "magnetics: force");
     if (coupling == "two-way")
       force = magnetics->cell_kelvin_forces();
     else
@@ -254,7 +274,8 @@ namespace ferroslosh
   template void
   CoupledHarvester<2>::transfer_magnetic_force_to_fluid(
     const std::vector<double> &,
-    std::vector<Tensor<1, 2>> &);
+    std::vector<Tensor<1, 2>> &,
+    std::vector<double> &);
   template void
   CoupledHarvester<2>::record_coil_flux(const double,
                                         const std::vector<double> &);
@@ -272,7 +293,8 @@ namespace ferroslosh
   template void
   CoupledHarvester<3>::transfer_magnetic_force_to_fluid(
     const std::vector<double> &,
-    std::vector<Tensor<1, 3>> &);
+    std::vector<Tensor<1, 3>> &,
+    std::vector<double> &);
   template void
   CoupledHarvester<3>::record_coil_flux(const double,
                                         const std::vector<double> &);

@@ -122,6 +122,12 @@ namespace ferroslosh
     particles.resume              = time.resume;
     particles.stop_after_step     = time.stop_after_step;
     flow.parse_parameters(prm);
+    if (flow.kelvin_force_form == "interface" && scene.has("magnetics") &&
+        flow.body_force_form != "interface")
+      throw InputError("The entry <Flow/Kelvin force form> = interface needs "
+                       "<Flow/Body force form> = interface (its density of "
+                       "the bilinear H(f) in the inertia), not " +
+                       flow.body_force_form + ".");
     if (flow.reference_solution == "linear sloshing" &&
         (flow.probe_positions().empty() || geometry.initial_fluid != "flat" ||
          !scene.has("interface")))

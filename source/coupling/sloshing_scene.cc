@@ -315,9 +315,11 @@ namespace ferroslosh
                                                 typename InterfaceTracker<dim>::FaceVelocities();
     double                      next_report = 0.1 * end_time;
     std::vector<Tensor<1, dim>> force;
+    // The interface form of the Kelvin force: phi_K per tank cell.
+    std::vector<double> kelvin_potential;
     if (magnetic)
       {
-        transfer_magnetic_force_to_fluid(initial, force);
+        transfer_magnetic_force_to_fluid(initial, force, kelvin_potential);
         record_coil_flux(0., initial);
       }
     unsigned int next_landing = 0;
@@ -369,6 +371,8 @@ namespace ferroslosh
       fingerprint << ", interface subcycles " << tp.interface_subcycles;
     if (tp.step_log)
       fingerprint << ", step log";
+    if (magnetic && parameters.flow.kelvin_force_form == "interface")
+      fingerprint << ", Kelvin force interface";
     // A nonlinear law's checkpoint holds its chi_1 as well.
     const bool nonlinear_field =
       magnetic && !one_way &&
@@ -755,13 +759,15 @@ namespace ferroslosh
               const auto &f = interface->get_volume_fractions();
               transfer_volume_fraction_to_field(f);
               record_coil_flux(time + dt, f);
-              transfer_magnetic_force_to_fluid(f, force);
+              transfer_magnetic_force_to_fluid(f, force, kelvin_potential);
             }
           // The nodal H(f) of the new interface, for both interfacial forces.
           const std::vector<double> heaviside =
-            interfacial_body_force || capillarity ?
+            interfacial_body_force || capillarity || !kelvin_potential.empty() ?
               interface->nodal_heaviside() :
               std::vector<double>();
+          if (magnetic)
+            sloshing->set_magnetic_potential(heaviside, kelvin_potential);
           if (energy_stable && interfacial_body_force)
             last_heaviside = heaviside;
           if (interfacial_body_force)

@@ -695,6 +695,71 @@ namespace ferroslosh
 
 
   template <int dim>
+  std::vector<double>
+  MagneticProblem<dim>::cell_kelvin_potentials(
+    const std::vector<Tensor<1, dim>> &normals) const
+  {
+    AssertDimension(normals.size(), tank.n_cells());
+    FEValues<dim>               fe_values(fe, QGauss<dim>(1), update_gradients);
+    std::vector<Tensor<1, dim>> gradient(1);
+    std::vector<double>         potential(tank.n_cells(), 0.);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->material_id() == MaterialId::tank)
+        {
+          const unsigned int index = tank.index_of(cell->center());
+          const double       f     = tank_volume_fraction[index];
+          const double       chi1  = tank_fluid_susceptibility[index];
+          if (f <= 0 || chi1 <= 0)
+            continue;
+          fe_values.reinit(cell);
+          fe_values.get_function_gradients(locally_relevant_solution, gradient);
+          // H_1 = chi_bar H_bar / (f chi_1), Eqs. (2.33)-(2.34).
+          const Tensor<1, dim> H1 =
+            -tank_susceptibility[index] / (f * chi1) * gradient[0];
+          potential[index] = 0.5 * vacuum_permeability * chi1 * (H1 * H1);
+          if (f < 1)
+            {
+              const double M_n = chi1 * (H1 * normals[index]);
+              potential[index] += 0.5 * vacuum_permeability * M_n * M_n;
+            }
+        }
+    Utilities::MPI::sum(potential, mpi_communicator, potential);
+
+    // The cells next to the interface take their interface neighbours'.
+    const auto is_interface = [&](const unsigned int index) {
+      return tank_volume_fraction[index] > 0 && tank_volume_fraction[index] < 1;
+    };
+    std::vector<double> extended = potential;
+    for (unsigned int index = 0; index < tank.n_cells(); ++index)
+      {
+        if (is_interface(index))
+          continue;
+        const Point<dim> centre = tank.cell_box(index).center();
+        double           sum    = 0;
+        unsigned int     n      = 0;
+        for (unsigned int d = 0; d < dim; ++d)
+          for (const double side : {-1., 1.})
+            {
+              Point<dim> neighbour = centre;
+              neighbour[d] += side * tank.cell_size(d);
+              if (!tank.contains(neighbour))
+                continue;
+              const unsigned int other = tank.index_of(neighbour);
+              if (is_interface(other))
+                {
+                  sum += potential[other];
+                  ++n;
+                }
+            }
+        if (n > 0)
+          extended[index] = sum / n;
+      }
+    return extended;
+  }
+
+
+
+  template <int dim>
   typename MagneticProblem<dim>::CellFieldMoments
   MagneticProblem<dim>::cell_field_moments() const
   {

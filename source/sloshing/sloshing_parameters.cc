@@ -113,6 +113,17 @@ namespace ferroslosh
                       number_to_string(defaults.gravity),
                       Patterns::Double(),
                       "Gravitational acceleration (m/s^2) along -y, >= 0.");
+    prm.declare_entry(
+      "Kelvin force form",
+      defaults.kelvin_force_form,
+      Patterns::Selection("cell|interface"),
+      "How the harvester's Kelvin force enters the flow: cell: the force "
+      "density f mu0 (M_1 . grad) H_1 of each tank cell (Eq. 2.37); "
+      "interface: -phi_K grad H(f), phi_K = mu0 chi_1 |H_1|^2 / 2 of the cell "
+      "(H_1 of Eq. 2.34 at its centre), which is the same force up to a "
+      "gradient (curl H = 0: mu0 chi (H . grad) H = grad phi_K) and which "
+      "the pressure balances like the surface tension, so the field alone "
+      "drives no flow in the gas next to the interface (doc/harvester.md).");
     prm.declare_entry("Body force form",
                       defaults.body_force_form,
                       Patterns::Selection("interface|volume"),
@@ -260,6 +271,7 @@ namespace ferroslosh
     body_acceleration           = prm.get("Body acceleration");
     gravity                     = prm.get_double("Gravity");
     body_force_form             = prm.get("Body force form");
+    kelvin_force_form           = prm.get("Kelvin force form");
     momentum_form               = prm.get("Momentum form");
     energy_stable_gas_weighting = prm.get_double("Energy-stable gas weighting");
     interface_velocity          = prm.get("Interface velocity");

@@ -201,6 +201,19 @@ namespace ferroslosh
 
   template <int dim>
   void
+  SloshingProblem<dim>::set_magnetic_potential(
+    const std::vector<double> &nodal_heaviside,
+    const std::vector<double> &cell_potential)
+  {
+    if (!cell_potential.empty())
+      heaviside = nodal_heaviside;
+    magnetic_potential = cell_potential;
+  }
+
+
+
+  template <int dim>
+  void
   SloshingProblem<dim>::set_previous_interface(
     const std::vector<double> &nodal_heaviside,
     const std::vector<double> &volume_fraction)
@@ -339,8 +352,9 @@ namespace ferroslosh
           const double eta_cell = f * materials.ferrofluid_viscosity +
                                   (1 - f) * materials.gas_viscosity;
           // The interfacial forces are (coefficient) grad H(x): the
-          // surface tension sigma kappa_K and, in the interface form of
-          // the body force, -(rho_1 - rho_2)(a . x_Gamma).
+          // surface tension sigma kappa_K, in the interface form of the
+          // body force -(rho_1 - rho_2)(a . x_Gamma), and in that of the
+          // Kelvin force -phi_K.
           Tensor<1, dim> cell_total =
             (interfacial_body_force ? rho_2 : rho_cell) * acceleration_field;
           if (!cell_force.empty())
@@ -348,6 +362,8 @@ namespace ferroslosh
           double coefficient = 0;
           if (!curvature.empty())
             coefficient += sigma * curvature[k];
+          if (!magnetic_potential.empty())
+            coefficient -= magnetic_potential[k];
           if (interfacial_body_force)
             coefficient -=
               (rho_1 - rho_2) * (acceleration_field * interface_position[k]);

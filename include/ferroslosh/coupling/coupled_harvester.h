@@ -107,10 +107,13 @@ namespace ferroslosh
     void
     transfer_volume_fraction_to_field(
       const std::vector<double> &volume_fraction);
-    /** The Kelvin force per tank cell that the flow applies (Eq. 2.37). */
+    /** The Kelvin force per tank cell that the flow applies (Eq. 2.37), or
+     * with <Flow/Kelvin force form> = interface the potential phi_K per
+     * tank cell of its interface form (the other one left empty). */
     void
     transfer_magnetic_force_to_fluid(const std::vector<double> &volume_fraction,
-                                     std::vector<Tensor<1, dim>> &force);
+                                     std::vector<Tensor<1, dim>> &force,
+                                     std::vector<double>         &potential);
     /** Record the coil flux linkages at `time`. */
     void
     record_coil_flux(const double               time,

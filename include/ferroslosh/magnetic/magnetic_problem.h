@@ -188,6 +188,22 @@ namespace ferroslosh
     std::vector<Tensor<1, dim>>
     cell_kelvin_forces() const;
 
+    /**
+     * The coefficient phi_K of the interface form -phi_K grad H(f) of the
+     * Kelvin force, per tank cell (J/m^3, TankBlock order, the same on
+     * every rank): in the fluid mu0 chi (H . grad) H = grad (mu0 chi |H|^2
+     * / 2), so the force is -(mu0 chi_1 |H_1|^2 / 2) grad f up to a
+     * gradient, and across a sharp interface the jump of H_n adds the
+     * normal traction mu0 M_n^2 / 2. An interface cell (0 < f < 1, with
+     * the unit `normals` of the interface) takes both, mu0 chi_1 |H_1|^2 /
+     * 2 + mu0 (chi_1 H_1 . n)^2 / 2, H_1 of Eq. (2.34) at its centre; the
+     * other cells, where grad H(f) reaches only next to the interface, the
+     * mean over their face neighbours that are interface cells, else their
+     * own mu0 chi_1 |H_1|^2 / 2 (fluid) or 0.
+     */
+    std::vector<double>
+    cell_kelvin_potentials(const std::vector<Tensor<1, dim>> &normals) const;
+
     /** The two cell moments of the current field that one-way coupling
      * needs (Sec. 2.3.2.5). */
     struct CellFieldMoments

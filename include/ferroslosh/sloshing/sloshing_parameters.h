@@ -49,6 +49,11 @@ namespace ferroslosh
      * grad H, balanced by the pressure like the surface tension, and
      * the inertia with the density of the bilinear H(f)). */
     std::string body_force_form = "interface";
+    /** How the Kelvin force of the harvester enters: cell (the force
+     * density of each tank cell, Eq. 2.37) or interface (-phi_K grad H,
+     * phi_K = mu0 chi_1 |H_1|^2 / 2 of the cell: the same force up to a
+     * gradient, balanced by the pressure like the surface tension). */
+    std::string kelvin_force_form = "cell";
     /** advective: the inertia rho (a + (grad v) v) of Eq. (2.35);
      * energy-stable: plus (1/2) max(c, 0) v, c = d rho/dt + div(rho v),
      * which removes the kinetic energy that a density moving otherwise

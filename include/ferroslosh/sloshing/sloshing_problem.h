@@ -133,6 +133,16 @@ namespace ferroslosh
                             const std::vector<Tensor<1, dim>> &force_positions);
 
     /**
+     * The interface form of the Kelvin force (`Flow/Kelvin force form =
+     * interface`): the nodal H(f) and, per tank cell, the magnetic
+     * potential phi_K; the force is -phi_K grad H(x), another interfacial
+     * force like the surface tension. Empty: none.
+     */
+    void
+    set_magnetic_potential(const std::vector<double> &nodal_heaviside,
+                           const std::vector<double> &cell_potential);
+
+    /**
      * With `Flow/Momentum form = energy-stable`: the interface before the
      * step's advection, its nodal H(f) (for the interface body-force
      * form) and its cell volume fractions (for the volume form), from
@@ -237,7 +247,7 @@ namespace ferroslosh
     double step_beta    = 1;
     double step_alpha_m = 1;
 
-    std::vector<double> heaviside, curvature;
+    std::vector<double> heaviside, curvature, magnetic_potential;
     /** The interface before the step (set_previous_interface()). */
     std::vector<double>         previous_heaviside, previous_volume_fraction;
     std::vector<Tensor<1, dim>> interface_position;

@@ -2,7 +2,9 @@
 """EMF RMS of both windings over excitation cycles [N1, N2] from a run's
 flux_linkage.csv, as CoilEmf computes it (Eqs. 2.14-2.19), for any window:
 
-  window_rms.py RUN_DIR FREQUENCY N1 N2 [RUN_DIR ...]
+  window_rms.py [--settling T_S] RUN_DIR FREQUENCY N1 N2 [RUN_DIR ...]
+
+With <Excitation/Settling time> = T_S the cycles count from T_S.
 
 The EMF of a step is the central difference of the linkage over it; a step
 cut by a window end counts with the part inside (the linkage taken linear
@@ -48,14 +50,22 @@ def window_rms(times, linkage, start, end):
 
 
 def main():
-    if len(sys.argv) < 5:
+    args = sys.argv[1:]
+    settling = 0.0
+    if args and args[0] == "--settling":
+        if len(args) < 2:
+            sys.exit(__doc__)
+        settling = float(args[1])
+        args = args[2:]
+    if len(args) < 4:
         sys.exit(__doc__)
-    frequency = float(sys.argv[2])
-    first, last = int(sys.argv[3]), int(sys.argv[4])
-    if not (frequency > 0 and 0 <= first < last):
-        sys.exit("window_rms.py: need FREQUENCY > 0 and 0 <= N1 < N2")
-    start, end = first / frequency, last / frequency
-    for run in [sys.argv[1]] + sys.argv[5:]:
+    frequency = float(args[1])
+    first, last = int(args[2]), int(args[3])
+    if not (frequency > 0 and 0 <= first < last and settling >= 0):
+        sys.exit("window_rms.py: need FREQUENCY > 0, 0 <= N1 < N2 and "
+                 "T_S >= 0")
+    start, end = settling + first / frequency, settling + last / frequency
+    for run in [args[0]] + args[4:]:
         times, linkage = read_linkage(os.path.join(run, "flux_linkage.csv"))
         h, v, steps, duration = window_rms(times, linkage, start, end)
         partial = ("" if times and times[-1] >= end * (1 - 1e-9) else

@@ -226,16 +226,20 @@ namespace ferroslosh
           << "emf_rms_horizontal = " << rms[CoilEmf::horizontal]
           << " V, emf_rms_vertical = " << rms[CoilEmf::vertical]
           << " V (cycles " << window.first << " to " << window.second << " at "
-          << std::defaultfloat << frequency << " Hz)" << std::endl;
+          << std::defaultfloat << frequency << " Hz";
+    if (parameters.flow.settling_time > 0)
+      pcout << " from t = " << parameters.flow.settling_time << " s";
+    pcout << ")" << std::endl;
     JsonObject emf;
     emf.set("coupling", parameters.scene.coupling)
       .set("frequency_Hz", frequency)
       .set("acceleration_amplitude_m_per_s2",
            parameters.flow.excitation_amplitude *
              std::pow(2 * numbers::PI * frequency, 2))
+      .set("settling_time_s", parameters.flow.settling_time)
       .set("rms_window_s",
-           std::vector<double>{window.first / frequency,
-                               window.second / frequency})
+           std::vector<double>{parameters.flow.rms_time_window().first,
+                               parameters.flow.rms_time_window().second})
       .set("emf_rms_horizontal_V", rms[CoilEmf::horizontal])
       .set("emf_rms_vertical_V", rms[CoilEmf::vertical])
       .set("emf_peak_horizontal_V", peak[CoilEmf::horizontal])

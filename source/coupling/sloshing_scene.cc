@@ -103,18 +103,18 @@ namespace ferroslosh
     const double initial_volume =
       has_interface ? interface->volume() : tank.box().volume();
 
-    // A harvester run lasts N2 excitation cycles; its EMF RMS is taken
-    // over cycles N1 to N2 (2.19), and the steps land on both ends.
+    // A harvester run lasts the settling time plus N2 excitation cycles;
+    // its EMF RMS is taken over cycles N1 to N2 (2.19), and the steps land
+    // on both ends.
     double              end_time = tp.end_time;
     std::vector<double> landing_times;
     if (magnetic)
       {
-        const auto   cycles    = parameters.flow.rms_cycle_window();
-        const double frequency = parameters.flow.excitation_frequency;
-        end_time               = cycles.second / frequency;
-        if (cycles.first > 0)
-          landing_times.push_back(cycles.first / frequency);
-        setup_coupled_field(initial, cycles.first / frequency, end_time);
+        const auto window = parameters.flow.rms_time_window();
+        end_time          = window.second;
+        if (window.first > 0)
+          landing_times.push_back(window.first);
+        setup_coupled_field(initial, window.first, end_time);
       }
     landing_times.push_back(end_time);
 
@@ -135,6 +135,9 @@ namespace ferroslosh
           << "Initial fluid: " << parameters.geometry.initial_fluid
           << ", volume " << std::scientific << std::setprecision(8)
           << initial_volume << " m^2" << std::defaultfloat << std::endl;
+    if (parameters.flow.settling_time > 0)
+      pcout << "Settling: at rest until t = " << parameters.flow.settling_time
+            << " s, then the shaker starts" << std::endl;
 
     // Probes: the free-surface elevation from the column sums of f.
     const std::vector<double> probes = parameters.flow.probe_positions();
@@ -373,6 +376,8 @@ namespace ferroslosh
       fingerprint << ", step log";
     if (magnetic && parameters.flow.kelvin_force_form == "interface")
       fingerprint << ", Kelvin force interface";
+    if (parameters.flow.settling_time > 0)
+      fingerprint << ", settling time " << parameters.flow.settling_time;
     // A nonlinear law's checkpoint holds its chi_1 as well.
     const bool nonlinear_field =
       magnetic && !one_way &&
@@ -543,12 +548,11 @@ namespace ferroslosh
           sloshing->set_state(local.get_vector());
           if (magnetic)
             {
-              const auto   times     = shared.get_vector();
-              const auto   linkages  = shared.get_vector();
-              const auto   window    = parameters.flow.rms_cycle_window();
-              const double frequency = parameters.flow.excitation_frequency;
-              coil_emf =
-                std::make_unique<CoilEmf>(window.first / frequency, end_time);
+              const auto times    = shared.get_vector();
+              const auto linkages = shared.get_vector();
+              coil_emf            = std::make_unique<CoilEmf>(
+                parameters.flow.rms_time_window().first,
+                end_time);
               for (unsigned int k = 0; k < times.size(); ++k)
                 coil_emf->add(times[k],
                               {{linkages[2 * k], linkages[2 * k + 1]}});

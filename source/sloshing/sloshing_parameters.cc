@@ -239,7 +239,16 @@ namespace ferroslosh
                       "The excitation cycles N1, N2 between which the EMF "
                       "RMS is taken, t in [N1/f, N2/f] (Eqs. 2.18-2.19), "
                       "integers 0 <= N1 < N2; a harvester run ends at "
-                      "N2/f.");
+                      "N2/f (plus the settling time).");
+    prm.declare_entry("Settling time",
+                      number_to_string(defaults.settling_time),
+                      Patterns::Double(),
+                      "The shaker starts at t = T_s (s), >= 0: x_b = A sin(2 "
+                      "pi f (t - T_s)) after, 0 before, so that the fluid "
+                      "first settles at rest under gravity and the "
+                      "magnets' field (the flat initial layer is not their "
+                      "equilibrium). The excitation cycles, and so the RMS "
+                      "window, count from T_s.");
     prm.leave_subsection();
   }
 
@@ -285,6 +294,7 @@ namespace ferroslosh
     acceleration_amplitude = prm.get_double("Acceleration amplitude");
     frequencies            = prm.get("Frequencies");
     rms_cycles             = prm.get("RMS cycles");
+    settling_time          = prm.get_double("Settling time");
     prm.leave_subsection();
 
     if (!(integration_parameter >= 0.5 && integration_parameter <= 1))
@@ -316,6 +326,13 @@ namespace ferroslosh
                   0,
                   false,
                   "m/s^2");
+    require_above("Excitation/Settling time", settling_time, 0, false, "s");
+    if (settling_time > 0 && reference_solution != "none")
+      throw InputError("The entry <Excitation/Settling time> = " +
+                       number_to_string(settling_time) +
+                       " s must be 0 with <Flow/Reference solution> = <" +
+                       reference_solution +
+                       ">: the reference solutions start at t = 0.");
     if (acceleration_amplitude > 0 && excitation_amplitude > 0)
       throw InputError("The entries <Excitation/Amplitude> = " +
                        number_to_string(excitation_amplitude) +
@@ -396,6 +413,16 @@ namespace ferroslosh
       throw InputError("The entry <Excitation/RMS cycles> = <" + rms_cycles +
                        "> must be two integers N1, N2 with 0 <= N1 < N2.");
     return {static_cast<unsigned int>(first), static_cast<unsigned int>(last)};
+  }
+
+
+
+  std::pair<double, double>
+  SloshingParameters::rms_time_window() const
+  {
+    const auto cycles = rms_cycle_window();
+    return {settling_time + cycles.first / excitation_frequency,
+            settling_time + cycles.second / excitation_frequency};
   }
 
 

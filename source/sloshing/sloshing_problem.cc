@@ -237,9 +237,14 @@ namespace ferroslosh
   double
   SloshingProblem<dim>::base_acceleration(const double time) const
   {
+    // At rest until the settling time T_s, then x_b = A sin(omega (t -
+    // T_s)), whose acceleration starts from 0.
+    const double shaken = time - parameters.settling_time;
+    if (shaken <= 0)
+      return 0;
     const double omega = 2 * numbers::PI * parameters.excitation_frequency;
     return -parameters.excitation_amplitude * omega * omega *
-           std::sin(omega * time);
+           std::sin(omega * shaken);
   }
 
 

@@ -89,6 +89,9 @@ namespace ferroslosh
     std::string frequencies = "";
     /** The excitation cycles N1, N2 of the EMF RMS window (2.19). */
     std::string rms_cycles = "3, 12";
+    /** The shaker starts at t = T_s (s); before, the fluid settles at rest
+     * under gravity (and the field). Cycles count from T_s. */
+    double settling_time = 0;
 
     static void
     declare_parameters(ParameterHandler &prm);
@@ -111,6 +114,11 @@ namespace ferroslosh
     /** The RMS window's cycles {N1, N2}, parsed. */
     std::pair<unsigned int, unsigned int>
     rms_cycle_window() const;
+
+    /** The RMS window in time (s) at the frequency of the run: {T_s +
+     * N1/f, T_s + N2/f}; a harvester run ends at the second. */
+    std::pair<double, double>
+    rms_time_window() const;
 
     /** Set the single frequency f (Hz) of a run, and with an acceleration
      * amplitude the displacement amplitude a0 / (2 pi f)^2. */

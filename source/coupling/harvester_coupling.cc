@@ -63,6 +63,16 @@ namespace ferroslosh
           magnet_susceptibility[c] = parameters.magnetics.susceptibility(
             magnet_field_integral[c].norm() / tank.cell_volume(),
             parameters.materials.susceptibility);
+        if (parameters.flow.kelvin_force_form == "interface")
+          {
+            // The cell mean of H0.
+            magnet_kelvin_potential.resize(tank.n_cells());
+            for (unsigned int c = 0; c < tank.n_cells(); ++c)
+              magnet_kelvin_potential[c] =
+                0.5 * vacuum_permeability * magnet_susceptibility[c] *
+                (magnet_field_integral[c] * magnet_field_integral[c]) /
+                (tank.cell_volume() * tank.cell_volume());
+          }
       }
     coil_emf = std::make_unique<CoilEmf>(rms_start, rms_end);
   }
@@ -119,19 +129,11 @@ namespace ferroslosh
       {
         // -phi_K grad H(f), phi_K = mu0 chi_1 |H_1|^2 / 2 (the flow solver
         // adds it to the surface tension's coefficient of grad H).
-        if (coupling == "two-way")
-          potential =
-            magnetics->cell_kelvin_potentials(interface->get_normals());
-        else
-          {
-            // One-way: the magnets' field H0, the cell mean.
-            potential.resize(tank.n_cells());
-            for (unsigned int c = 0; c < tank.n_cells(); ++c)
-              potential[c] =
-                0.5 * vacuum_permeability * magnet_susceptibility[c] *
-                (magnet_field_integral[c] * magnet_field_integral[c]) /
-                (tank.cell_volume() * tank.cell_volume());
-          }
+        // One-way: the magnets' field H0, computed once.
+        potential =
+          coupling == "two-way" ?
+            magnetics->cell_kelvin_potentials(interface->get_normals()) :
+            magnet_kelvin_potential;
         return;
       }
     if (coupling == "two-way")

@@ -158,6 +158,9 @@ namespace ferroslosh
     Tensor<1, dim>              magnet_flux_integral;
     /** ... and the fluid's chi per tank cell in that field. */
     std::vector<double> magnet_susceptibility;
+    /** One-way coupling with the interface form of the Kelvin force: the
+     * potential mu0 chi |H0|^2 / 2 of each tank cell, fixed for the run. */
+    std::vector<double> magnet_kelvin_potential;
     /** The field re-solves of the run (one per step attempt), their CG
      * solves (more than one each with a nonlinear law: Picard iterations)
      * and CG iterations, and the most Picard iterations of one re-solve. */

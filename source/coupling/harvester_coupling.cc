@@ -103,6 +103,10 @@ namespace ferroslosh
       TimerOutput::Scope scope(timer, "magnetics: update");
       magnetics->update_volume_fraction(volume_fraction);
     }
+    {
+      TimerOutput::Scope scope(timer, "magnetics: AMG");
+      magnetics->prepare_preconditioner();
+    }
     TimerOutput::Scope scope(timer, "magnetics: solve");
     const auto         report = magnetics->solve();
     ++field_solves;
@@ -247,7 +251,8 @@ namespace ferroslosh
       .set("emf_peak_horizontal_V", peak[CoilEmf::horizontal])
       .set("emf_peak_vertical_V", peak[CoilEmf::vertical])
       .set("field_solves", field_solves)
-      .set("field_cg_iterations_per_solve", mean_solve_its);
+      .set("field_cg_iterations_per_solve", mean_solve_its)
+      .set("field_amg_builds", magnetics->n_preconditioner_builds());
     if (parameters.magnetics.magnetization_law != "linear" &&
         parameters.scene.coupling != "one-way")
       {

@@ -307,6 +307,7 @@ namespace ferroslosh
     preconditioner_matrix.copy_from(system_matrix);
     preconditioner = std::make_unique<TrilinosWrappers::PreconditionAMG>();
     preconditioner->initialize(preconditioner_matrix, data);
+    ++preconditioner_builds;
     convergence_rate_after_build   = std::numeric_limits<double>::quiet_NaN();
     preconditioner_volume_fraction = tank_volume_fraction;
     preconditioner_fluid_susceptibility = tank_fluid_susceptibility;
@@ -315,13 +316,32 @@ namespace ferroslosh
 
 
   template <int dim>
-  typename MagneticProblem<dim>::SolverReport
-  MagneticProblem<dim>::solve()
+  bool
+  MagneticProblem<dim>::prepare_preconditioner()
   {
     const bool rebuild = !preconditioner || preconditioner_is_stale;
     if (rebuild)
       build_preconditioner();
     preconditioner_is_stale = false;
+    return rebuild;
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  MagneticProblem<dim>::n_preconditioner_builds() const
+  {
+    return preconditioner_builds;
+  }
+
+
+
+  template <int dim>
+  typename MagneticProblem<dim>::SolverReport
+  MagneticProblem<dim>::solve()
+  {
+    const bool rebuild = prepare_preconditioner();
 
     // A cold solve (no previous solution) stops at Solver tolerance * |b|; a
     // re-solve from the previous solution also stops once its residual has

@@ -118,6 +118,16 @@ namespace ferroslosh
     void
     build_preconditioner();
 
+    /** Build the AMG if there is none or the last solve found it stale
+     * (what solve() would do first); true if it was built. */
+    bool
+    prepare_preconditioner();
+
+    /** The AMG builds since the object was made (a resumed run: since the
+     * resume). */
+    unsigned int
+    n_preconditioner_builds() const;
+
     /**
      * Solve with CG, starting from the current solution (a warm start after
      * a fluid update) and using the current preconditioner (built if none,
@@ -387,7 +397,8 @@ namespace ferroslosh
     /** The matrix the AMG was built from (a snapshot, see solve()). */
     TrilinosWrappers::SparseMatrix                     preconditioner_matrix;
     std::unique_ptr<TrilinosWrappers::PreconditionAMG> preconditioner;
-    bool preconditioner_is_stale = false;
+    bool         preconditioner_is_stale = false;
+    unsigned int preconditioner_builds   = 0;
     /** log(residual reduction) per CG iteration in the first solve after
      * the last AMG build (NaN until known). */
     double convergence_rate_after_build =

@@ -145,7 +145,7 @@ namespace
                  "AMG rebuilds | max err of dPhi_V per step\n";
 
     for (const bool adjoint : {false, true})
-      for (const double correction_tolerance : {1e-4, 1e-5, 1e-6, 1e-8})
+      for (const double correction_tolerance : {1e-1, 1e-2, 1e-3, 1e-5})
         {
           verification::StaticMagneticSolve<2> warm(MPI_COMM_WORLD,
                                                     scene(

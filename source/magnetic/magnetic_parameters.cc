@@ -34,13 +34,15 @@ namespace ferroslosh
                       "CG stops when the residual falls below this times the "
                       "norm of the right-hand side; in (0, 1).");
     prm.declare_entry("Correction tolerance",
-                      "1e-6",
+                      number_to_string(defaults.correction_tolerance),
                       Patterns::Double(),
                       "A re-solve after the fluid moved starts from the last "
                       "solution and also stops when its residual has fallen by "
-                      "this factor, in (0, 1): the change of the field per "
-                      "step (what the EMF is made of) is then accurate to "
-                      "about this fraction (benchmarks/magnetics).");
+                      "this factor below the one it starts from (what the "
+                      "fluid's move left), in (0, 1): the change of the field "
+                      "per step, what the EMF is made of, is then solved to "
+                      "about this fraction (benchmarks/magnetics; the EMF "
+                      "RMS against the factor in doc/harvester.md).");
     prm.declare_entry("Adjoint refresh interval",
                       "0",
                       Patterns::Integer(0),

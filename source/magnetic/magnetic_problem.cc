@@ -348,6 +348,11 @@ namespace ferroslosh
     // fallen by Correction tolerance: the change of the solution, which is
     // what the EMF sees, is then accurate to about that factor
     // (doc/magnetics.md).
+    // The constrained entries are zeroed first (their rows are the
+    // identity times a diagonal with a zero right-hand side): with their
+    // distributed values in, r_0 was dominated by those rows, 1e2-1e3 times
+    // the residual CG starts from, and the tolerance that much looser.
+    constraints.set_zero(solution);
     const double rhs_norm  = system_rhs.l2_norm();
     double       tolerance = parameters.solver_tolerance * rhs_norm;
     if (have_solution)
@@ -364,7 +369,6 @@ namespace ferroslosh
                           false);
     control.enable_history_data();
     TrilinosWrappers::SolverCG cg(control);
-    constraints.set_zero(solution);
     try
       {
         cg.solve(system_matrix, solution, system_rhs, *preconditioner);

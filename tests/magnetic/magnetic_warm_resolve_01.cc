@@ -2,7 +2,7 @@
 // layer tilted by 2 mm across the tank):
 // 1. the incremental matrix update (only the cells whose chi changed) gives
 //    the same flux integrals as a full re-assembly and a cold solve;
-// 2. a loose re-solve (Correction tolerance 1e-4) from the previous solution
+// 2. a loose re-solve (Correction tolerance 1e-1) from the previous solution
 //    has a visible flux error, and the adjoint correction with adjoints of
 //    the previous state removes most of it;
 // 3. the AMG built from a matrix snapshot stays usable after the update.
@@ -78,7 +78,7 @@ main(int argc, char *argv[])
           << std::endl;
 
   // 2. A loose re-solve, plain and adjoint-corrected.
-  verification::StaticMagneticSolve<2> loose(MPI_COMM_WORLD, scene(1e-4));
+  verification::StaticMagneticSolve<2> loose(MPI_COMM_WORLD, scene(1e-1));
   loose.problem->compute_flux_adjoints(loose.layout.coil_region);
   loose.problem->update_volume_fraction(fractions);
   loose.problem->solve();

@@ -21,7 +21,7 @@ namespace ferroslosh
     std::string susceptibility_averaging = "harmonic";
     double      solver_tolerance         = 1e-10;
     /** A re-solve stops when its residual has fallen by this factor. */
-    double       correction_tolerance = 1e-6;
+    double       correction_tolerance = 1e-3;
     unsigned int max_iterations       = 2000;
     /** The coupled harvester's coil flux: 0 takes the plain flux
      * integrals of each re-solve; n > 0 corrects them with adjoint

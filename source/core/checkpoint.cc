@@ -184,6 +184,14 @@ namespace ferroslosh
 
 
 
+  bool
+  Archive::at_end() const
+  {
+    return position >= buffer.size();
+  }
+
+
+
   const std::string &
   Archive::data() const
   {

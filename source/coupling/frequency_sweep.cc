@@ -103,8 +103,10 @@ namespace ferroslosh
       point.peak_elevation     = summary.peak_elevation;
       point.steps              = summary.steps;
       point.stopped            = summary.stopped;
+      // A resumed point's wall time includes its earlier segments.
+      point.wall_time = summary.wall_time_before_resume;
     }
-    point.wall_time = wall_clock.wall_time();
+    point.wall_time += wall_clock.wall_time();
     if (point.stopped)
       return point;
 

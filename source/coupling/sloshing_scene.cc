@@ -462,6 +462,9 @@ namespace ferroslosh
               local.put(state.solution);
             }
         }
+      // Last, so that a checkpoint of an older version, which ends before
+      // it, still resumes.
+      shared.put(run_summary.wall_time_before_resume + wall_clock.wall_time());
       Checkpoint::write(mpi_communicator, writer.directory(), shared, local);
       // The records so far, so that a stopped run's files reach its
       // checkpoint (window_rms.py reads them).
@@ -578,6 +581,8 @@ namespace ferroslosh
                                        interface->get_volume_fractions());
                 }
             }
+          if (!shared.at_end())
+            run_summary.wall_time_before_resume = shared.get_double();
           run_summary.resumed_from_step = step;
           pcout << "Resumed from the checkpoint of step " << step
                 << ", t = " << std::setprecision(8) << time << " s"
@@ -1161,15 +1166,24 @@ namespace ferroslosh
     run_summary.f_min          = f_min;
     run_summary.f_max          = f_max;
     if (run_summary.resumed_from_step > 0)
-      results.set("resumed_from_step", run_summary.resumed_from_step);
+      results.set("resumed_from_step", run_summary.resumed_from_step)
+        .set("wall_time_before_resume_s", run_summary.wall_time_before_resume);
     write_summary();
     pcout << "Wrote " << writer.directory() << "/summary.json" << std::endl;
     // The run is complete: its checkpoint would only resume a finished run.
     if (tp.checkpoint_interval > 0 || run_summary.resumed_from_step > 0)
       Checkpoint::remove(mpi_communicator, writer.directory());
     if (parameters.output.print_timing)
-      pcout << "Wall time: " << std::fixed << std::setprecision(2)
-            << wall_clock.wall_time() << " s" << std::defaultfloat << std::endl;
+      {
+        pcout << "Wall time: " << std::fixed << std::setprecision(2)
+              << wall_clock.wall_time() << " s";
+        if (run_summary.wall_time_before_resume > 0)
+          pcout << " (" << run_summary.wall_time_before_resume
+                << " s before the resume, "
+                << run_summary.wall_time_before_resume + wall_clock.wall_time()
+                << " s in all)";
+        pcout << std::defaultfloat << std::endl;
+      }
   }
 
 

@@ -82,6 +82,10 @@ $extra"
     check "$variant: $f.csv equals the uninterrupted run's" \
       /usr/bin/python3 "$compare" full_$variant/$f.csv part_$variant/$f.csv 1e-8
   done
+  check "$variant: the resumed run counts the wall time before its resume" \
+    /usr/bin/python3 -c "import json, sys
+part = json.load(open('part_$variant/summary.json'))
+sys.exit(not part.get('wall_time_before_resume_s', 0) > 0)"
   check "$variant: the flow solver's counters continue over the resume" \
     /usr/bin/python3 -c "import json, sys
 full, part = (json.load(open(d + '/summary.json'))['flow'] for d in ('full_$variant', 'part_$variant'))

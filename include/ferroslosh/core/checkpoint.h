@@ -45,6 +45,11 @@ namespace ferroslosh
     const std::string &
     data() const;
 
+    /** True when every value has been got (an older checkpoint may end
+     * before values a newer version appends). */
+    bool
+    at_end() const;
+
   private:
     void
     expect(const char tag);

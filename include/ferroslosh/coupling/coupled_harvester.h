@@ -76,6 +76,10 @@ namespace ferroslosh
       /** The step its checkpoint resumed it from (0: a run from the
        * start). */
       unsigned int resumed_from_step = 0;
+      /** The wall time (s) of the run's segments before that resume, from
+       * its checkpoint (0 for a run from the start, and for checkpoints
+       * written before 2026-12-18, which do not hold it). */
+      double wall_time_before_resume = 0;
     };
 
     const RunSummary &

@@ -253,6 +253,9 @@ namespace ferroslosh
       .set("field_solves", field_solves)
       .set("field_cg_iterations_per_solve", mean_solve_its)
       .set("field_amg_builds", magnetics->n_preconditioner_builds());
+    if (parameters.magnetics.adjoint_refresh_interval > 0 &&
+        parameters.scene.coupling != "one-way")
+      emf.set("field_adjoint_cg_iterations", magnetics->n_adjoint_iterations());
     if (parameters.magnetics.magnetization_law != "linear" &&
         parameters.scene.coupling != "one-way")
       {

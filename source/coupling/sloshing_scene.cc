@@ -385,6 +385,12 @@ namespace ferroslosh
     if (magnetic && parameters.magnetics.magnetization_law != "linear")
       fingerprint << ", magnetization law "
                   << parameters.magnetics.magnetization_law;
+    // With adjoint-corrected fluxes the checkpoint holds the adjoints too.
+    const bool flux_adjoints =
+      magnetic && !one_way && parameters.magnetics.adjoint_refresh_interval > 0;
+    if (flux_adjoints)
+      fingerprint << ", adjoint refresh interval "
+                  << parameters.magnetics.adjoint_refresh_interval;
     const auto save_checkpoint = [&]() {
       TimerOutput::Scope scope(timer, "checkpoint");
       Archive            shared, local;
@@ -460,6 +466,8 @@ namespace ferroslosh
                   .put(std::uint64_t(field_resolves))
                   .put(std::uint64_t(max_picard_iterations));
               local.put(state.solution);
+              if (flux_adjoints)
+                local.put(state.flux_adjoints);
             }
         }
       // Last, so that a checkpoint of an older version, which ends before
@@ -576,6 +584,8 @@ namespace ferroslosh
                       max_picard_iterations = shared.get_integer();
                     }
                   state.solution = local.get_vector();
+                  if (flux_adjoints)
+                    state.flux_adjoints = local.get_vector();
                   TimerOutput::Scope scope(timer, "checkpoint");
                   magnetics->set_state(state,
                                        interface->get_volume_fractions());

@@ -49,8 +49,9 @@ namespace ferroslosh
                       "Harvester scenes: 0 takes the coil flux from the "
                       "plain flux integrals of each re-solve; n > 0 corrects "
                       "them with the adjoint solutions of the two flux "
-                      "functionals, recomputed every n steps, which keeps "
-                      "the per-step flux change accurate at a looser "
+                      "functionals, recomputed every n steps (from the last "
+                      "ones, to <Correction tolerance>), which keeps the "
+                      "per-step flux change accurate at a looser "
                       "<Correction tolerance> (doc/harvester.md).");
     prm.declare_entry("Maximum iterations",
                       std::to_string(defaults.max_iterations),

@@ -567,6 +567,7 @@ namespace ferroslosh
     Vector<double>                       cell_vector(dofs_per_cell);
     std::vector<types::global_dof_index> local_dof_indices(dofs_per_cell);
 
+    const bool warm = flux_adjoints.size() == dim;
     flux_adjoints.resize(dim);
     for (unsigned int d = 0; d < dim; ++d)
       {
@@ -592,16 +593,41 @@ namespace ferroslosh
 
         if (!preconditioner)
           build_preconditioner();
-        flux_adjoints[d].reinit(locally_owned_dofs, mpi_communicator);
+        // The first solve is cold, to Solver tolerance * |l_d|; a refresh
+        // starts from the last adjoint and, like a re-solve of the field,
+        // also stops once its residual has fallen by Correction tolerance:
+        // its error is then that fraction of the staleness it removes.
+        double tolerance =
+          parameters.solver_tolerance * std::max(functional.l2_norm(), 1e-300);
+        if (warm)
+          {
+            TrilinosWrappers::MPI::Vector residual(functional);
+            system_matrix.residual(residual, flux_adjoints[d], functional);
+            constraints.set_zero(residual);
+            tolerance =
+              std::max(tolerance,
+                       parameters.correction_tolerance * residual.l2_norm());
+          }
+        else
+          flux_adjoints[d].reinit(locally_owned_dofs, mpi_communicator);
         SolverControl              control(parameters.max_iterations,
-                              parameters.solver_tolerance *
-                                std::max(functional.l2_norm(), 1e-300),
+                              tolerance,
                               false,
                               false);
         TrilinosWrappers::SolverCG cg(control);
         cg.solve(system_matrix, flux_adjoints[d], functional, *preconditioner);
         constraints.set_zero(flux_adjoints[d]);
+        adjoint_iterations += control.last_step();
       }
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  MagneticProblem<dim>::n_adjoint_iterations() const
+  {
+    return adjoint_iterations;
   }
 
 
@@ -870,6 +896,9 @@ namespace ferroslosh
       preconditioner_fluid_susceptibility;
     state.convergence_rate_after_build = convergence_rate_after_build;
     state.preconditioner_is_stale      = preconditioner_is_stale;
+    for (const auto &adjoint : flux_adjoints)
+      for (const auto i : locally_owned_dofs)
+        state.flux_adjoints.push_back(adjoint[i]);
     return state;
   }
 
@@ -907,6 +936,23 @@ namespace ferroslosh
     solution.compress(VectorOperation::insert);
     locally_relevant_solution = solution;
     have_solution             = true;
+
+    flux_adjoints.clear();
+    if (!state.flux_adjoints.empty())
+      {
+        AssertThrow(
+          state.flux_adjoints.size() == dim * locally_owned_dofs.n_elements(),
+          ExcMessage("The checkpoint's flux adjoints do not fit this mesh."));
+        flux_adjoints.resize(dim);
+        k = 0;
+        for (auto &adjoint : flux_adjoints)
+          {
+            adjoint.reinit(locally_owned_dofs, mpi_communicator);
+            for (const auto i : locally_owned_dofs)
+              adjoint[i] = state.flux_adjoints[k++];
+            adjoint.compress(VectorOperation::insert);
+          }
+      }
   }
 
 

@@ -5,7 +5,11 @@
 // 2. a loose re-solve (Correction tolerance 1e-1) from the previous solution
 //    has a visible flux error, and the adjoint correction with adjoints of
 //    the previous state removes most of it;
-// 3. the AMG built from a matrix snapshot stays usable after the update.
+// 3. the AMG built from a matrix snapshot stays usable after the update;
+// 4. a refresh of the adjoints on the tilted state starts from the stale
+//    ones: it takes fewer CG iterations than their cold solve, and the
+//    correction with the refreshed adjoints is more accurate than with the
+//    stale ones.
 
 #include <ferroslosh/core/initial_fluid.h>
 #include <ferroslosh/magnetic/verification.h>
@@ -80,6 +84,8 @@ main(int argc, char *argv[])
   // 2. A loose re-solve, plain and adjoint-corrected.
   verification::StaticMagneticSolve<2> loose(MPI_COMM_WORLD, scene(1e-1));
   loose.problem->compute_flux_adjoints(loose.layout.coil_region);
+  const unsigned int cold_adjoint_iterations =
+    loose.problem->n_adjoint_iterations();
   loose.problem->update_volume_fraction(fractions);
   loose.problem->solve();
   const double plain =
@@ -95,5 +101,25 @@ main(int argc, char *argv[])
           << ", adjoint-corrected "
           << (corrected_error < 0.1 * plain_error ? "10x smaller or better" :
                                                     "NOT SMALLER")
+          << std::endl;
+
+  // 4. The adjoints refreshed on the tilted state, warm.
+  loose.problem->compute_flux_adjoints(loose.layout.coil_region);
+  const unsigned int warm_adjoint_iterations =
+    loose.problem->n_adjoint_iterations() - cold_adjoint_iterations;
+  const double refreshed_error =
+    std::abs(
+      loose.problem->corrected_flux_integrals(loose.layout.coil_region)[1] -
+      exact[1]) /
+    std::abs(exact[1] - flat[1]);
+  deallog << "adjoint refresh: CG iterations "
+          << (warm_adjoint_iterations > 0 &&
+                  2 * warm_adjoint_iterations < cold_adjoint_iterations ?
+                "under half the cold solve's" :
+                "NOT FEWER THAN HALF")
+          << ", corrected error "
+          << (refreshed_error < 0.5 * corrected_error ?
+                "under half the stale adjoints'" :
+                "NOT SMALLER")
           << std::endl;
 }

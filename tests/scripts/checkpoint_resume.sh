@@ -17,6 +17,10 @@
 # iterations per field re-solve), stopped after step 80: the resumed run
 # must continue from the checkpointed chi_1 of every tank cell (and of the
 # AMG's build), with the same Picard iterations as the uninterrupted run.
+# Variant 1a: 1 rank with adjoint-corrected fluxes (<Magnetics/Adjoint
+# refresh interval> = 30, Correction tolerance 1e-2), stopped after step 80,
+# between two refreshes: the resumed run must correct with the checkpointed
+# adjoints and refresh them from there, as the uninterrupted run does.
 set -u
 harvester=$1
 prm=$2
@@ -53,13 +57,18 @@ langevin="subsection Magnetics
   set Magnetization law        = langevin
   set Saturation magnetization = 3.5e4
 end"
-for variant in 1 2 1r 1n; do
+adjoints="subsection Magnetics
+  set Adjoint refresh interval = 30
+  set Correction tolerance     = 1e-2
+end"
+for variant in 1 2 1r 1n 1a; do
   ranks=${variant%%[a-z]*}
   extra=""
   stop=80
   case $variant in
     *r) extra=$rejection; stop=200 ;;
     *n) extra=$langevin ;;
+    *a) extra=$adjoints ;;
   esac
   run=()
   [ "$ranks" -gt 1 ] && run=($mpiexec --allow-run-as-root --oversubscribe -np $ranks)

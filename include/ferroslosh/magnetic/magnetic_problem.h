@@ -161,10 +161,17 @@ namespace ferroslosh
      * (-d psi/dx_d) is l_d . psi, and A z_d = l_d. With them,
      * corrected_flux_integrals() recovers J_d of the exact discrete solution
      * from an inexact one. Call again after the fluid has moved far (the
-     * correction is then second order in the staleness of z).
+     * correction is then second order in the staleness of z): a refresh
+     * starts from the last adjoints and stops, like a re-solve, once the
+     * residual has fallen by Correction tolerance.
      */
     void
     compute_flux_adjoints(const BoundingBox<dim> &region);
+
+    /** CG iterations of all compute_flux_adjoints() calls so far (of this
+     * object: not restored from a checkpoint). */
+    unsigned int
+    n_adjoint_iterations() const;
 
     /**
      * int_region B dA of the current solution corrected by the adjoints:
@@ -312,6 +319,9 @@ namespace ferroslosh
       std::vector<double> preconditioner_fluid_susceptibility;
       double              convergence_rate_after_build = 0;
       bool                preconditioner_is_stale      = false;
+      /** The flux adjoints' owned entries, component after component;
+       * empty before compute_flux_adjoints(). */
+      std::vector<double> flux_adjoints;
     };
     State
     get_state() const;
@@ -407,6 +417,7 @@ namespace ferroslosh
 
     /** Adjoint solutions of the flux functionals (compute_flux_adjoints). */
     std::vector<TrilinosWrappers::MPI::Vector> flux_adjoints;
+    unsigned int                               adjoint_iterations = 0;
 
     /** Averaged susceptibility per tank cell, as last assembled. */
     std::vector<double> tank_susceptibility;

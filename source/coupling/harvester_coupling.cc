@@ -89,9 +89,8 @@ namespace ferroslosh
     if (parameters.magnetics.magnetization_law != "linear")
       {
         // Picard iterations on chi_1 from the last step's, each an update
-        // and a warm solve.
-        TimerOutput::Scope scope(timer, "magnetics: solve");
-        const auto         report = magnetics->resolve(volume_fraction);
+        // and a warm solve, timed phase by phase.
+        const auto report = magnetics->resolve(volume_fraction, &timer);
         field_solves += report.iterations;
         field_solve_iterations += report.cg_iterations;
         ++field_resolves;

@@ -1074,16 +1074,17 @@ namespace ferroslosh
   MagneticProblem<dim>::solve_nonlinear(
     const std::vector<double> &volume_fraction)
   {
-    return iterate_susceptibility(volume_fraction, false);
+    return iterate_susceptibility(volume_fraction, false, nullptr);
   }
 
 
 
   template <int dim>
   typename MagneticProblem<dim>::PicardReport
-  MagneticProblem<dim>::resolve(const std::vector<double> &volume_fraction)
+  MagneticProblem<dim>::resolve(const std::vector<double> &volume_fraction,
+                                TimerOutput               *timer)
   {
-    return iterate_susceptibility(volume_fraction, true);
+    return iterate_susceptibility(volume_fraction, true, timer);
   }
 
 
@@ -1092,8 +1093,16 @@ namespace ferroslosh
   typename MagneticProblem<dim>::PicardReport
   MagneticProblem<dim>::iterate_susceptibility(
     const std::vector<double> &volume_fraction,
-    const bool                 incremental)
+    const bool                 incremental,
+    TimerOutput               *timer)
   {
+    // A section of `timer` around each phase, when there is one.
+    const auto timed = [timer](const char *section, const auto &phase) {
+      if (timer == nullptr)
+        return phase();
+      TimerOutput::Scope scope(*timer, section);
+      return phase();
+    };
     PicardReport report{0, 0., 0, 0.};
     for (unsigned int k = 1;; ++k)
       {
@@ -1101,7 +1110,8 @@ namespace ferroslosh
           // The matrix follows the fractions and, from the second
           // iteration on, the cells' new chi_1; the solve starts from the
           // last field.
-          update_volume_fraction(volume_fraction);
+          timed("magnetics: update",
+                [&]() { update_volume_fraction(volume_fraction); });
         else
           {
             assemble_system(volume_fraction);
@@ -1110,14 +1120,18 @@ namespace ferroslosh
             if (k == 1)
               build_preconditioner();
           }
-        const SolverReport cg = solve();
-        report.iterations     = k;
+        timed("magnetics: AMG", [&]() { prepare_preconditioner(); });
+        const SolverReport cg =
+          timed("magnetics: solve", [&]() { return solve(); });
+        report.iterations = k;
         report.cg_iterations += cg.iterations;
         report.final_residual = cg.final_residual;
         if (parameters.magnetization_law == "linear")
           return report;
 
-        auto [updated, change] = updated_fluid_susceptibility(volume_fraction);
+        auto [updated, change] = timed("magnetics: chi update", [&]() {
+          return updated_fluid_susceptibility(volume_fraction);
+        });
         report.change          = change;
         // Converged: keep the chi_1 the field was solved with, so that
         // every output is consistent with it.

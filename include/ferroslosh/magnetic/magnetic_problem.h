@@ -10,6 +10,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature.h>
 #include <deal.II/base/tensor.h>
+#include <deal.II/base/timer.h>
 
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_precondition.h>
@@ -289,10 +290,15 @@ namespace ferroslosh
      * a nonlinear law then Picard iterations from the chi_1 of the last
      * re-solve, each an incremental matrix update and a warm solve, until
      * no cell's chi_1 changes by more than <Picard tolerance>. With the
-     * linear law this is update_volume_fraction() and solve().
+     * linear law this is update_volume_fraction() and solve(). With a
+     * `timer`, its sections "magnetics: update", "magnetics: AMG",
+     * "magnetics: solve" and "magnetics: chi update" take the matrix
+     * updates, AMG rebuilds, CG solves and chi_1 evaluations of all
+     * iterations.
      */
     PicardReport
-    resolve(const std::vector<double> &volume_fraction);
+    resolve(const std::vector<double> &volume_fraction,
+            TimerOutput               *timer = nullptr);
 
     types::global_dof_index
     n_dofs() const;
@@ -338,7 +344,8 @@ namespace ferroslosh
      * and of resolve() (`incremental`: an update of the matrix each). */
     PicardReport
     iterate_susceptibility(const std::vector<double> &volume_fraction,
-                           const bool                 incremental);
+                           const bool                 incremental,
+                           TimerOutput               *timer);
 
     /**
      * chi(|H_1|) of every tank cell for the present field (Eqs. 2.33-2.34

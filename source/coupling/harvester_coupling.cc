@@ -185,8 +185,10 @@ namespace ferroslosh
         const auto integrals = magnetics->flux_integrals(layout.coil_region);
         flux                 = integrals.flux_density;
         magnetization        = integrals.magnetization_part;
+        // The adjoints belong to the coil region: correct the integrals
+        // just computed rather than computing them again.
         if (refresh > 0)
-          flux = magnetics->corrected_flux_integrals(layout.coil_region);
+          flux += magnetics->flux_correction();
       }
     coil_emf->add(time, coil_linkages(flux));
     if (coil_emf->n_samples() == 1)

@@ -2,6 +2,7 @@
 #include <ferroslosh/magnetic/magnetic_problem.h>
 
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/timer.h>
 
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/solver_cg.h>
@@ -634,18 +635,29 @@ namespace ferroslosh
 
   template <int dim>
   Tensor<1, dim>
+  MagneticProblem<dim>::flux_correction() const
+  {
+    AssertThrow(flux_adjoints.size() == dim,
+                ExcMessage("Call compute_flux_adjoints() first."));
+    TrilinosWrappers::MPI::Vector residual(system_rhs);
+    system_matrix.residual(residual, solution, system_rhs);
+    constraints.set_zero(residual);
+    Tensor<1, dim> correction;
+    for (unsigned int d = 0; d < dim; ++d)
+      correction[d] = flux_adjoints[d] * residual;
+    return correction;
+  }
+
+
+
+  template <int dim>
+  Tensor<1, dim>
   MagneticProblem<dim>::corrected_flux_integrals(
     const BoundingBox<dim> &region) const
   {
     AssertThrow(flux_adjoints.size() == dim,
                 ExcMessage("Call compute_flux_adjoints() first."));
-    Tensor<1, dim>                flux = flux_integrals(region).flux_density;
-    TrilinosWrappers::MPI::Vector residual(system_rhs);
-    system_matrix.residual(residual, solution, system_rhs);
-    constraints.set_zero(residual);
-    for (unsigned int d = 0; d < dim; ++d)
-      flux[d] += flux_adjoints[d] * residual;
-    return flux;
+    return flux_integrals(region).flux_density + flux_correction();
   }
 
 

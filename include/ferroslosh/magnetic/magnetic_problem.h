@@ -10,7 +10,6 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature.h>
 #include <deal.II/base/tensor.h>
-#include <deal.II/base/timer.h>
 
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_precondition.h>
@@ -29,6 +28,10 @@
 #include <memory>
 #include <utility>
 #include <vector>
+
+DEAL_II_NAMESPACE_OPEN
+class TimerOutput;
+DEAL_II_NAMESPACE_CLOSE
 
 namespace ferroslosh
 {
@@ -175,10 +178,17 @@ namespace ferroslosh
     n_adjoint_iterations() const;
 
     /**
-     * int_region B dA of the current solution corrected by the adjoints:
-     * J_d(psi_k) + z_d . (b - A psi_k), exact up to (z_d - z_d*) . r_k, i.e.
-     * the product of the adjoint's staleness and the residual.
+     * The adjoints' correction of the flux integrals of the current
+     * solution psi_k: z_d . (b - A psi_k) for each component d. Added to
+     * flux_integrals().flux_density over the adjoints' region it gives J_d of
+     * the exact discrete solution up to (z_d - z_d*) . r_k, the product of
+     * the adjoint's staleness and the residual.
      */
+    Tensor<1, dim>
+    flux_correction() const;
+
+    /** flux_integrals(region).flux_density + flux_correction(); `region`
+     * must be the one the adjoints were computed for. */
     Tensor<1, dim>
     corrected_flux_integrals(const BoundingBox<dim> &region) const;
 

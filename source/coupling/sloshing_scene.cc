@@ -473,6 +473,10 @@ namespace ferroslosh
       // Last, so that a checkpoint of an older version, which ends before
       // it, still resumes.
       shared.put(run_summary.wall_time_before_resume + wall_clock.wall_time());
+      // After the wall time for the same reason: the adjoints' CG
+      // iterations so far (since 2026-12-18).
+      if (flux_adjoints)
+        shared.put(std::uint64_t(magnetics->n_adjoint_iterations()));
       Checkpoint::write(mpi_communicator, writer.directory(), shared, local);
       // The records so far, so that a stopped run's files reach its
       // checkpoint (window_rms.py reads them).
@@ -593,6 +597,8 @@ namespace ferroslosh
             }
           if (!shared.at_end())
             run_summary.wall_time_before_resume = shared.get_double();
+          if (flux_adjoints && !shared.at_end())
+            magnetics->continue_adjoint_iterations(shared.get_integer());
           run_summary.resumed_from_step = step;
           pcout << "Resumed from the checkpoint of step " << step
                 << ", t = " << std::setprecision(8) << time << " s"

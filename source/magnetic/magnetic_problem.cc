@@ -634,6 +634,16 @@ namespace ferroslosh
 
 
   template <int dim>
+  void
+  MagneticProblem<dim>::continue_adjoint_iterations(
+    const unsigned int iterations)
+  {
+    adjoint_iterations = iterations;
+  }
+
+
+
+  template <int dim>
   Tensor<1, dim>
   MagneticProblem<dim>::flux_correction() const
   {

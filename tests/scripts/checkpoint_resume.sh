@@ -20,7 +20,8 @@
 # Variant 1a: 1 rank with adjoint-corrected fluxes (<Magnetics/Adjoint
 # refresh interval> = 30, Correction tolerance 1e-2), stopped after step 80,
 # between two refreshes: the resumed run must correct with the checkpointed
-# adjoints and refresh them from there, as the uninterrupted run does.
+# adjoints and refresh them from there, as the uninterrupted run does, and
+# count the adjoints' CG iterations of the whole run.
 set -u
 harvester=$1
 prm=$2
@@ -107,6 +108,12 @@ full, part = (json.load(open(d + '/summary.json'))['emf'] for d in ('full_1n', '
 keys = ('field_resolves', 'field_solves', 'picard_iterations_max')
 print([(k, full[k], part[k]) for k in keys])
 sys.exit(full['picard_iterations_max'] < 2 or any(full[k] != part[k] for k in keys))"
+  fi
+  if [ "$variant" = 1a ]; then
+    check "1a: the adjoints' CG iterations continue over the resume" /usr/bin/python3 -c "import json, sys
+full, part = (json.load(open(d + '/summary.json'))['emf']['field_adjoint_cg_iterations'] for d in ('full_1a', 'part_1a'))
+print(full, part)
+sys.exit(full == 0 or full != part)"
   fi
   if [ "$variant" = 1r ]; then
     check "1r: the run rejects steps" /usr/bin/python3 -c "import json, sys

@@ -172,10 +172,13 @@ namespace ferroslosh
     void
     compute_flux_adjoints(const BoundingBox<dim> &region);
 
-    /** CG iterations of all compute_flux_adjoints() calls so far (of this
-     * object: not restored from a checkpoint). */
+    /** CG iterations of all compute_flux_adjoints() calls so far. */
     unsigned int
     n_adjoint_iterations() const;
+
+    /** Count on from the `iterations` a checkpointed run had reached. */
+    void
+    continue_adjoint_iterations(const unsigned int iterations);
 
     /**
      * The adjoints' correction of the flux integrals of the current

@@ -665,8 +665,6 @@ namespace ferroslosh
   MagneticProblem<dim>::corrected_flux_integrals(
     const BoundingBox<dim> &region) const
   {
-    AssertThrow(flux_adjoints.size() == dim,
-                ExcMessage("Call compute_flux_adjoints() first."));
     return flux_integrals(region).flux_density + flux_correction();
   }
 

@@ -25,7 +25,7 @@ namespace ferroslosh
     unsigned int max_iterations       = 2000;
     /** The coupled harvester's coil flux: 0 takes the plain flux
      * integrals of each re-solve; n > 0 corrects them with adjoint
-     * solutions (MagneticProblem::corrected_flux_integrals) recomputed
+     * solutions (MagneticProblem::flux_correction()) recomputed
      * every n steps, so a looser <Correction tolerance> suffices. */
     unsigned int adjoint_refresh_interval = 0;
 

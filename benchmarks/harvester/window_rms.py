@@ -2,9 +2,15 @@
 """EMF RMS of both windings over excitation cycles [N1, N2] from a run's
 flux_linkage.csv, as CoilEmf computes it (Eqs. 2.14-2.19), for any window:
 
-  window_rms.py [--settling T_S] RUN_DIR FREQUENCY N1 N2 [RUN_DIR ...]
+  window_rms.py [--settling T_S] [--resample DT] RUN_DIR FREQUENCY N1 N2
+                [RUN_DIR ...]
 
-With <Excitation/Settling time> = T_S the cycles count from T_S.
+With <Excitation/Settling time> = T_S the cycles count from T_S. With
+--resample DT the linkage is first interpolated (linearly) onto the times
+start + k DT of the window, so the EMF is the central difference over DT
+instead of over each step: a low-pass that separates the slosh from the
+content that changes from one step to the next (doc/harvester.md, the
+vertical winding); "steps" then counts the DT intervals.
 
 The EMF of a step is the central difference of the linkage over it; a step
 cut by a window end counts with the part inside (the linkage taken linear
@@ -49,13 +55,42 @@ def window_rms(times, linkage, start, end):
             steps, duration)
 
 
+def resample(times, linkage, start, end, step):
+    """The linkage at start + k step within [start, end] and the run's
+    times (linear between the run's samples)."""
+    grid, values = [], []
+    n = 0
+    k = 0
+    while True:
+        t = start + k * step
+        if t > min(end, times[-1]) * (1 + 1e-12):
+            break
+        k += 1
+        if t < times[0]:
+            continue
+        while n + 1 < len(times) - 1 and times[n + 1] < t:
+            n += 1
+        t0, t1 = times[n], times[n + 1]
+        s = (t - t0) / (t1 - t0) if t1 > t0 else 0.0
+        s = min(max(s, 0.0), 1.0)
+        grid.append(t)
+        values.append(tuple((1 - s) * linkage[n][w] + s * linkage[n + 1][w]
+                            for w in range(2)))
+    return grid, values
+
+
 def main():
     args = sys.argv[1:]
-    settling = 0.0
-    if args and args[0] == "--settling":
+    settling, resample_step = 0.0, 0.0
+    while args and args[0] in ("--settling", "--resample"):
         if len(args) < 2:
             sys.exit(__doc__)
-        settling = float(args[1])
+        if args[0] == "--settling":
+            settling = float(args[1])
+        else:
+            resample_step = float(args[1])
+            if not resample_step > 0:
+                sys.exit("window_rms.py: need --resample DT > 0")
         args = args[2:]
     if len(args) < 4:
         sys.exit(__doc__)
@@ -67,7 +102,10 @@ def main():
     start, end = settling + first / frequency, settling + last / frequency
     for run in [args[0]] + args[4:]:
         times, linkage = read_linkage(os.path.join(run, "flux_linkage.csv"))
-        h, v, steps, duration = window_rms(times, linkage, start, end)
+        samples = (resample(times, linkage, start, end, resample_step)
+                   if resample_step > 0 and len(times) > 1 else
+                   (times, linkage))
+        h, v, steps, duration = window_rms(*samples, start, end)
         partial = ("" if times and times[-1] >= end * (1 - 1e-9) else
                    " (partial: the run has reached t = %.4f s)" %
                    (times[-1] if times else 0))

@@ -130,6 +130,7 @@ namespace ferroslosh
                          dsp,
                          mpi_communicator);
     system_rhs.reinit(locally_owned_dofs, mpi_communicator);
+    flux_residual.reinit(locally_owned_dofs, mpi_communicator);
     solution.reinit(locally_owned_dofs, mpi_communicator);
     locally_relevant_solution.reinit(locally_owned_dofs,
                                      locally_relevant_dofs,
@@ -647,14 +648,15 @@ namespace ferroslosh
   Tensor<1, dim>
   MagneticProblem<dim>::flux_correction() const
   {
-    AssertThrow(flux_adjoints.size() == dim,
-                ExcMessage("Call compute_flux_adjoints() first."));
-    TrilinosWrappers::MPI::Vector residual(system_rhs);
-    system_matrix.residual(residual, solution, system_rhs);
-    constraints.set_zero(residual);
+    Assert(flux_adjoints.size() == dim,
+           ExcMessage("Call compute_flux_adjoints() first."));
+    // Called every step: the residual's storage is kept (set up with the
+    // system).
+    system_matrix.residual(flux_residual, solution, system_rhs);
+    constraints.set_zero(flux_residual);
     Tensor<1, dim> correction;
     for (unsigned int d = 0; d < dim; ++d)
-      correction[d] = flux_adjoints[d] * residual;
+      correction[d] = flux_adjoints[d] * flux_residual;
     return correction;
   }
 

@@ -185,7 +185,8 @@ namespace ferroslosh
      * solution psi_k: z_d . (b - A psi_k) for each component d. Added to
      * flux_integrals().flux_density over the adjoints' region it gives J_d of
      * the exact discrete solution up to (z_d - z_d*) . r_k, the product of
-     * the adjoint's staleness and the residual.
+     * the adjoint's staleness and the residual. Requires a call of
+     * compute_flux_adjoints() before.
      */
     Tensor<1, dim>
     flux_correction() const;
@@ -438,6 +439,8 @@ namespace ferroslosh
     /** Adjoint solutions of the flux functionals (compute_flux_adjoints). */
     std::vector<TrilinosWrappers::MPI::Vector> flux_adjoints;
     unsigned int                               adjoint_iterations = 0;
+    /** flux_correction()'s scratch: the field equation's residual. */
+    mutable TrilinosWrappers::MPI::Vector flux_residual;
 
     /** Averaged susceptibility per tank cell, as last assembled. */
     std::vector<double> tank_susceptibility;

@@ -56,6 +56,10 @@ namespace ferroslosh
    * From psi it gives H, B (2.5)-(2.7), the fluid's M1 and H1 in partly
    * filled cells (2.33)-(2.34), the Kelvin force and the coil flux integrals
    * (2.15), (2.17).
+   *
+   * Implemented over three files: source/magnetic/magnetic_problem.cc (set-up,
+   * solves, state, output), magnetic_flux.cc (the coil flux and its adjoint
+   * correction) and magnetic_kelvin_force.cc (the Kelvin force).
    */
   template <int dim>
   class MagneticProblem

@@ -1,7 +1,7 @@
 // The magnetic part of the harvester scene of CoupledHarvester (Scene/Physics
 // = magnetics, flow, interface[, surface tension]): the field on the whole
 // domain, the Kelvin force it hands the flow and the coil EMF, in the step
-// order of Fig. 2.10 (the time loop is in sloshing_scene.cc).
+// order of Fig. 2.10 (the time loop is in sloshing_run.cc).
 
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>

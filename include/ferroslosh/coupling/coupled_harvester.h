@@ -26,13 +26,20 @@ namespace ferroslosh
   class InterfaceTracker;
   template <int dim>
   class SloshingProblem;
+  namespace internal
+  {
+    template <int dim>
+    class SloshingRun;
+  }
 
   /**
    * The driver (DESIGN.md): reads a scene, builds the one Triangulation and
-   * only the physics the scene lists, runs it and writes the outputs. This
-   * version provides the static magnetic scene: the field of the magnets
-   * with the initial fluid in place, the coil flux integrals (2.15), (2.17),
-   * the Kelvin force on the fluid, field_line.csv, graphics and
+   * only the physics the scene lists, runs it and writes the outputs: the
+   * static magnetic scene (the field of the magnets with the fluid at rest,
+   * the coil flux integrals (2.15), (2.17), the Kelvin force,
+   * field_line.csv), the interface scene (the VOF in a prescribed
+   * velocity), and the sloshing and harvester scenes (the weakly coupled
+   * step of Fig. 2.10, the EMF of both windings), each with graphics and
    * summary.json.
    */
   template <int dim>
@@ -86,6 +93,10 @@ namespace ferroslosh
     get_run_summary() const;
 
   private:
+    /** The time loop of the sloshing and harvester scenes works on the
+     * harvester's problems and outputs (source/coupling/sloshing_run.h). */
+    friend class internal::SloshingRun<dim>;
+
     void
     make_mesh();
     void

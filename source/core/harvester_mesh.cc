@@ -537,10 +537,55 @@ namespace ferroslosh
 
 
 
+  template <int dim>
+  void
+  refine_tank_walls(Triangulation<dim>   &triangulation,
+                    const TankBlock<dim> &tank,
+                    const unsigned int    levels,
+                    const bool            periodic_x)
+  {
+    // The ring of a tank cell: its distance in cells from the nearest wall.
+    // Neighbouring rings differ by one level, so the mesh stays balanced.
+    const auto target_level = [&](const Point<dim> &centre) {
+      unsigned int ring = std::numeric_limits<unsigned int>::max();
+      unsigned int rest = tank.index_of(centre);
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          const unsigned int i = rest % tank.n_cells(d);
+          rest /= tank.n_cells(d);
+          if (d == 0 && periodic_x)
+            continue;
+          ring = std::min({ring, i, tank.n_cells(d) - 1 - i});
+        }
+      return ring < levels ? levels - ring : 0u;
+    };
+    for (unsigned int level = 0; level < levels; ++level)
+      {
+        for (const auto &cell : triangulation.active_cell_iterators())
+          if (cell->is_locally_owned() &&
+              static_cast<unsigned int>(cell->level()) <
+                target_level(cell->center()))
+            cell->set_refine_flag();
+        triangulation.execute_coarsening_and_refinement();
+      }
+  }
+
+
+
   template class TankBlock<2>;
   template class TankBlock<3>;
   template struct HarvesterLayout<2>;
   template struct HarvesterLayout<3>;
+  template void
+  refine_tank_walls(Triangulation<2> &,
+                    const TankBlock<2> &,
+                    const unsigned int,
+                    const bool);
+  template void
+  refine_tank_walls(Triangulation<3> &,
+                    const TankBlock<3> &,
+                    const unsigned int,
+                    const bool);
   template void
   create_harvester_mesh(Triangulation<2> &,
                         const HarvesterLayout<2> &,

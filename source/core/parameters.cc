@@ -780,6 +780,16 @@ namespace ferroslosh
       Patterns::Double(),
       "Ratio of neighbouring cell sizes from the box around "
       "tank and magnets out to the domain boundary, in [1, 2].");
+    prm.declare_entry(
+      "Wall refinement",
+      "0",
+      Patterns::Integer(),
+      "Refinement levels L of the flow's cells at the tank walls, in [0, 4]: "
+      "the tank cells touching a wall are split into 2^L x 2^L flow cells, "
+      "the next ring into 2^(L-1) x 2^(L-1), and so on, so that the no-slip "
+      "wall's boundary layer is resolved (EFH3's Stokes layer at 1.9 Hz is "
+      "1.2 mm; doc/sloshing.md). The interface (VOF) and the field keep "
+      "the tank cells. With a periodic x only the y walls are refined.");
     prm.leave_subsection();
   }
 
@@ -792,7 +802,8 @@ namespace ferroslosh
     prm.enter_subsection("Mesh");
     const auto cells = Utilities::string_to_int(
       Utilities::split_string_list(prm.get("Tank cells")));
-    growth_ratio = prm.get_double("Far field growth ratio");
+    growth_ratio          = prm.get_double("Far field growth ratio");
+    const long refinement = prm.get_integer("Wall refinement");
     prm.leave_subsection();
 
     if (cells.size() < dimension)
@@ -806,6 +817,11 @@ namespace ferroslosh
       throw_out_of_range("Mesh/Far field growth ratio",
                          to_string(growth_ratio),
                          "[1, 2]");
+    if (refinement < 0 || refinement > 4)
+      throw_out_of_range("Mesh/Wall refinement",
+                         std::to_string(refinement),
+                         "[0, 4]");
+    wall_refinement = static_cast<unsigned int>(refinement);
   }
 
 

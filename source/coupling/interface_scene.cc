@@ -90,6 +90,17 @@ namespace ferroslosh
         GridTools::collect_periodic_faces(tank_triangulation, 0, 1, 0, pairs);
         tank_triangulation.add_periodicity(pairs);
       }
+    // Mesh/Wall refinement: the flow's cells near the walls.
+    const unsigned int levels =
+      parameters.scene.has("flow") ? parameters.mesh.wall_refinement : 0;
+    if (levels > 0 && dim != 2)
+      throw InputError("<Mesh/Wall refinement> = " + std::to_string(levels) +
+                       " is implemented in 2-D only; set it to 0.");
+    refine_tank_walls(tank_triangulation,
+                      tank,
+                      levels,
+                      parameters.scene.has("flow") &&
+                        parameters.flow.periodic_x());
     for (const auto &cell : tank_triangulation.active_cell_iterators())
       cell->set_material_id(MaterialId::tank);
     pcout << "Mesh: the tank alone, "

@@ -25,12 +25,15 @@ namespace ferroslosh
   namespace
   {
     /** The VOF face velocities from the Q1 vertex velocities: the mean of
-     * the face's two vertices, its midpoint value. */
+     * the face's two vertices, its midpoint value, plus on a refined flow
+     * mesh the excess of the face's mean over it
+     * (SloshingProblem::face_velocity_excess()). */
     template <int dim>
     void
     transfer_velocity_to_interface(
       const TankBlock<dim>                           &tank,
       const std::vector<Tensor<1, dim>>              &vertex_velocity,
+      const std::array<std::vector<double>, 2>       &excess,
       typename InterfaceTracker<dim>::FaceVelocities &faces)
     {
       const unsigned int nx = tank.n_cells(0), ny = tank.n_cells(1);
@@ -45,6 +48,9 @@ namespace ferroslosh
         for (unsigned int i = 0; i < nx; ++i)
           faces.normal[1][i + nx * j] =
             0.5 * (vertex(i, j)[1] + vertex(i + 1, j)[1]);
+      for (unsigned int d = 0; d < 2; ++d)
+        for (unsigned int k = 0; k < excess[d].size(); ++k)
+          faces.normal[d][k] += excess[d][k];
     }
   } // namespace
 
@@ -414,6 +420,8 @@ namespace ferroslosh
     {
       const auto &tp  = parameters.time;
       vertex_velocity = sloshing->vertex_velocities();
+      if (has_interface)
+        face_excess = sloshing->face_velocity_excess();
       // Time/Courant velocity = near fluid: the vertices of the cells
       // near the liquid only.
       near_fluid.clear();
@@ -524,10 +532,12 @@ namespace ferroslosh
                 transfer_velocity_to_interface<dim>(tank,
                                                     extrapolated_velocity(
                                                       (k + 0.5) * substep),
+                                                    face_excess,
                                                     face_velocities);
               else if (k == 0)
                 transfer_velocity_to_interface<dim>(tank,
                                                     vertex_velocity,
+                                                    face_excess,
                                                     face_velocities);
               if (k == 0 || (extrapolate && previous_step > 0))
                 interface->make_divergence_free(face_velocities);

@@ -8,6 +8,7 @@
 #include <ferroslosh/interface/interface_tracker.h>
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -186,9 +187,11 @@ namespace ferroslosh
       // the liquid and the vertices the Courant number counts
       // (Time/Courant velocity = near fluid), its interface substeps.
       std::vector<Tensor<1, dim>> vertex_velocity;
-      std::vector<bool>           near_fluid;
-      std::vector<bool>           counted_vertex;
-      unsigned int                subcycles = 1;
+      /** SloshingProblem::face_velocity_excess() at the step's start. */
+      std::array<std::vector<double>, 2> face_excess;
+      std::vector<bool>                  near_fluid;
+      std::vector<bool>                  counted_vertex;
+      unsigned int                       subcycles = 1;
 
       typename InterfaceTracker<dim>::FaceVelocities face_velocities;
       std::vector<Tensor<1, dim>>                    force;

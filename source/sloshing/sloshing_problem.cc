@@ -26,6 +26,36 @@
 
 namespace ferroslosh
 {
+  namespace
+  {
+    /**
+     * The value at x of the bilinear interpolant of `values` (given at the
+     * tank block's vertices) on tank cell `index`: the tank-vertex fields
+     * (H(f), the tension velocity) at the vertices of flow cells refined
+     * inside a tank cell (Mesh/Wall refinement).
+     */
+    template <int dim, typename Number>
+    Number
+    tank_cell_interpolant(const TankBlock<dim>      &tank,
+                          const std::vector<Number> &values,
+                          const unsigned int         index,
+                          const Point<dim>          &x)
+    {
+      const unsigned int nx = tank.n_cells(0);
+      const unsigned int i = index % nx, j = (index / nx) % tank.n_cells(1);
+      const Point<dim> lower = tank.cell_box(index).get_boundary_points().first;
+      const double     s     = (x[0] - lower[0]) / tank.cell_size(0),
+                   t         = (x[1] - lower[1]) / tank.cell_size(1);
+      const auto at          = [&](const unsigned int a, const unsigned int b) {
+        return values[a + (nx + 1) * b];
+      };
+      return (1 - t) * ((1 - s) * at(i, j) + s * at(i + 1, j)) +
+             t * ((1 - s) * at(i, j + 1) + s * at(i + 1, j + 1));
+    }
+  } // namespace
+
+
+
   template <int dim>
   SloshingProblem<dim>::SloshingProblem(
     const MPI_Comm                                   mpi_communicator,
@@ -260,7 +290,8 @@ namespace ferroslosh
     system_matrix = 0;
     system_rhs    = 0;
 
-    // Every tank cell is the same rectangle, so the shape functions of the
+    // Every flow cell is the same rectangle as the first one scaled by a
+    // power of two (Mesh/Wall refinement), so the shape functions of the
     // first cell serve all of them: the scalar Q1 functions N_a (a = the
     // cell's vertex), the same for each velocity component and the
     // pressure. The weak form below is (2.35) with the consistent Newton
@@ -283,8 +314,9 @@ namespace ferroslosh
       return std::sqrt(diagonal / dim);
     }();
     std::vector<std::array<double, n_nodes>>         N(n_q);
-    std::vector<std::array<Tensor<1, dim>, n_nodes>> G(n_q);
-    std::vector<double>                              JxW(n_q);
+    std::vector<std::array<Tensor<1, dim>, n_nodes>> G(n_q), G_reference(n_q);
+    std::vector<double> JxW(n_q), JxW_reference(n_q);
+    int                 reference_level = 0;
     // Local DoF index of velocity component c at node a, and of the
     // pressure at node a.
     std::array<std::array<unsigned int, n_nodes>, dim> u_index;
@@ -301,16 +333,35 @@ namespace ferroslosh
                               update_values | update_gradients |
                                 update_JxW_values);
       reference.reinit(dof_handler.begin_active());
+      reference_level = dof_handler.begin_active()->level();
       for (unsigned int q = 0; q < n_q; ++q)
         {
-          JxW[q] = reference.JxW(q);
+          JxW_reference[q] = reference.JxW(q);
           for (unsigned int a = 0; a < n_nodes; ++a)
             {
-              N[q][a] = reference.shape_value(p_index[a], q);
-              G[q][a] = reference.shape_grad(p_index[a], q);
+              N[q][a]           = reference.shape_value(p_index[a], q);
+              G_reference[q][a] = reference.shape_grad(p_index[a], q);
             }
         }
     }
+    // The shape gradients and weights of a cell `level` times refined
+    // (exact powers of two: a unit scale on an unrefined tank).
+    int        current_level   = -1;
+    double     current_h       = cell_h;
+    const auto scale_reference = [&](const int level) {
+      if (level == current_level)
+        return;
+      current_level         = level;
+      const double gradient = std::ldexp(1., level - reference_level);
+      const double weight   = std::ldexp(1., dim * (reference_level - level));
+      for (unsigned int q = 0; q < n_q; ++q)
+        {
+          JxW[q] = JxW_reference[q] * weight;
+          for (unsigned int a = 0; a < n_nodes; ++a)
+            G[q][a] = G_reference[q][a] * gradient;
+        }
+      current_h = std::ldexp(cell_h, -level);
+    };
 
     const double rho_1 = materials.ferrofluid_density,
                  rho_2 = materials.gas_density;
@@ -339,6 +390,10 @@ namespace ferroslosh
       if (cell->is_locally_owned())
         {
           cell->get_dof_indices(dof_indices);
+          scale_reference(cell->level());
+          // Tank-vertex fields at the cell's vertices: exact on tank
+          // cells, interpolated on refined flow cells.
+          const bool refined = cell->level() > 0;
           for (unsigned int a = 0; a < n_nodes; ++a)
             {
               for (unsigned int c = 0; c < dim; ++c)
@@ -383,8 +438,11 @@ namespace ferroslosh
           if (need_H)
             for (const unsigned int v : cell->vertex_indices())
               {
-                H_vertex[v] = heaviside[vertex_index(cell->vertex(v))];
-                H_varies    = H_varies || H_vertex[v] != H_vertex[0];
+                H_vertex[v] =
+                  refined ?
+                    tank_cell_interpolant(tank, heaviside, k, cell->vertex(v)) :
+                    heaviside[vertex_index(cell->vertex(v))];
+                H_varies = H_varies || H_vertex[v] != H_vertex[0];
               }
           const bool cell_tension = implicit_tension && H_varies;
           // The energy-stable form's density before the step: the nodal
@@ -401,10 +459,20 @@ namespace ferroslosh
                                   !previous_heaviside.empty();
           if (previous_H)
             for (const unsigned int v : cell->vertex_indices())
-              H_previous[v] = previous_heaviside[vertex_index(cell->vertex(v))];
+              H_previous[v] =
+                refined ? tank_cell_interpolant(tank,
+                                                previous_heaviside,
+                                                k,
+                                                cell->vertex(v)) :
+                          previous_heaviside[vertex_index(cell->vertex(v))];
           if (cell_tension)
             for (const unsigned int v : cell->vertex_indices())
-              U_tension[v] = tension_velocity[vertex_index(cell->vertex(v))];
+              U_tension[v] = refined ?
+                               tank_cell_interpolant(tank,
+                                                     tension_velocity,
+                                                     k,
+                                                     cell->vertex(v)) :
+                               tension_velocity[vertex_index(cell->vertex(v))];
 
           for (unsigned int q = 0; q < n_q; ++q)
             {
@@ -459,7 +527,7 @@ namespace ferroslosh
                   sum += std::abs(s[a]);
                 }
               const double h =
-                speed > 1e-12 && sum > 0 ? 2 * speed / sum : cell_h;
+                speed > 1e-12 && sum > 0 ? 2 * speed / sum : current_h;
               const double tau = 1. / std::sqrt(std::pow(2. / time_step, 2) +
                                                 std::pow(2. * speed / h, 2) +
                                                 std::pow(4. * nu / (h * h), 2));
@@ -968,11 +1036,16 @@ namespace ferroslosh
       if (cell->is_locally_owned())
         for (const unsigned int v : cell->vertex_indices())
           {
-            const Point<dim>   x = cell->vertex(v);
-            const unsigned int i = static_cast<unsigned int>(
-              std::lround((x[0] - lower[0]) / tank.cell_size(0)));
-            const unsigned int j = static_cast<unsigned int>(
-              std::lround((x[1] - lower[1]) / tank.cell_size(1)));
+            const Point<dim> x = cell->vertex(v);
+            const double     s = (x[0] - lower[0]) / tank.cell_size(0),
+                         t     = (x[1] - lower[1]) / tank.cell_size(1);
+            // Vertices of refined flow cells inside a tank cell are not
+            // the tank block's.
+            if (cell->level() > 0 && (std::abs(s - std::round(s)) > 1e-6 ||
+                                      std::abs(t - std::round(t)) > 1e-6))
+              continue;
+            const unsigned int i = static_cast<unsigned int>(std::lround(s));
+            const unsigned int j = static_cast<unsigned int>(std::lround(t));
             const unsigned int k = i + (nx + 1) * j;
             for (unsigned int d = 0; d < dim; ++d)
               values[dim * k + d] +=
@@ -991,6 +1064,74 @@ namespace ferroslosh
 
 
   template <int dim>
+  std::array<std::vector<double>, 2>
+  SloshingProblem<dim>::face_velocity_excess() const
+  {
+    std::array<std::vector<double>, 2> excess;
+    if (dim != 2 || triangulation.n_global_levels() == 1)
+      return excess;
+    const unsigned int nx = tank.n_cells(0), ny = tank.n_cells(1);
+    const Point<dim>   lower = tank.box().get_boundary_points().first;
+    const double       h[2]  = {tank.cell_size(0), tank.cell_size(1)};
+    // The integral of the normal velocity over every tank-cell face, from
+    // the flow faces on it: each Q1 face's exact integral is its
+    // trapezoid. Interior faces are seen from both sides (a coarse cell's
+    // face with a hanging midpoint integrates the same constrained field).
+    std::array<std::vector<double>, 2> integral;
+    integral[0].assign((nx + 1) * ny, 0.);
+    integral[1].assign(nx * (ny + 1), 0.);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const unsigned int f : cell->face_indices())
+          {
+            const unsigned int d     = f / 2; // the face's normal direction
+            const auto         face  = cell->face(f);
+            const Point<dim>   x     = face->center();
+            const double       along = (x[d] - lower[d]) / h[d];
+            const long         line  = std::lround(along);
+            if (std::abs(along - line) > 1e-6)
+              continue; // inside a tank cell
+            const unsigned int o = 1 - d;
+            const unsigned int k =
+              static_cast<unsigned int>(std::floor((x[o] - lower[o]) / h[o]));
+            double sum = 0;
+            for (const unsigned int v : face->vertex_indices())
+              sum += ghosted_solution[face->vertex_dof_index(v, d)];
+            const double value =
+              sum / face->n_vertices() * face->measure() / h[o];
+            const unsigned int index =
+              d == 0 ? line + (nx + 1) * k : k + nx * line;
+            integral[d][index] += value;
+          }
+    for (unsigned int d = 0; d < 2; ++d)
+      Utilities::MPI::sum(integral[d], mpi_communicator, integral[d]);
+
+    const auto vertex = vertex_velocities();
+    excess[0].assign(integral[0].size(), 0.);
+    excess[1].assign(integral[1].size(), 0.);
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i <= nx; ++i)
+        {
+          const unsigned int k     = i + (nx + 1) * j;
+          const double       sides = (i == 0 || i == nx) ? 1 : 2;
+          excess[0][k] =
+            integral[0][k] / sides -
+            0.5 * (vertex[k][0] + vertex[i + (nx + 1) * (j + 1)][0]);
+        }
+    for (unsigned int j = 0; j <= ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        {
+          const double sides    = (j == 0 || j == ny) ? 1 : 2;
+          excess[1][i + nx * j] = integral[1][i + nx * j] / sides -
+                                  0.5 * (vertex[i + (nx + 1) * j][1] +
+                                         vertex[i + 1 + (nx + 1) * j][1]);
+        }
+    return excess;
+  }
+
+
+
+  template <int dim>
   std::vector<double>
   SloshingProblem<dim>::cell_mean_pressure() const
   {
@@ -1001,7 +1142,10 @@ namespace ferroslosh
           double sum = 0;
           for (const unsigned int v : cell->vertex_indices())
             sum += ghosted_solution[cell->vertex_dof_index(v, dim)];
-          pressure[tank.index_of(cell->center())] = sum / cell->n_vertices();
+          // The mean over the tank cell's flow cells (2^-(dim level) of
+          // it each).
+          pressure[tank.index_of(cell->center())] +=
+            std::ldexp(sum / cell->n_vertices(), -dim * cell->level());
         }
     Utilities::MPI::sum(pressure, mpi_communicator, pressure);
     return pressure;

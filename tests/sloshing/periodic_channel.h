@@ -1,8 +1,12 @@
 // The channel of the Poiseuille tests: a square of 2 x n cells, periodic in
-// x (colorized boundary ids 0 and 1), no-slip walls at the bottom and top.
+// x (colorized boundary ids 0 and 1), no-slip walls at the bottom and top,
+// and the flow's parameters that drive it: a body acceleration of 0.01
+// m/s^2 along x, no gravity.
 
 #ifndef ferroslosh_tests_periodic_channel_h
 #define ferroslosh_tests_periodic_channel_h
+
+#include <ferroslosh/sloshing/sloshing_parameters.h>
 
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
@@ -27,6 +31,16 @@ make_periodic_channel(
     pairs;
   GridTools::collect_periodic_faces(triangulation, 0, 1, 0, pairs);
   triangulation.add_periodicity(pairs);
+}
+
+inline ferroslosh::SloshingParameters
+channel_flow_parameters()
+{
+  ferroslosh::SloshingParameters parameters;
+  parameters.boundary_conditions = "periodic x, no-slip y";
+  parameters.body_acceleration   = "0.01, 0";
+  parameters.gravity             = 0;
+  return parameters;
 }
 
 #endif

@@ -28,10 +28,7 @@ main(int argc, char *argv[])
   MaterialParameters materials; // EFH3: 1420 kg/m^3, 0.012 Pa s
   const double       nu =
     materials.ferrofluid_viscosity / materials.ferrofluid_density;
-  SloshingParameters parameters;
-  parameters.boundary_conditions   = "periodic x, no-slip y";
-  parameters.body_acceleration     = "0.01, 0";
-  parameters.gravity               = 0;
+  SloshingParameters parameters    = channel_flow_parameters();
   parameters.integration_parameter = 1;
   const auto exact                 = [&](const double y) {
     return G / (2 * nu) * (height * height / 4 - y * y);

@@ -43,11 +43,8 @@ namespace
   {
     const double       a = 0.01;
     MaterialParameters materials; // EFH3: 1420 kg/m^3, 0.012 Pa s
-    SloshingParameters parameters;
-    parameters.boundary_conditions = "periodic x, no-slip y";
-    parameters.body_acceleration   = "0.01, 0";
-    parameters.gravity             = 0;
-    parameters.time_integration    = scheme;
+    SloshingParameters parameters = channel_flow_parameters();
+    parameters.time_integration   = scheme;
     if (scheme == "theta")
       parameters.integration_parameter = value;
     else

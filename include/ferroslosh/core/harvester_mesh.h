@@ -71,6 +71,20 @@ namespace ferroslosh
   };
 
   /**
+   * Mesh/Wall refinement on a mesh of the tank block's cells (the flow's):
+   * the cells in the ring r tank cells from a wall are refined max(levels -
+   * r, 0) times, so neighbouring rings differ by one level. With
+   * `periodic_x` only the y walls count. Every refined cell keeps its tank
+   * cell, the one its centre lies in (TankBlock::index_of()).
+   */
+  template <int dim>
+  void
+  refine_tank_walls(Triangulation<dim>   &triangulation,
+                    const TankBlock<dim> &tank,
+                    const unsigned int    levels,
+                    const bool            periodic_x);
+
+  /**
    * The boxes the mesh is built from: tank, coil region (tank grown by the
    * coil gap), the box around tank, coil and magnets, and the domain (that box
    * scaled by the domain factor about its centre).

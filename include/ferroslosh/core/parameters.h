@@ -152,12 +152,16 @@ namespace ferroslosh
    * Section `Mesh`: the tank is a structured block of `Tank cells`; outside
    * it, cells of the tank's size fill the box around tank, coil and magnets,
    * and grow geometrically by `Far field growth ratio` towards the outer
-   * boundary (doc/mesh.md).
+   * boundary (doc/mesh.md). `Wall refinement` splits the flow's cells
+   * next to the tank walls (the VOF and the field keep the tank cells).
    */
   struct MeshParameters
   {
     std::vector<unsigned int> tank_cells   = {80, 80, 80};
     double                    growth_ratio = 1.2;
+    /** Refinement levels of the flow mesh in the tank cells at a wall; the
+     * ring r cells from the wall gets max(L - r, 0). */
+    unsigned int wall_refinement = 0;
 
     static void
     declare_parameters(ParameterHandler &prm);

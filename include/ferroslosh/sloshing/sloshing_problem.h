@@ -20,6 +20,7 @@
 
 #include <deal.II/numerics/data_out.h>
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -176,6 +177,19 @@ namespace ferroslosh
     /** Velocity at the (n_x + 1)(n_y + 1) tank vertices, replicated. */
     std::vector<Tensor<1, dim>>
     vertex_velocities() const;
+
+    /**
+     * On a flow mesh refined inside tank cells (Mesh/Wall refinement): the
+     * mean normal velocity over each tank-cell face minus the mean of its
+     * two end vertices', for the x faces ((n_x + 1) n_y, index i + (n_x +
+     * 1) j) and the y faces (n_x (n_y + 1), index i + n_x j), replicated.
+     * The vertex mean is the face's mean on a tank cell; near a resolved
+     * no-slip wall the velocity profile across a tank cell is not linear,
+     * and the VOF's fluxes take this excess to carry what the flow
+     * carries. Empty vectors on an unrefined mesh.
+     */
+    std::array<std::vector<double>, 2>
+    face_velocity_excess() const;
 
     /** The mean of the pressure over each tank cell (its vertex values),
      * replicated. */

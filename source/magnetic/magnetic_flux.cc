@@ -146,11 +146,11 @@ namespace ferroslosh
            ExcMessage("Call compute_flux_adjoints() first."));
     // Called every step: the residual's storage is kept (set up with the
     // system).
-    system_matrix.residual(flux_residual, solution, system_rhs);
-    constraints.set_zero(flux_residual);
+    system_matrix.residual(residual_scratch, solution, system_rhs);
+    constraints.set_zero(residual_scratch);
     Tensor<1, dim> correction;
     for (unsigned int d = 0; d < dim; ++d)
-      correction[d] = flux_adjoints[d] * flux_residual;
+      correction[d] = flux_adjoints[d] * residual_scratch;
     return correction;
   }
 

@@ -130,7 +130,7 @@ namespace ferroslosh
                          dsp,
                          mpi_communicator);
     system_rhs.reinit(locally_owned_dofs, mpi_communicator);
-    flux_residual.reinit(locally_owned_dofs, mpi_communicator);
+    residual_scratch.reinit(locally_owned_dofs, mpi_communicator);
     solution.reinit(locally_owned_dofs, mpi_communicator);
     locally_relevant_solution.reinit(locally_owned_dofs,
                                      locally_relevant_dofs,
@@ -359,9 +359,8 @@ namespace ferroslosh
     double       tolerance = parameters.solver_tolerance * rhs_norm;
     if (have_solution)
       {
-        TrilinosWrappers::MPI::Vector residual(system_rhs);
-        const double                  initial =
-          system_matrix.residual(residual, solution, system_rhs);
+        const double initial =
+          system_matrix.residual(residual_scratch, solution, system_rhs);
         tolerance =
           std::max(tolerance, parameters.correction_tolerance * initial);
       }

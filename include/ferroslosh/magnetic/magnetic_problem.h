@@ -443,8 +443,9 @@ namespace ferroslosh
     /** Adjoint solutions of the flux functionals (compute_flux_adjoints). */
     std::vector<TrilinosWrappers::MPI::Vector> flux_adjoints;
     unsigned int                               adjoint_iterations = 0;
-    /** flux_correction()'s scratch: the field equation's residual. */
-    mutable TrilinosWrappers::MPI::Vector flux_residual;
+    /** Scratch for the field equation's residual (solve(),
+     * flux_correction()), sized in setup_dofs(). */
+    mutable TrilinosWrappers::MPI::Vector residual_scratch;
 
     /** Averaged susceptibility per tank cell, as last assembled. */
     std::vector<double> tank_susceptibility;

@@ -421,7 +421,7 @@ namespace ferroslosh
       const auto &tp  = parameters.time;
       vertex_velocity = sloshing->vertex_velocities();
       if (has_interface)
-        face_excess = sloshing->face_velocity_excess();
+        face_excess = sloshing->face_velocity_excess(vertex_velocity);
       // Time/Courant velocity = near fluid: the vertices of the cells
       // near the liquid only.
       near_fluid.clear();

@@ -1065,7 +1065,8 @@ namespace ferroslosh
 
   template <int dim>
   std::array<std::vector<double>, 2>
-  SloshingProblem<dim>::face_velocity_excess() const
+  SloshingProblem<dim>::face_velocity_excess(
+    const std::vector<Tensor<1, dim>> &vertex) const
   {
     std::array<std::vector<double>, 2> excess;
     if (dim != 2 || triangulation.n_global_levels() == 1)
@@ -1106,7 +1107,7 @@ namespace ferroslosh
     for (unsigned int d = 0; d < 2; ++d)
       Utilities::MPI::sum(integral[d], mpi_communicator, integral[d]);
 
-    const auto vertex = vertex_velocities();
+    AssertDimension(vertex.size(), (nx + 1) * (ny + 1));
     excess[0].assign(integral[0].size(), 0.);
     excess[1].assign(integral[1].size(), 0.);
     for (unsigned int j = 0; j < ny; ++j)

@@ -84,7 +84,7 @@ main(int argc, char *argv[])
             std::max(vertex_error,
                      std::abs(v[i + 3 * j][0] - exact(lower[1] + j * dy)));
 
-      const auto excess       = flow.face_velocity_excess();
+      const auto excess       = flow.face_velocity_excess(v);
       double     excess_error = 0, y_excess = 0, wall_row = 0, centre_row = 0;
       for (unsigned int j = 0; j < n; ++j)
         {

@@ -186,10 +186,12 @@ namespace ferroslosh
      * The vertex mean is the face's mean on a tank cell; near a resolved
      * no-slip wall the velocity profile across a tank cell is not linear,
      * and the VOF's fluxes take this excess to carry what the flow
-     * carries. Empty vectors on an unrefined mesh.
+     * carries. `vertex_velocity` is vertex_velocities() of the current
+     * solution. Empty vectors on an unrefined mesh.
      */
     std::array<std::vector<double>, 2>
-    face_velocity_excess() const;
+    face_velocity_excess(
+      const std::vector<Tensor<1, dim>> &vertex_velocity) const;
 
     /** The mean of the pressure over each tank cell (its vertex values),
      * replicated. */

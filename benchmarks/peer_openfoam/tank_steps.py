@@ -169,7 +169,9 @@ subsection Magnets
   set Arrangement = none
 end
 subsection Mesh
-  set Tank cells = {case.cells[0]}, {case.cells[1]}
+  set Tank cells      = {case.cells[0]}, {case.cells[1]}
+  # interFoam's uniform mesh: the scenes' wall cells unsplit.
+  set Wall refinement = 0
 end
 subsection Excitation
   set Frequency = {case.frequency!r}

@@ -90,9 +90,10 @@ namespace ferroslosh
                       "continues from it and ends with the result of an "
                       "uninterrupted run (a flow run: on the same number of "
                       "MPI ranks; a particle run: on any, continuing the "
-                      "same stochastic process with fresh noise seeds); "
-                      "false: start afresh (an existing checkpoint is "
-                      "discarded).");
+                      "same stochastic process with fresh noise seeds; a "
+                      "flow run may have another end time, to which it "
+                      "continues); false: start afresh (an existing "
+                      "checkpoint is discarded).");
     prm.declare_entry("Stop after step",
                       std::to_string(defaults.stop_after_step),
                       Patterns::Integer(0),

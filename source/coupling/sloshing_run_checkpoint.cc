@@ -1,11 +1,14 @@
 // The checkpoint of a sloshing or harvester run (Checkpoint/Interval): what
 // the steps so far leave behind, and the resume from it. The mesh, the
 // initial state and the field's first assembly are rebuilt from the scene;
-// the fingerprint refuses a checkpoint of another scene.
+// the fingerprint refuses a checkpoint of another scene. The end time may
+// differ: a run is continued to more cycles (or stopped at fewer).
 
 #include <ferroslosh/core/checkpoint.h>
 #include <ferroslosh/magnetic/magnetic_problem.h>
 
+#include <algorithm>
+#include <cmath>
 #include <iomanip>
 
 #include "sloshing_run.h"
@@ -14,6 +17,27 @@ namespace ferroslosh
 {
   namespace internal
   {
+    namespace
+    {
+      /** A fingerprint without its end time, and that end time (0 when it
+       * has none). */
+      std::pair<std::string, double>
+      split_end_time(const std::string &fingerprint)
+      {
+        const std::string key   = ", end time ";
+        const auto        begin = fingerprint.find(key);
+        if (begin == std::string::npos)
+          return {fingerprint, 0.};
+        const auto value = begin + key.size();
+        const auto end   = fingerprint.find(',', value);
+        return {fingerprint.substr(0, begin) +
+                  (end == std::string::npos ? "" : fingerprint.substr(end)),
+                std::stod(fingerprint.substr(value, end - value))};
+      }
+    } // namespace
+
+
+
     template <int dim>
     void
     SloshingRun<dim>::save_checkpoint()
@@ -130,15 +154,35 @@ namespace ferroslosh
                                           local))
         return;
 
-      const std::string found = shared.get_string();
-      if (found != fingerprint)
+      // Everything but the end time must match: the run continues to this
+      // scene's end time, before or after that of the run that wrote it.
+      const auto found = split_end_time(shared.get_string());
+      const auto scene = split_end_time(fingerprint);
+      if (found.first != scene.first)
         throw InputError("The checkpoint in <" + writer.directory() +
-                         "/checkpoint> belongs to another scene (" + found +
-                         "; this one: " + fingerprint +
+                         "/checkpoint> belongs to another scene (" +
+                         found.first + "; this one: " + scene.first +
                          "). Remove it, or set <Checkpoint/Resume> = false.");
-      time               = shared.get_double();
-      step               = shared.get_integer();
-      next_report        = shared.get_double();
+      time        = shared.get_double();
+      step        = shared.get_integer();
+      next_report = shared.get_double();
+      const bool new_end_time =
+        std::abs(found.second - end_time) > 1e-12 * end_time;
+      if (new_end_time)
+        {
+          if (!(time < end_time * (1 - 1e-12)))
+            throw InputError(
+              "The checkpoint in <" + writer.directory() +
+              "/checkpoint> is at t = " + number_to_string(time) +
+              " s, not before this scene's end time " +
+              number_to_string(end_time) + " s (" +
+              (magnetic ? "<Excitation/RMS cycles>" : "<Time/End time>") +
+              "): resume it with a later end time, or remove it.");
+          // The progress reports of a run to this end time (every tenth of
+          // it, one per step at most).
+          const double every = 0.1 * end_time;
+          next_report = every * (std::floor(time / every * (1 + 1e-12)) + 1);
+        }
       max_volume_error   = shared.get_double();
       f_min              = shared.get_double();
       f_max              = shared.get_double();
@@ -205,6 +249,23 @@ namespace ferroslosh
         {
           const auto times    = shared.get_vector();
           const auto linkages = shared.get_vector();
+          // The EMF RMS needs a sample on the window's start: a window that
+          // begins before the checkpoint, where the run did not land, is
+          // refused (a run that reaches it later lands on it).
+          const auto   window = parameters.flow.rms_time_window();
+          const double slack  = 1e-9 * (window.second - window.first);
+          if (window.first < time - slack &&
+              std::none_of(times.begin(), times.end(), [&](const double t) {
+                return std::abs(t - window.first) <= slack;
+              }))
+            throw InputError(
+              "The checkpoint in <" + writer.directory() +
+              "/checkpoint> is at t = " + number_to_string(time) +
+              " s, past this scene's EMF RMS window start " +
+              number_to_string(window.first) +
+              " s (<Excitation/RMS cycles>), on which its run's steps did "
+              "not land: resume it with the window it was written with, or "
+              "remove it.");
           harvester.coil_emf =
             std::make_unique<CoilEmf>(parameters.flow.rms_time_window().first,
                                       end_time);
@@ -241,8 +302,11 @@ namespace ferroslosh
         harvester.magnetics->continue_adjoint_iterations(shared.get_integer());
       harvester.run_summary.resumed_from_step = step;
       pcout << "Resumed from the checkpoint of step " << step
-            << ", t = " << std::setprecision(8) << time << " s"
-            << std::defaultfloat << std::endl;
+            << ", t = " << std::setprecision(8) << time << " s";
+      if (new_end_time)
+        pcout << ", continued to the end time " << end_time
+              << " s (the run that wrote it ended at " << found.second << " s)";
+      pcout << std::defaultfloat << std::endl;
     }
 
 

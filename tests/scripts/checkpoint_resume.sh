@@ -22,6 +22,13 @@
 # between two refreshes: the resumed run must correct with the checkpointed
 # adjoints and refresh them from there, as the uninterrupted run does, and
 # count the adjoints' CG iterations of the whole run.
+# Variant 1e: another end time. The run to the end of cycle 1 (<RMS cycles>
+# = 0, 1) stopped after step 80 (t = 0.32 s) and resumed as the scene
+# (cycles 1 to 2: its window starts after the checkpoint) must continue to
+# the scene's end time; stopped again after step 160 (t = 0.63 s), a resume
+# with the end of cycle 1 (before the checkpoint) is refused, naming the
+# entry, exiting non-zero and keeping the checkpoint; resumed as the scene
+# once more it must give the uninterrupted run's histories and counters.
 set -u
 harvester=$1
 prm=$2
@@ -120,5 +127,33 @@ sys.exit(full == 0 or full != part)"
 sys.exit(json.load(open('full_1r/summary.json'))['flow']['rejected_steps'] == 0)"
   fi
 done
+cycle1="subsection Excitation
+  set RMS cycles = 0, 1
+end"
+scene ext "$(checkpoint 80)
+$cycle1"
+"$harvester" ext.prm > ext_stop1.log 2>&1
+check "1e: the run to cycle 1 stops after step 80" grep -q "Stopped after the checkpoint of step 80" ext_stop1.log
+scene ext "$(checkpoint 160)"
+"$harvester" ext.prm > ext_stop2.log 2>&1
+check "1e: resumed and continued to the scene's end time" \
+  grep -q "Resumed from the checkpoint of step 80, t = .* s, continued to the end time 1.0526316 s (the run that wrote it ended at 0.52631579 s)" ext_stop2.log
+check "1e: stops after step 160" grep -q "Stopped after the checkpoint of step 160" ext_stop2.log
+scene ext "$cycle1"
+"$harvester" ext.prm > ext_early.log 2>&1
+status=$?
+check "1e: a resume past the end time is refused, the checkpoint kept" \
+  bash -c "[ $status -ne 0 ] && grep -q 'not before this scene.s end time 0.5263157[0-9]* s (<Excitation/RMS cycles>)' ext_early.log && [ -f ext/checkpoint/state.bin ]"
+scene ext ""
+"$harvester" ext.prm > ext_resume.log 2>&1
+check "1e: resumes at step 160" grep -q "Resumed from the checkpoint of step 160, t = [0-9.]* s$" ext_resume.log
+for f in emf flux_linkage probes steps; do
+  check "1e: $f.csv equals the uninterrupted run's" \
+    /usr/bin/python3 "$compare" full_1/$f.csv ext/$f.csv 1e-8
+done
+check "1e: the flow solver's counters are the uninterrupted run's" \
+  /usr/bin/python3 -c "import json, sys
+full, part = (json.load(open(d + '/summary.json'))['flow'] for d in ('full_1', 'ext'))
+sys.exit(any(full[k] != part[k] for k in ('solves', 'krylov_iterations', 'steps')))"
 [ $fail -eq 0 ] && echo "checkpoint resume: ok"
 exit $fail

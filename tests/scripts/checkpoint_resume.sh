@@ -29,6 +29,9 @@
 # with the end of cycle 1 (before the checkpoint) is refused, naming the
 # entry, exiting non-zero and keeping the checkpoint; resumed as the scene
 # once more it must give the uninterrupted run's histories and counters.
+# A run over cycles 0 to 2 stopped after step 160 (past cycle 1, on which it
+# did not land) is refused as the scene (window from cycle 1), naming the
+# entry and keeping its checkpoint.
 set -u
 harvester=$1
 prm=$2
@@ -155,5 +158,16 @@ check "1e: the flow solver's counters are the uninterrupted run's" \
   /usr/bin/python3 -c "import json, sys
 full, part = (json.load(open(d + '/summary.json'))['flow'] for d in ('full_1', 'ext'))
 sys.exit(any(full[k] != part[k] for k in ('solves', 'krylov_iterations', 'steps')))"
+scene start "$(checkpoint 160)
+subsection Excitation
+  set RMS cycles = 0, 2
+end"
+"$harvester" start.prm > start_stop.log 2>&1
+check "1e: the run over cycles 0-2 stops after step 160" grep -q "Stopped after the checkpoint of step 160" start_stop.log
+scene start ""
+"$harvester" start.prm > start_late.log 2>&1
+status=$?
+check "1e: a window start before the checkpoint, not landed on, is refused" \
+  bash -c "[ $status -ne 0 ] && grep -q 'past this scene.s EMF RMS window start 0.5263157[0-9]* s (<Excitation/RMS cycles>), on which' start_late.log && [ -f start/checkpoint/state.bin ]"
 [ $fail -eq 0 ] && echo "checkpoint resume: ok"
 exit $fail

@@ -267,8 +267,7 @@ namespace ferroslosh
               "not land: resume it with the window it was written with, or "
               "remove it.");
           harvester.coil_emf =
-            std::make_unique<CoilEmf>(parameters.flow.rms_time_window().first,
-                                      end_time);
+            std::make_unique<CoilEmf>(window.first, end_time);
           for (unsigned int k = 0; k < times.size(); ++k)
             harvester.coil_emf->add(times[k],
                                     {{linkages[2 * k], linkages[2 * k + 1]}});

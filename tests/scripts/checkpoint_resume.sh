@@ -130,6 +130,12 @@ sys.exit(full == 0 or full != part)"
 sys.exit(json.load(open('full_1r/summary.json'))['flow']['rejected_steps'] == 0)"
   fi
 done
+refused() { # run name, what, message pattern: exits non-zero, keeps the checkpoint
+  "$harvester" $1.prm > $1_refused.log 2>&1
+  local status=$?
+  check "1e: $2 is refused, the checkpoint kept" \
+    bash -c "[ $status -ne 0 ] && grep -q '$3' $1_refused.log && [ -f $1/checkpoint/state.bin ]"
+}
 cycle1="subsection Excitation
   set RMS cycles = 0, 1
 end"
@@ -143,10 +149,8 @@ check "1e: resumed and continued to the scene's end time" \
   grep -q "Resumed from the checkpoint of step 80, t = .* s, continued to the end time 1.0526316 s (the run that wrote it ended at 0.52631579 s)" ext_stop2.log
 check "1e: stops after step 160" grep -q "Stopped after the checkpoint of step 160" ext_stop2.log
 scene ext "$cycle1"
-"$harvester" ext.prm > ext_early.log 2>&1
-status=$?
-check "1e: a resume past the end time is refused, the checkpoint kept" \
-  bash -c "[ $status -ne 0 ] && grep -q 'not before this scene.s end time 0.5263157[0-9]* s (<Excitation/RMS cycles>)' ext_early.log && [ -f ext/checkpoint/state.bin ]"
+refused ext "a resume past the end time" \
+  'not before this scene.s end time 0.5263157[0-9]* s (<Excitation/RMS cycles>)'
 scene ext ""
 "$harvester" ext.prm > ext_resume.log 2>&1
 check "1e: resumes at step 160" grep -q "Resumed from the checkpoint of step 160, t = [0-9.]* s$" ext_resume.log
@@ -165,9 +169,7 @@ end"
 "$harvester" start.prm > start_stop.log 2>&1
 check "1e: the run over cycles 0-2 stops after step 160" grep -q "Stopped after the checkpoint of step 160" start_stop.log
 scene start ""
-"$harvester" start.prm > start_late.log 2>&1
-status=$?
-check "1e: a window start before the checkpoint, not landed on, is refused" \
-  bash -c "[ $status -ne 0 ] && grep -q 'past this scene.s EMF RMS window start 0.5263157[0-9]* s (<Excitation/RMS cycles>), on which' start_late.log && [ -f start/checkpoint/state.bin ]"
+refused start "a window start before the checkpoint, not landed on," \
+  'past this scene.s EMF RMS window start 0.5263157[0-9]* s (<Excitation/RMS cycles>), on which'
 [ $fail -eq 0 ] && echo "checkpoint resume: ok"
 exit $fail

@@ -4,6 +4,7 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <exception>
 #include <iostream>
 #include <string>
 
@@ -29,6 +30,32 @@ namespace
            "'set' lines makes a variant. Results go to <Output/Output "
            "directory>\n"
            "(default results/<Scene/Name>). See README.md and doc/.\n";
+  }
+
+
+
+  // Runs a single scene and destroys it before an input error found during
+  // the run (a checkpoint of another scene, say) leaves main(): a deal.II
+  // TimerOutput destroyed while an exception is in flight prints a warning
+  // about skipped MPI synchronisation, which would precede the error text.
+  template <int dim>
+  void
+  run_scene(const ferroslosh::HarvesterParameters &parameters)
+  {
+    std::exception_ptr input_error;
+    {
+      ferroslosh::CoupledHarvester<dim> harvester(MPI_COMM_WORLD, parameters);
+      try
+        {
+          harvester.run();
+        }
+      catch (const ferroslosh::InputError &)
+        {
+          input_error = std::current_exception();
+        }
+    }
+    if (input_error)
+      std::rethrow_exception(input_error);
   }
 } // namespace
 
@@ -79,9 +106,9 @@ main(int argc, char *argv[])
             return 1;
         }
       else if (parameters.scene.dimension == 2)
-        CoupledHarvester<2>(MPI_COMM_WORLD, parameters).run();
+        run_scene<2>(parameters);
       else
-        CoupledHarvester<3>(MPI_COMM_WORLD, parameters).run();
+        run_scene<3>(parameters);
     }
   catch (const ferroslosh::InputError &e)
     {

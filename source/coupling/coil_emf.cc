@@ -2,6 +2,7 @@
 
 #include <deal.II/base/exceptions.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -55,6 +56,45 @@ namespace ferroslosh
       return {{std::numeric_limits<double>::quiet_NaN(),
                std::numeric_limits<double>::quiet_NaN()}};
     return {{std::sqrt(sum[0] / duration), std::sqrt(sum[1] / duration)}};
+  }
+
+
+
+  std::array<double, 2>
+  CoilEmf::rms_resampled(const unsigned int n_intervals) const
+  {
+    AssertThrow(n_intervals >= 1,
+                dealii::ExcMessage("CoilEmf: resampling needs at least one "
+                                   "interval."));
+    const double slack = 1e-9 * (rms_end - rms_start);
+    if (times.size() < 2 || times.front() > rms_start + slack ||
+        times.back() < rms_end - slack)
+      return {{std::numeric_limits<double>::quiet_NaN(),
+               std::numeric_limits<double>::quiet_NaN()}};
+    const double h = (rms_end - rms_start) / n_intervals;
+    // The linkage at t, linear between the samples; `n` only moves
+    // forward, as the resampled times increase.
+    unsigned int n       = 0;
+    const auto   linkage = [&](const double t) {
+      while (n + 2 < times.size() && times[n + 1] < t)
+        ++n;
+      const double theta =
+        std::clamp((t - times[n]) / (times[n + 1] - times[n]), 0., 1.);
+      return std::array<double, 2>{
+        {(1 - theta) * linkages[n][0] + theta * linkages[n + 1][0],
+         (1 - theta) * linkages[n][1] + theta * linkages[n + 1][1]}};
+    };
+    std::array<double, 2> sum      = {{0, 0}};
+    std::array<double, 2> previous = linkage(rms_start);
+    for (unsigned int k = 1; k <= n_intervals; ++k)
+      {
+        const auto next =
+          linkage(k == n_intervals ? rms_end : rms_start + k * h);
+        for (unsigned int w = 0; w < 2; ++w)
+          sum[w] += std::pow((next[w] - previous[w]) / h, 2);
+        previous = next;
+      }
+    return {{std::sqrt(sum[0] / n_intervals), std::sqrt(sum[1] / n_intervals)}};
   }
 
 

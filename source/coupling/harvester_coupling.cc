@@ -237,6 +237,20 @@ namespace ferroslosh
     if (parameters.flow.settling_time > 0)
       pcout << " from t = " << parameters.flow.settling_time << " s";
     pcout << ")" << std::endl;
+    const unsigned int    samples = parameters.flow.emf_samples_per_cycle;
+    std::array<double, 2> resampled{};
+    if (samples > 0)
+      {
+        resampled =
+          coil_emf->rms_resampled(samples * (window.second - window.first));
+        pcout << std::scientific << std::setprecision(6)
+              << "emf_rms_resampled_horizontal = "
+              << resampled[CoilEmf::horizontal]
+              << " V, emf_rms_resampled_vertical = "
+              << resampled[CoilEmf::vertical] << " V (the linkage at "
+              << samples << " times per cycle)" << std::defaultfloat
+              << std::endl;
+      }
     JsonObject emf;
     emf.set("coupling", parameters.scene.coupling)
       .set("frequency_Hz", frequency)
@@ -254,6 +268,10 @@ namespace ferroslosh
       .set("field_solves", field_solves)
       .set("field_cg_iterations_per_solve", mean_solve_its)
       .set("field_amg_builds", magnetics->n_preconditioner_builds());
+    if (samples > 0)
+      emf.set("emf_samples_per_cycle", samples)
+        .set("emf_rms_resampled_horizontal_V", resampled[CoilEmf::horizontal])
+        .set("emf_rms_resampled_vertical_V", resampled[CoilEmf::vertical]);
     if (parameters.magnetics.adjoint_refresh_interval > 0 &&
         parameters.scene.coupling != "one-way")
       emf.set("field_adjoint_cg_iterations", magnetics->n_adjoint_iterations());

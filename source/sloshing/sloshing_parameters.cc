@@ -249,6 +249,18 @@ namespace ferroslosh
                       "magnets' field (the flat initial layer is not their "
                       "equilibrium). The excitation cycles, and so the RMS "
                       "window, count from T_s.");
+    prm.declare_entry(
+      "EMF samples per cycle",
+      std::to_string(defaults.emf_samples_per_cycle),
+      Patterns::Integer(),
+      "Harvester scenes: besides the EMF RMS of Eqs. 2.18-2.19 (the central "
+      "difference over each step), the RMS with the flux linkage resampled "
+      "at this many equally spaced times per excitation cycle over the RMS "
+      "window (linear between steps), each EMF the difference over one "
+      "interval: a low-pass that keeps the slosh and drops the linkage's "
+      "changes from one step to the next, which the vertical winding's "
+      "small EMF carries (doc/harvester.md). Written to summary.json and "
+      "the log; in [0, 100000], 0: not computed.");
     prm.leave_subsection();
   }
 
@@ -295,6 +307,14 @@ namespace ferroslosh
     frequencies            = prm.get("Frequencies");
     rms_cycles             = prm.get("RMS cycles");
     settling_time          = prm.get_double("Settling time");
+    {
+      const long samples = prm.get_integer("EMF samples per cycle");
+      if (samples < 0 || samples > 100000)
+        throw_out_of_range("Excitation/EMF samples per cycle",
+                           std::to_string(samples),
+                           "[0, 100000]");
+      emf_samples_per_cycle = samples;
+    }
     prm.leave_subsection();
 
     if (!(integration_parameter >= 0.5 && integration_parameter <= 1))

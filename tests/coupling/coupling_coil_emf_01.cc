@@ -6,6 +6,12 @@
 // (The check reads emf.csv, whose 10-digit times limit it to ~1e-8.)
 // Also a linear flux history (constant EMF, exact for any steps) with
 // uneven steps, and the window: a record short of the window's end gives NaN.
+// The resampled RMS (CoilEmf::rms_resampled): the same sinusoid with a
+// step-to-step alternation +-eps added to its samples, resampled at 20 times
+// per cycle (every second sample, all of one sign), gives the exact RMS of
+// steps h = 2 dt, L0 w sinc(w h / 2) / sqrt(2), while the per-step RMS
+// carries the alternation (2 eps / dt); the ramp resampled from uneven
+// steps gives its rate, at a resampled time between two steps as well.
 
 #include <ferroslosh/coupling/coil_emf.h>
 
@@ -74,5 +80,38 @@ main()
   short_record.add(0.5, {{1, 1}});
   deallog << "record short of the window: RMS is "
           << (std::isnan(short_record.rms()[0]) ? "NaN" : "a number")
+          << ", resampled "
+          << (std::isnan(short_record.rms_resampled(4)[0]) ? "NaN" : "a number")
           << std::endl;
+
+  // The alternation is 1e-2 of the amplitude: its per-step EMF, 2 eps / dt,
+  // is 2e-2 L0 / dt = 0.25 L0 w, which the per-step RMS carries.
+  CoilEmf      noisy(3 / f, 12 / f);
+  const double eps = 1e-2 * L0;
+  for (unsigned int n = 0; n <= 12 * steps_per_cycle; ++n)
+    {
+      const double jitter = (n % 2 == 0) ? eps : -eps;
+      noisy.add(n * dt,
+                {{L0 * std::sin(w * n * dt) + jitter,
+                  -2 * L0 * std::sin(w * n * dt) - jitter}});
+    }
+  const double h = 2 * dt;
+  const double resampled_exact =
+    L0 * w * std::sin(w * h / 2) / (w * h / 2) / std::sqrt(2.);
+  const auto   resampled        = noisy.rms_resampled(9 * steps_per_cycle / 2);
+  const double per_step_rms_err = noisy.rms()[0] / rms_exact - 1;
+  deallog << "alternating +-eps: per-step RMS / exact - 1 = "
+          << (per_step_rms_err > 1e-3 ? "above 1e-3" : "SMALL")
+          << "; resampled at 20 per cycle, horizontal / exact - 1: "
+          << (std::abs(resampled[0] / resampled_exact - 1) < 1e-12 ?
+                "below 1e-12" :
+                "LARGE")
+          << ", vertical / (2 exact) - 1: "
+          << (std::abs(resampled[1] / (2 * resampled_exact) - 1) < 1e-12 ?
+                "below 1e-12" :
+                "LARGE")
+          << std::endl;
+  deallog << "linear flux, uneven steps, resampled at 3 and 7 intervals: "
+          << ramp.rms_resampled(3)[0] << ", " << ramp.rms_resampled(7)[1]
+          << " (exact " << rate << ")" << std::endl;
 }

@@ -94,6 +94,8 @@ $extra"
   if [ "$variant" = 2 ]; then
     "$harvester" part_$variant.prm > wrong_ranks.log 2>&1
     check "a 2-rank checkpoint is refused on 1 rank" grep -q "written by 2 MPI rank(s)" wrong_ranks.log
+    check "the refusal prints the error alone (no TimerOutput warning)" \
+      bash -c "! grep -q 'TimerOutput objects' wrong_ranks.log"
   fi
   "${run[@]}" "$harvester" part_$variant.prm > resume_$variant.log 2>&1
   check "$variant: resumes at step $stop" grep -q "Resumed from the checkpoint of step $stop" resume_$variant.log
@@ -135,6 +137,8 @@ refused() { # run name, what, message pattern: exits non-zero, keeps the checkpo
   local status=$?
   check "1e: $2 is refused, the checkpoint kept" \
     bash -c "[ $status -ne 0 ] && grep -q '$3' $1_refused.log && [ -f $1/checkpoint/state.bin ]"
+  check "1e: $2 prints the error alone (no TimerOutput warning)" \
+    bash -c "! grep -q 'TimerOutput objects' $1_refused.log"
 }
 cycle1="subsection Excitation
   set RMS cycles = 0, 1

@@ -46,6 +46,20 @@ namespace ferroslosh
     std::array<double, 2>
     rms() const;
 
+    /**
+     * The EMF RMS (V) of each winding over the window with the linkage
+     * first resampled: taken linear between the recorded steps at the
+     * n_intervals + 1 equally spaced times from the window's start to its
+     * end, the EMF is the central difference over each interval h = window
+     * / n_intervals. A low-pass at about 1/(2 h): the RMS of the slosh
+     * without the linkage's changes from one step to the next (for a
+     * sinusoid of frequency f over whole cycles it is rms() of steps h,
+     * the exact RMS times sinc(pi f h)). NaN while the record does not
+     * cover the window; n_intervals >= 1.
+     */
+    std::array<double, 2>
+    rms_resampled(const unsigned int n_intervals) const;
+
     /** The largest |EMF| (V) of each winding over the whole record. */
     std::array<double, 2>
     peak() const;

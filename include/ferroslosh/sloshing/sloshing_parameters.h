@@ -92,6 +92,9 @@ namespace ferroslosh
     /** The shaker starts at t = T_s (s); before, the fluid settles at rest
      * under gravity (and the field). Cycles count from T_s. */
     double settling_time = 0;
+    /** Harvester scenes: the linkage resampled at this many times per
+     * cycle for a second, low-passed EMF RMS (0: none). */
+    unsigned int emf_samples_per_cycle = 32;
 
     static void
     declare_parameters(ParameterHandler &prm);

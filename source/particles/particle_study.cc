@@ -19,29 +19,16 @@
 #include <random>
 #include <sstream>
 
+#include "particle_study_implementation.h"
+
+// ParticleStudy: the system, its interactions and the run; the restarts are
+// in particle_study_checkpoint.cc, the block averages and the summary in
+// particle_study_report.cc.
+
 namespace ferroslosh
 {
-  namespace
+  namespace internal
   {
-    const double pi         = 3.14159265358979323846;
-    const double wca_factor = 1.12246204830937298; // 2^(1/6)
-
-    /**
-     * The rotational Langevin bath, Eq. (4.11): every step, after the forces
-     * (LAMMPS zeroed the torques in this step's force_clear() and
-     * nve/sphere integrates them in final_integrate()), add
-     * -Gamma_R (omega - Omega) + xi_R to each particle's torque.
-     */
-    struct RotationalBath
-    {
-      void                            *lammps      = nullptr;
-      double                           vorticity_z = 0;
-      std::array<double, 3>            friction    = {{0, 0, 0}}; // by type
-      std::array<double, 3>            noise       = {{0, 0, 0}}; // by type
-      std::mt19937_64                  generator;
-      std::normal_distribution<double> normal;
-    };
-
     // The signature of FixExternalFnPtr in the LAMMPS_SMALLBIG build
     // Debian ships (bigint = int64_t, tagint = int); the assignment in
     // ParticleStudy::run() checks it at compile time.
@@ -73,91 +60,8 @@ namespace ferroslosh
         }
     }
 
-    /**
-     * Everything that determines a particle run's trajectory and its
-     * measurements, as "<entry> = value" lines: a restart from a run that
-     * differs in any of them is refused, naming the entry.
-     */
-    std::string
-    fingerprint(const ParticleParameters &p)
-    {
-      std::ostringstream f;
-      f << std::setprecision(17);
-      const auto line = [&f](const char *entry, const auto &value) {
-        f << entry << " = " << value << '\n';
-      };
-      line("Number of particles", p.n_particles);
-      line("Volume fraction", p.volume_fraction);
-      line("Large particle volume fraction", p.large_volume_fraction);
-      line("Size ratio", p.size_ratio);
-      line("Dipolar coupling", p.dipolar_coupling);
-      line("Langevin parameter", p.langevin_parameter);
-      line("Field angle", p.field_angle);
-      line("Shear rate", p.shear_rate);
-      line("Translational friction", p.translational_friction);
-      line("Rotational friction", p.rotational_friction);
-      line("Large translational friction", p.large_translational_friction);
-      line("Large rotational friction", p.large_rotational_friction);
-      line("Temperature", p.temperature);
-      line("Time step", p.time_step);
-      line("Equilibration steps", p.equilibration_steps);
-      line("Sampling steps", p.sampling_steps);
-      line("Sample interval", p.sample_interval);
-      line("Number of blocks", p.n_blocks);
-      line("Cluster interval", p.cluster_interval);
-      line("Snapshot interval", p.snapshot_interval);
-      line("Random seed", p.random_seed);
-      line("Dipolar solver", p.dipolar_solver);
-      line("Solver accuracy", p.solver_accuracy);
-      line("Real-space cutoff", p.real_space_cutoff);
-      line("Vorticity torque", p.vorticity_torque ? "true" : "false");
-      return f.str();
-    }
 
-    /**
-     * Read the checkpoint in `directory` (on every rank) and check that it
-     * belongs to the run of `p`; false if there is none or `p` does not
-     * resume.
-     */
-    bool
-    read_particle_checkpoint(const ParticleParameters &p,
-                             const std::string        &directory,
-                             Archive                  &shared)
-    {
-      if (!p.resume || !Checkpoint::read_shared(directory, shared))
-        return false;
-      const std::string written  = shared.get_string(),
-                        expected = fingerprint(p);
-      if (written == expected)
-        return true;
-      std::istringstream a(written), b(expected);
-      std::string        there, here;
-      while (std::getline(a, there) && std::getline(b, here) && there == here)
-        ;
-      // The value of an "<entry> = value" line, numbers in 12 digits.
-      const auto value = [](const std::string &line) {
-        const auto        equals = line.find(" = ");
-        const std::string text =
-          equals == std::string::npos ? line : line.substr(equals + 3);
-        char        *end    = nullptr;
-        const double number = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0')
-          return text;
-        std::ostringstream short_form;
-        short_form << std::setprecision(12) << number;
-        return short_form.str();
-      };
-      const std::string entry = here.substr(0, here.find(" = "));
-      throw InputError("The checkpoint in <" + directory +
-                       "/checkpoint> belongs to another particle run: "
-                       "<Particles/" +
-                       entry + "> was " + value(there) + " there and is " +
-                       value(here) +
-                       " here. Remove the folder, or set <Checkpoint/"
-                       "Resume> = false, to start afresh.");
-    }
 
-    /** Throw `message` on every rank if `ok` is false on any. */
     void
     require_on_all_ranks(const MPI_Comm     communicator,
                          const bool         ok,
@@ -167,27 +71,10 @@ namespace ferroslosh
         AssertThrow(false, ExcMessage(message));
     }
 
-    ParticleStudy::Estimate
-    block_estimate(const std::vector<double> &blocks)
-    {
-      ParticleStudy::Estimate e;
-      const unsigned int      n = blocks.size();
-      if (n == 0)
-        return e;
-      for (const double b : blocks)
-        e.mean += b;
-      e.mean /= n;
-      if (n < 2)
-        return e;
-      double variance = 0;
-      for (const double b : blocks)
-        variance += (b - e.mean) * (b - e.mean);
-      e.standard_error = std::sqrt(variance / (n - 1) / n);
-      return e;
-    }
+
 
     std::string
-    fixed(const double value, const unsigned int digits = 4)
+    fixed(const double value, const unsigned int digits)
     {
       std::ostringstream s;
       s << std::fixed << std::setprecision(digits) << value;
@@ -195,90 +82,13 @@ namespace ferroslosh
     }
 
     std::string
-    with_error(const ParticleStudy::Estimate &e, const unsigned int digits = 4)
+    with_error(const ParticleStudy::Estimate &e, const unsigned int digits)
     {
       return fixed(e.mean, digits) + " +- " + fixed(e.standard_error, digits);
     }
-  } // namespace
+  } // namespace internal
 
-
-
-  /** What the study holds: LAMMPS, the bath, the samples, the outputs. */
-  struct ParticleStudy::Implementation
-  {
-    Implementation(const MPI_Comm            mpi_communicator,
-                   const ParticleParameters &parameters,
-                   const std::string        &scene_name,
-                   const OutputParameters   &output,
-                   std::ostream             &screen);
-    ~Implementation();
-
-    void
-    open_lammps();
-    void
-    command(const std::string &text);
-    void
-    create_system();
-    void
-    set_up_interactions();
-    void
-    begin_segment(const uint64_t first_step);
-    void
-    save_checkpoint(const double elapsed);
-    bool
-    load_checkpoint();
-    void
-    read_restart(const std::string &file);
-    void
-    run_steps(const unsigned int n_steps);
-    void
-    sample();
-    void
-    analyse_clusters();
-    void
-    write_snapshot();
-    void
-    gather(std::vector<std::array<double, 3>> &positions,
-           std::vector<std::array<double, 3>> &dipoles,
-           std::vector<std::array<double, 3>> &velocities,
-           std::vector<int>                   &types);
-    PeriodicBox
-    box() const;
-    ParticleStudy::Result
-    report();
-
-    const MPI_Comm           mpi_communicator;
-    const ParticleParameters p;
-    const std::string        scene_name;
-    const OutputParameters   output;
-    const bool               root;
-    std::ostream            &out;
-    OutputWriter             writer;
-    void                    *lammps = nullptr;
-    RotationalBath           bath;
-    uint64_t                 step           = 0;
-    uint64_t                 total_steps    = 0;
-    uint64_t                 run_start      = 0; // first step of the segment
-    bool                     fixes_defined  = false;
-    double                   wall_before    = 0; // of the pieces before
-    bool                     first_run      = true;
-    double                   saturation_sum = 0; // sum_i |m_i|
-    double                   volume         = 0;
-    std::array<double, 2>    direction      = {{0, 1}};
-
-    // Per-sample observables: M_x, M_y, M_z (over M_sat), <omega_z>,
-    // d<v_x>/dy, T_trans, T_rot.
-    static constexpr unsigned int                  n_observables = 7;
-    std::vector<std::array<double, n_observables>> samples;
-    static constexpr unsigned int                  n_bins = 10;
-    std::array<double, n_bins>         bin_velocity = {}, bin_count = {};
-    std::vector<std::array<double, 4>> cluster_rows; // step, N_c, C_avg, bonds
-    std::vector<double>                size_histogram; // summed over analyses
-    unsigned int                       n_snapshots = 0;
-    std::vector<std::pair<double, std::string>> snapshot_records;
-    std::ostringstream                          magnetization_csv;
-    double wall_equilibration = 0, wall_sampling = 0, wall_analysis = 0;
-  };
+  using namespace internal;
 
 
 
@@ -539,168 +349,6 @@ namespace ferroslosh
 
 
   void
-  ParticleStudy::Implementation::save_checkpoint(const double elapsed)
-  {
-    // LAMMPS writes its restart file (one file, from its first rank); it
-    // goes into the checkpoint's state with the samples, so that the pair
-    // is replaced in one rename (Checkpoint::write).
-    const std::string restart = writer.directory() + "/lammps.restart.new";
-    // `noinit`: the system is initialised by the run just done; the init
-    // would repeat the kspace set-up (~1.5 s with pppm/dipole at N = 1000)
-    // that the segment's `pre yes` does anyway. It also skips the wrapping
-    // of the atoms into the box: read_restart remaps them.
-    command("write_restart " + restart + " noinit");
-    Archive            shared;
-    std::ostringstream bytes;
-    if (root)
-      {
-        std::ifstream in(restart, std::ios::binary);
-        bytes << in.rdbuf();
-      }
-    require_on_all_ranks(mpi_communicator,
-                         !root || !bytes.str().empty(),
-                         "LAMMPS did not write its restart file <" + restart +
-                           "> (see log.lammps).");
-    if (root)
-      {
-        const auto flatten = [](const auto &rows) {
-          std::vector<double> flat;
-          for (const auto &row : rows)
-            flat.insert(flat.end(), row.begin(), row.end());
-          return flat;
-        };
-        std::vector<double> snapshot_times;
-        std::string         snapshot_files;
-        for (const auto &[time, file] : snapshot_records)
-          {
-            snapshot_times.push_back(time);
-            snapshot_files += file + '\n';
-          }
-        shared.put(fingerprint(p))
-          .put(std::uint64_t(step))
-          .put(elapsed)
-          .put(wall_equilibration)
-          .put(wall_analysis)
-          .put(flatten(samples))
-          .put(std::vector<double>(bin_velocity.begin(), bin_velocity.end()))
-          .put(std::vector<double>(bin_count.begin(), bin_count.end()))
-          .put(flatten(cluster_rows))
-          .put(size_histogram)
-          .put(std::uint64_t(n_snapshots))
-          .put(snapshot_times)
-          .put(snapshot_files)
-          .put(magnetization_csv.str())
-          .put(bytes.str());
-      }
-    Checkpoint::write(mpi_communicator, writer.directory(), shared, Archive());
-    // The next segment starts from the restart file just written, exactly
-    // as a run resumed from it does: read_restart maps the atoms into the
-    // box (through the box coordinates of a tilted box, which changes the
-    // last bits) and orders them; from the same state with the same seeds
-    // the two runs are then one on the same number of ranks.
-    command("clear");
-    read_restart(restart);
-    begin_segment(step);
-    if (root)
-      {
-        std::filesystem::remove(restart);
-        out << "  restart written at step " << step
-            << " (t* = " << fixed(step * p.time_step, 3) << ") to "
-            << writer.directory() << "/checkpoint/" << std::endl;
-      }
-  }
-
-
-
-  bool
-  ParticleStudy::Implementation::load_checkpoint()
-  {
-    Archive shared;
-    if (!read_particle_checkpoint(p, writer.directory(), shared))
-      return false;
-    const std::string folder = writer.directory() + "/checkpoint";
-    const std::string corrupt =
-      "The checkpoint in <" + folder +
-      "> is incomplete or from another version of ferroslosh; remove the "
-      "folder, or set <Checkpoint/Resume> = false, to start afresh.";
-    step                 = shared.get_integer();
-    wall_before          = shared.get_double();
-    wall_equilibration   = shared.get_double();
-    wall_analysis        = shared.get_double();
-    const auto unflatten = [&corrupt](const std::vector<double> &flat,
-                                      auto                      &rows) {
-      using Row = typename std::decay_t<decltype(rows)>::value_type;
-      const std::size_t width = std::tuple_size<Row>::value;
-      AssertThrow(flat.size() % width == 0, ExcMessage(corrupt));
-      rows.resize(flat.size() / width);
-      for (std::size_t r = 0; r < rows.size(); ++r)
-        std::copy_n(flat.begin() + r * width, width, rows[r].begin());
-    };
-    unflatten(shared.get_vector(), samples);
-    const std::vector<double> velocity = shared.get_vector(),
-                              count    = shared.get_vector();
-    AssertThrow(velocity.size() == n_bins && count.size() == n_bins,
-                ExcMessage(corrupt));
-    std::copy(velocity.begin(), velocity.end(), bin_velocity.begin());
-    std::copy(count.begin(), count.end(), bin_count.begin());
-    unflatten(shared.get_vector(), cluster_rows);
-    size_histogram                  = shared.get_vector();
-    n_snapshots                     = shared.get_integer();
-    const std::vector<double> times = shared.get_vector();
-    std::vector<std::string>  files;
-    std::istringstream        names(shared.get_string());
-    for (std::string name; std::getline(names, name);)
-      files.push_back(name);
-    AssertThrow(times.size() == files.size(), ExcMessage(corrupt));
-    snapshot_records.clear();
-    for (std::size_t i = 0; i < times.size(); ++i)
-      snapshot_records.emplace_back(times[i], files[i]);
-    magnetization_csv.str(shared.get_string());
-    magnetization_csv.seekp(0, std::ios_base::end);
-
-    // LAMMPS reads the restart file from its first rank.
-    const std::string restart = writer.directory() + "/lammps.restart.resume";
-    const std::string bytes   = shared.get_string();
-    bool              written = true;
-    if (root)
-      {
-        std::ofstream f(restart, std::ios::binary);
-        f.write(bytes.data(), bytes.size());
-        written = static_cast<bool>(f);
-      }
-    require_on_all_ranks(mpi_communicator,
-                         written,
-                         "Could not write <" + restart + ">.");
-    read_restart(restart);
-    if (root)
-      {
-        std::filesystem::remove(restart);
-        out << "Resumed from the restart of step " << step
-            << " (t* = " << fixed(step * p.time_step, 3) << ", "
-            << samples.size() << " samples) in " << folder << "/" << std::endl;
-      }
-    return true;
-  }
-
-
-
-  void
-  ParticleStudy::Implementation::read_restart(const std::string &file)
-  {
-    // Into an empty LAMMPS (a new process, or after `clear`): the box and
-    // the atoms; then the interactions, and the fixes of the next segment.
-    command("atom_modify map array");
-    // `remap`: the restart was written without wrapping the atoms that
-    // left the box since the last reneighbouring (write_restart noinit).
-    command("read_restart " + file + " remap");
-    MPI_Barrier(mpi_communicator);
-    fixes_defined = false;
-    set_up_interactions();
-  }
-
-
-
-  void
   ParticleStudy::Implementation::run_steps(const unsigned int n_steps)
   {
     // One run from the segment's first step (0, or the step of its
@@ -933,269 +581,6 @@ namespace ferroslosh
 
 
 
-  ParticleStudy::Result
-  ParticleStudy::Implementation::report()
-  {
-    // Block means of every observable over the sampling phase.
-    const unsigned int               n_samples  = samples.size();
-    const unsigned int               block_size = n_samples / p.n_blocks;
-    std::vector<std::vector<double>> blocks(n_observables + 3);
-    for (unsigned int b = 0; b < p.n_blocks; ++b)
-      {
-        std::array<double, n_observables> mean = {};
-        for (unsigned int k = b * block_size; k < (b + 1) * block_size; ++k)
-          for (unsigned int o = 0; o < n_observables; ++o)
-            mean[o] += samples[k][o] / block_size;
-        for (unsigned int o = 0; o < n_observables; ++o)
-          blocks[o].push_back(mean[o]);
-        blocks[n_observables].push_back(mean[0] * direction[0] +
-                                        mean[1] * direction[1]);
-        blocks[n_observables + 1].push_back(mean[0] * direction[1] -
-                                            mean[1] * direction[0]);
-        blocks[n_observables + 2].push_back(
-          std::sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]));
-      }
-    std::vector<Estimate> e;
-    for (const auto &b : blocks)
-      e.push_back(block_estimate(b));
-    const Estimate &mx = e[0], &my = e[1], &mz = e[2], &spin = e[3],
-                   &slope = e[4], &t_trans = e[5], &t_rot = e[6],
-                   &m_theta = e[7], &m_perp = e[8], &m_abs = e[9];
-
-    // Theory for the same system: ideal dipoles (Langevin) and MMF2.
-    using namespace MagnetizationTheory;
-    const std::vector<Species> species = {{p.n_small / volume, p.dipole(0)},
-                                          {p.n_large / volume, p.dipole(1)}};
-    const double               m_sat   = saturation_magnetization(species);
-    const double               langevin_law =
-      langevin_magnetization(species, p.field_strength, p.temperature) / m_sat;
-    const double mmf2 =
-      mmf2_magnetization(species, p.field_strength, p.temperature) / m_sat;
-    const bool ideal   = p.dipolar_solver == "none";
-    const bool sheared = p.shear_rate > 0;
-
-    // Clusters: C_avg (4.15) over the analyses, blocked like M.
-    std::vector<double> c_avg;
-    for (const auto &row : cluster_rows)
-      c_avg.push_back(row[2]);
-    std::vector<double> c_blocks;
-    if (c_avg.size() >= 2 * p.n_blocks)
-      {
-        const unsigned int cb = c_avg.size() / p.n_blocks;
-        for (unsigned int b = 0; b < p.n_blocks; ++b)
-          {
-            double m = 0;
-            for (unsigned int k = b * cb; k < (b + 1) * cb; ++k)
-              m += c_avg[k] / cb;
-            c_blocks.push_back(m);
-          }
-      }
-    else
-      c_blocks = c_avg;
-    const Estimate cluster_size = block_estimate(c_blocks);
-    double         bonds        = 0;
-    for (const auto &row : cluster_rows)
-      bonds += row[3] / cluster_rows.size();
-
-    if (root)
-      {
-        const double t_block = block_size * p.sample_interval * p.time_step;
-        out << "Sampled " << n_samples
-            << " states over t* = " << fixed(p.sampling_steps * p.time_step, 2)
-            << " in " << p.n_blocks << " blocks of t* = " << fixed(t_block, 2)
-            << " (errors: standard errors of the block means)" << std::endl
-            << "Magnetization over M_sat = " << fixed(m_sat, 6)
-            << " (M* = M/M_sat x M_sat*):" << std::endl
-            << "  M_x = " << with_error(mx) << ", M_y = " << with_error(my)
-            << ", M_z = " << with_error(mz) << std::endl
-            << "  M_theta = " << with_error(m_theta)
-            << ", M_(theta-pi/2) = " << with_error(m_perp)
-            << ", |M| = " << with_error(m_abs) << std::endl
-            << "  Langevin law (ideal dipoles) " << fixed(langevin_law)
-            << ", MMF2 " << fixed(mmf2) << std::endl;
-        const auto verdict = [&](const std::string &what,
-                                 const Estimate    &measured,
-                                 const double       expected) {
-          const double deviation = (measured.mean - expected) /
-                                   std::max(measured.standard_error, 1e-300);
-          out << "  " << what << ": expected " << fixed(expected)
-              << ", measured " << with_error(measured) << ", "
-              << fixed(deviation, 1) << " standard errors: "
-              << (std::abs(deviation) <= 3 ? "within" : "NOT within")
-              << " 3 standard errors" << std::endl;
-        };
-        if (ideal && !sheared)
-          verdict("M_theta against the Langevin law L(alpha)",
-                  m_theta,
-                  langevin_law);
-        if (!ideal && !sheared)
-          out << "  M_theta against MMF2: "
-              << fixed(100. * (m_theta.mean - mmf2) / mmf2, 2) << " % ("
-              << (std::abs(m_theta.mean - mmf2) <= 0.03 * mmf2 ? "within" :
-                                                                 "NOT within")
-              << " 3%)" << std::endl;
-        if (ideal && sheared && p.n_large == 0)
-          {
-            // A sheared paramagnet in linear response: dM/dt = Omega x M -
-            // (M - chi H)/tau with tau = Gamma_R/(2T) (rotational diffusion),
-            // chi H = alpha/3 M_sat; steady state with w = Omega_z tau.
-            const double w =
-              -0.5 * p.shear_rate * p.rotational(0) / (2. * p.temperature);
-            const double m0  = p.langevin_parameter / 3.;
-            const double det = 1. + w * w;
-            out << "  Linear response of ideal dipoles in shear (Omega_z tau "
-                << "= " << fixed(w) << ", alpha/3 = " << fixed(m0)
-                << "):" << std::endl;
-            verdict("M_x", mx, m0 * (direction[0] - w * direction[1]) / det);
-            verdict("M_y", my, m0 * (direction[1] + w * direction[0]) / det);
-          }
-        out << "Spin <omega_z> = " << with_error(spin)
-            << " (flow vorticity Omega_z = -gamma/2 = "
-            << fixed(-0.5 * p.shear_rate) << ")" << std::endl;
-        if (ideal && p.n_large == 0)
-          {
-            // Steady state of free dipoles: Gamma_R <omega - Omega> is the
-            // mean field torque m x H = alpha T (M x h)/M_sat along z.
-            const double field_torque =
-              p.langevin_parameter * p.temperature *
-              (mx.mean * direction[1] - my.mean * direction[0]);
-            verdict("<omega_z> against Omega_z + <m x H>_z / Gamma_R",
-                    spin,
-                    -0.5 * p.shear_rate + field_torque / p.rotational(0));
-          }
-        out << "Streaming profile d<v_x>/dy = " << with_error(slope)
-            << " (gamma = " << fixed(p.shear_rate) << ")" << std::endl;
-        if (sheared)
-          verdict("d<v_x>/dy against gamma", slope, p.shear_rate);
-        out << "Temperatures: translational (peculiar) " << with_error(t_trans)
-            << ", rotational (relative to Omega) " << with_error(t_rot)
-            << " (T* = " << fixed(p.temperature) << ")" << std::endl
-            << "Clusters (" << cluster_rows.size()
-            << " analyses): C_avg = " << with_error(cluster_size)
-            << ", bonds per particle " << fixed(bonds / p.n_particles)
-            << std::endl;
-        if (output.print_timing)
-          out << "Wall time: equilibration " << fixed(wall_equilibration, 1)
-              << " s, sampling " << fixed(wall_sampling, 1)
-              << " s (cluster analysis " << fixed(wall_analysis, 1) << " s); "
-              << fixed(1e3 * (wall_equilibration + wall_sampling) /
-                         std::max<uint64_t>(total_steps, 1),
-                       3)
-              << " ms per step" << std::endl;
-      }
-
-    // Files.
-    writer.write_text_file("magnetization.csv", magnetization_csv.str());
-    std::ostringstream c;
-    c << "# cluster analysis (energy criterion of Sec. 4.1) every <Cluster "
-         "interval> steps\nstep,t,n_clusters,C_avg,bonds\n"
-      << std::fixed << std::setprecision(6);
-    for (const auto &row : cluster_rows)
-      c << uint64_t(row[0]) << ',' << row[0] * p.time_step << ','
-        << uint64_t(row[1]) << ',' << row[2] << ',' << uint64_t(row[3]) << '\n';
-    writer.write_text_file("clusters.csv", c.str());
-    std::ostringstream d;
-    d << "# size distribution averaged over the analyses: clusters of size "
-         "s per analysis, and the fraction of particles in them\n"
-         "size,clusters,particle_fraction\n"
-      << std::fixed << std::setprecision(6);
-    for (unsigned int k = 0; k < size_histogram.size(); ++k)
-      d << k + 1 << ',' << size_histogram[k] / cluster_rows.size() << ','
-        << (k + 1) * size_histogram[k] / cluster_rows.size() / p.n_particles
-        << '\n';
-    writer.write_text_file("cluster_sizes.csv", d.str());
-    std::ostringstream v;
-    v << "# streaming velocity profile: y* (bin centre from the box bottom), "
-         "<v_x>, gamma y\ny,vx,gamma_y\n"
-      << std::fixed << std::setprecision(6);
-    const double ly = box().lengths[1];
-    for (unsigned int k = 0; k < n_bins; ++k)
-      {
-        const double y = (k + 0.5) * ly / n_bins;
-        v << y << ','
-          << (bin_count[k] > 0 ? bin_velocity[k] / bin_count[k] : 0.) << ','
-          << p.shear_rate * y << '\n';
-      }
-    writer.write_text_file("velocity_profile.csv", v.str());
-
-    const auto json = [](const Estimate &x) {
-      return JsonObject()
-        .set("mean", x.mean)
-        .set("standard_error", x.standard_error);
-    };
-    JsonObject system;
-    system.set("n_particles", p.n_particles)
-      .set("n_small", p.n_small)
-      .set("n_large", p.n_large)
-      .set("box_length", p.box_length)
-      .set("volume_fraction", p.volume_fraction)
-      .set("large_volume_fraction_actual",
-           p.n_large * std::pow(p.size_ratio, 3) * pi / 6. / volume)
-      .set("lambda_s", p.dipolar_coupling)
-      .set("lambda_l", p.dipolar_coupling * std::pow(p.size_ratio, 3))
-      .set("alpha", p.langevin_parameter)
-      .set("field_strength_H", p.field_strength)
-      .set("field_angle_deg", p.field_angle)
-      .set("shear_rate", p.shear_rate)
-      .set("dipolar_solver", p.dipolar_solver)
-      .set("time_step", p.time_step)
-      .set("equilibration_steps", p.equilibration_steps)
-      .set("sampling_steps", p.sampling_steps);
-    JsonObject magnetization;
-    magnetization.set("M_sat_reduced", m_sat)
-      .set("Mx", json(mx))
-      .set("My", json(my))
-      .set("Mz", json(mz))
-      .set("M_theta", json(m_theta))
-      .set("M_theta_minus_pi_half", json(m_perp))
-      .set("M_magnitude", json(m_abs))
-      .set("langevin_law", langevin_law)
-      .set("mmf2", mmf2);
-    JsonObject summary;
-    summary.set("scene", scene_name)
-      .set("physics", "particles")
-      .set("mpi_ranks", Utilities::MPI::n_mpi_processes(mpi_communicator))
-      .set("system", system)
-      .set("magnetization_over_M_sat", magnetization)
-      .set("spin_omega_z", json(spin))
-      .set("velocity_slope", json(slope))
-      .set("temperature_translational", json(t_trans))
-      .set("temperature_rotational", json(t_rot))
-      .set("cluster_average_size", json(cluster_size))
-      .set("cluster_analyses", static_cast<unsigned int>(cluster_rows.size()))
-      .set("wall_time_s",
-           JsonObject()
-             .set("equilibration", wall_equilibration)
-             .set("sampling", wall_sampling)
-             .set("cluster_analysis", wall_analysis))
-      .set("ms_per_step",
-           1e3 * (wall_equilibration + wall_sampling) /
-             std::max<uint64_t>(total_steps, 1));
-    writer.write_text_file("summary.json", summary.str() + "\n");
-    if (root)
-      out << "Wrote " << writer.directory()
-          << "/{magnetization,clusters,cluster_sizes,velocity_profile}.csv, "
-             "summary.json"
-          << (output.write_graphics ? ", particles.pvd" : "") << std::endl;
-
-    Result result;
-    result.m_x                     = mx;
-    result.m_y                     = my;
-    result.m_theta                 = m_theta;
-    result.m_perpendicular         = m_perp;
-    result.m_magnitude             = m_abs;
-    result.spin                    = spin;
-    result.cluster_size            = cluster_size;
-    result.langevin_law            = langevin_law;
-    result.mmf2                    = mmf2;
-    result.wall_time_before_resume = wall_before;
-    result.ms_per_step = 1e3 * (wall_equilibration + wall_sampling) /
-                         std::max<uint64_t>(total_steps, 1);
-    return result;
-  }
-
-
-
   ParticleStudy::ParticleStudy(const MPI_Comm            mpi_communicator,
                                const ParticleParameters &parameters,
                                const std::string        &scene_name,
@@ -1212,16 +597,6 @@ namespace ferroslosh
 
 
   ParticleStudy::~ParticleStudy() = default;
-
-
-
-  void
-  ParticleStudy::check_checkpoint(const ParticleParameters &p,
-                                  const std::string        &directory)
-  {
-    Archive shared;
-    read_particle_checkpoint(p, directory, shared);
-  }
 
 
 

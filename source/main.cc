@@ -34,28 +34,28 @@ namespace
 
 
 
-  // Runs a single scene and destroys it before an input error found during
-  // the run (a checkpoint of another scene, say) leaves main(): a deal.II
+  // Runs a single scene and destroys it before an error found during the
+  // run (a checkpoint of another scene, say) leaves this function: a deal.II
   // TimerOutput destroyed while an exception is in flight prints a warning
   // about skipped MPI synchronisation, which would precede the error text.
   template <int dim>
   void
   run_scene(const ferroslosh::HarvesterParameters &parameters)
   {
-    std::exception_ptr input_error;
+    std::exception_ptr error;
     {
       ferroslosh::CoupledHarvester<dim> harvester(MPI_COMM_WORLD, parameters);
       try
         {
           harvester.run();
         }
-      catch (const ferroslosh::InputError &)
+      catch (...)
         {
-          input_error = std::current_exception();
+          error = std::current_exception();
         }
     }
-    if (input_error)
-      std::rethrow_exception(input_error);
+    if (error)
+      std::rethrow_exception(error);
   }
 } // namespace
 
@@ -99,16 +99,30 @@ main(int argc, char *argv[])
           return 1;
         }
 
-      if (!Utilities::trim(parameters.flow.frequencies).empty() &&
-          parameters.scene.has("flow"))
+      // An input error found during the run (every rank finds it) ends
+      // the run here, within MPI's lifetime: returned, not thrown past
+      // `mpi`, whose destructor skips MPI_Finalize while an exception is
+      // in flight.
+      try
         {
-          if (FrequencySweep(MPI_COMM_WORLD, parameters).run() > 0)
-            return 1;
+          if (!Utilities::trim(parameters.flow.frequencies).empty() &&
+              parameters.scene.has("flow"))
+            {
+              if (FrequencySweep(MPI_COMM_WORLD, parameters).run() > 0)
+                return 1;
+            }
+          else if (parameters.scene.dimension == 2)
+            run_scene<2>(parameters);
+          else
+            run_scene<3>(parameters);
         }
-      else if (parameters.scene.dimension == 2)
-        run_scene<2>(parameters);
-      else
-        run_scene<3>(parameters);
+      catch (const InputError &e)
+        {
+          if (root)
+            std::cerr << "harvester: error in the input: " << e.what()
+                      << std::endl;
+          return 1;
+        }
     }
   catch (const ferroslosh::InputError &e)
     {

@@ -2,15 +2,18 @@
 """EMF RMS of both windings over excitation cycles [N1, N2] from a run's
 flux_linkage.csv, as CoilEmf computes it (Eqs. 2.14-2.19), for any window:
 
-  window_rms.py [--settling T_S] [--resample DT] RUN_DIR FREQUENCY N1 N2
-                [RUN_DIR ...]
+  window_rms.py [--settling T_S] [--resample DT | --samples-per-cycle S]
+                RUN_DIR FREQUENCY N1 N2 [RUN_DIR ...]
 
 With <Excitation/Settling time> = T_S the cycles count from T_S. With
 --resample DT the linkage is first interpolated (linearly) onto the times
 start + k DT of the window, so the EMF is the central difference over DT
 instead of over each step: a low-pass that separates the slosh from the
 content that changes from one step to the next (doc/harvester.md, the
-vertical winding); "steps" then counts the DT intervals.
+vertical winding); "steps" then counts the DT intervals. With
+--samples-per-cycle S, DT = 1/(S FREQUENCY): the grid lands on the window's
+end, and the figures are the harvester's own resampled RMS
+(<Excitation/EMF samples per cycle>, summary.json) of the same window.
 
 The EMF of a step is the central difference of the linkage over it; a step
 cut by a window end counts with the part inside (the linkage taken linear
@@ -82,15 +85,21 @@ def resample(times, linkage, start, end, step):
 def main():
     args = sys.argv[1:]
     settling, resample_step = 0.0, 0.0
-    while args and args[0] in ("--settling", "--resample"):
+    samples_per_cycle = 0
+    while args and args[0] in ("--settling", "--resample",
+                               "--samples-per-cycle"):
         if len(args) < 2:
             sys.exit(__doc__)
         if args[0] == "--settling":
             settling = float(args[1])
-        else:
+        elif args[0] == "--resample":
             resample_step = float(args[1])
             if not resample_step > 0:
                 sys.exit("window_rms.py: need --resample DT > 0")
+        else:
+            samples_per_cycle = int(args[1])
+            if samples_per_cycle < 3:
+                sys.exit("window_rms.py: need --samples-per-cycle S >= 3")
         args = args[2:]
     if len(args) < 4:
         sys.exit(__doc__)
@@ -100,6 +109,8 @@ def main():
         sys.exit("window_rms.py: need FREQUENCY > 0, 0 <= N1 < N2 and "
                  "T_S >= 0")
     start, end = settling + first / frequency, settling + last / frequency
+    if samples_per_cycle > 0:
+        resample_step = 1 / (samples_per_cycle * frequency)
     for run in [args[0]] + args[4:]:
         times, linkage = read_linkage(os.path.join(run, "flux_linkage.csv"))
         samples = (resample(times, linkage, start, end, resample_step)

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -94,9 +95,20 @@ namespace ferroslosh
     Timer wall_clock;
     Point point;
     point.frequency = frequency;
+    // A failed point's harvester is destroyed before its error leaves:
+    // deal.II's TimerOutput would warn on stderr if destroyed during the
+    // unwinding.
+    std::exception_ptr failure;
     {
       CoupledHarvester<2> harvester(communicator, point_parameters, log);
-      harvester.run();
+      try
+        {
+          harvester.run();
+        }
+      catch (...)
+        {
+          failure = std::current_exception();
+        }
       const auto &summary      = harvester.get_run_summary();
       point.emf_rms_horizontal = summary.emf_rms[CoilEmf::horizontal];
       point.emf_rms_vertical   = summary.emf_rms[CoilEmf::vertical];
@@ -106,6 +118,8 @@ namespace ferroslosh
       // A resumed point's wall time includes its earlier segments.
       point.wall_time = summary.wall_time_before_resume;
     }
+    if (failure)
+      std::rethrow_exception(failure);
     point.wall_time += wall_clock.wall_time();
     if (point.stopped)
       return point;

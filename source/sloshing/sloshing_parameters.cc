@@ -260,7 +260,7 @@ namespace ferroslosh
       "interval: a low-pass that keeps the slosh and drops the linkage's "
       "changes from one step to the next, which the vertical winding's "
       "small EMF carries (doc/harvester.md). Written to summary.json and "
-      "the log; in [0, 100000], 0: not computed.");
+      "the log; 0 (not computed) or in [3, 100000].");
     prm.leave_subsection();
   }
 
@@ -309,10 +309,12 @@ namespace ferroslosh
     settling_time          = prm.get_double("Settling time");
     {
       const long samples = prm.get_integer("EMF samples per cycle");
-      if (samples < 0 || samples > 100000)
+      // Fewer than 3 samples per cycle do not resolve the excitation: with
+      // 2 the RMS of a sinusoid depends on its phase, with 1 it is 0.
+      if (samples < 0 || (samples > 0 && samples < 3) || samples > 100000)
         throw_out_of_range("Excitation/EMF samples per cycle",
                            std::to_string(samples),
-                           "[0, 100000]");
+                           "0 or [3, 100000]");
       emf_samples_per_cycle = samples;
     }
     prm.leave_subsection();

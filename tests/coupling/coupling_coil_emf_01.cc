@@ -11,7 +11,8 @@
 // per cycle (every second sample, all of one sign), gives the exact RMS of
 // steps h = 2 dt, L0 w sinc(w h / 2) / sqrt(2), while the per-step RMS
 // carries the alternation (2 eps / dt); the ramp resampled from uneven
-// steps gives its rate, at a resampled time between two steps as well.
+// steps gives its rate, at a resampled time between two steps as well, with
+// the records changing otherwise outside the window.
 
 #include <ferroslosh/coupling/coil_emf.h>
 
@@ -67,11 +68,16 @@ main()
           << std::endl
           << "RMS horizontal = " << 1e3 * rms[0] << " mV" << std::endl;
 
-  // Linear flux with uneven steps: EMF = -rate exactly, RMS = |rate|.
+  // Linear flux with uneven steps: EMF = -rate exactly, RMS = |rate|, over
+  // the window [0.1, 0.9]; outside it the flux changes at the rate 1, which
+  // neither RMS may pick up.
   CoilEmf      ramp(0.1, 0.9);
-  const double rate = 0.37;
+  const double rate    = 0.37;
+  const auto   outside = [](const double t) {
+    return t < 0.1 ? t - 0.1 : (t > 0.9 ? t - 0.9 : 0.);
+  };
   for (const double t : {0., 0.05, 0.1, 0.15, 0.3, 0.32, 0.6, 0.9, 0.95, 1.})
-    ramp.add(t, {{rate * t, -rate * t}});
+    ramp.add(t, {{rate * t + outside(t), -rate * t - (1 - rate) * outside(t)}});
   deallog << "linear flux, uneven steps: RMS " << ramp.rms()[0] << ", "
           << ramp.rms()[1] << " (exact " << rate << ")" << std::endl;
 
@@ -85,15 +91,20 @@ main()
           << std::endl;
 
   // The alternation is 1e-2 of the amplitude: its per-step EMF, 2 eps / dt,
-  // is 2e-2 L0 / dt = 0.25 L0 w, which the per-step RMS carries.
+  // is 2e-2 L0 / dt, about 0.13 L0 w, which the per-step RMS carries. The
+  // record runs over cycles 0-14 with three times the amplitude outside the
+  // window 3-12, so that a window misplaced by any part of an interval
+  // shows.
   CoilEmf      noisy(3 / f, 12 / f);
   const double eps = 1e-2 * L0;
-  for (unsigned int n = 0; n <= 12 * steps_per_cycle; ++n)
+  for (unsigned int n = 0; n <= 14 * steps_per_cycle; ++n)
     {
       const double jitter = (n % 2 == 0) ? eps : -eps;
+      const double amplitude =
+        (n < 3 * steps_per_cycle || n > 12 * steps_per_cycle) ? 3 * L0 : L0;
       noisy.add(n * dt,
-                {{L0 * std::sin(w * n * dt) + jitter,
-                  -2 * L0 * std::sin(w * n * dt) - jitter}});
+                {{amplitude * std::sin(w * n * dt) + jitter,
+                  -2 * amplitude * std::sin(w * n * dt) - jitter}});
     }
   const double h = 2 * dt;
   const double resampled_exact =

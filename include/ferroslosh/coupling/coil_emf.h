@@ -53,7 +53,8 @@ namespace ferroslosh
      * end, the EMF is the central difference over each interval h = window
      * / n_intervals. A low-pass at about 1/(2 h): the RMS of the slosh
      * without the linkage's changes from one step to the next (for a
-     * sinusoid of frequency f over whole cycles it is rms() of steps h,
+     * sinusoid of frequency f over whole cycles, sampled at least 3 times per
+     * cycle, it is rms() of steps h,
      * the exact RMS times sinc(pi f h)). NaN while the record does not
      * cover the window; n_intervals >= 1.
      */

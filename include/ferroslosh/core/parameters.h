@@ -202,8 +202,6 @@ namespace ferroslosh
   void
   read_parameter_file(ParameterHandler &prm, const std::string &filename);
 
-  /** A number as text with 12 significant digits (std::to_string rounds
-   * 1e-8 to "0.000000"). */
   /**
    * Require lower < value (`open`) or lower <= value, else throw the
    * InputError of throw_out_of_range() with the range "(lower, inf) unit".
@@ -230,6 +228,8 @@ namespace ferroslosh
     std::streambuf *saved;
   };
 
+  /** A number as text with 12 significant digits (std::to_string rounds
+   * 1e-8 to "0.000000"). */
   std::string
   number_to_string(const double value);
 

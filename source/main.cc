@@ -124,11 +124,6 @@ main(int argc, char *argv[])
           return 1;
         }
     }
-  catch (const ferroslosh::InputError &e)
-    {
-      std::cerr << "harvester: error in the input: " << e.what() << std::endl;
-      return 1;
-    }
   catch (std::exception &exc)
     {
       std::cerr << std::endl

@@ -10,6 +10,19 @@
 
 namespace ferroslosh
 {
+  namespace
+  {
+    /** The RMS of a record that does not cover its window. */
+    std::array<double, 2>
+    no_rms()
+    {
+      return {{std::numeric_limits<double>::quiet_NaN(),
+               std::numeric_limits<double>::quiet_NaN()}};
+    }
+  } // namespace
+
+
+
   CoilEmf::CoilEmf(const double rms_start, const double rms_end)
     : rms_start(rms_start)
     , rms_end(rms_end)
@@ -40,8 +53,7 @@ namespace ferroslosh
     // the steps: a relative slack of 1e-9 of the window.
     const double slack = 1e-9 * (rms_end - rms_start);
     if (times.empty() || times.back() < rms_end - slack)
-      return {{std::numeric_limits<double>::quiet_NaN(),
-               std::numeric_limits<double>::quiet_NaN()}};
+      return no_rms();
     std::array<double, 2> sum      = {{0, 0}};
     double                duration = 0;
     for (unsigned int n = 0; n + 1 < times.size(); ++n)
@@ -53,8 +65,7 @@ namespace ferroslosh
             sum[w] += std::pow(linkages[n + 1][w] - linkages[n][w], 2) / dt;
         }
     if (duration <= 0)
-      return {{std::numeric_limits<double>::quiet_NaN(),
-               std::numeric_limits<double>::quiet_NaN()}};
+      return no_rms();
     return {{std::sqrt(sum[0] / duration), std::sqrt(sum[1] / duration)}};
   }
 
@@ -69,8 +80,7 @@ namespace ferroslosh
     const double slack = 1e-9 * (rms_end - rms_start);
     if (times.size() < 2 || times.front() > rms_start + slack ||
         times.back() < rms_end - slack)
-      return {{std::numeric_limits<double>::quiet_NaN(),
-               std::numeric_limits<double>::quiet_NaN()}};
+      return no_rms();
     const double h = (rms_end - rms_start) / n_intervals;
     // The linkage at t, linear between the samples; `n` only moves
     // forward, as the resampled times increase.

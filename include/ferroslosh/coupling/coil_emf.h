@@ -52,11 +52,10 @@ namespace ferroslosh
      * n_intervals + 1 equally spaced times from the window's start to its
      * end, the EMF is the central difference over each interval h = window
      * / n_intervals. A low-pass at about 1/(2 h): the RMS of the slosh
-     * without the linkage's changes from one step to the next (for a
-     * sinusoid of frequency f over whole cycles, sampled at least 3 times per
-     * cycle, it is rms() of steps h,
-     * the exact RMS times sinc(pi f h)). NaN while the record does not
-     * cover the window; n_intervals >= 1.
+     * without the linkage's changes from one step to the next. For a
+     * sinusoid of frequency f over whole cycles, sampled at least 3 times
+     * per cycle, it is rms() of steps h: the exact RMS times sinc(pi f h).
+     * NaN while the record does not cover the window; n_intervals >= 1.
      */
     std::array<double, 2>
     rms_resampled(const unsigned int n_intervals) const;

@@ -72,7 +72,7 @@ namespace ferroslosh
 
 
   std::array<double, 2>
-  CoilEmf::rms_resampled(const unsigned int n_intervals) const
+  CoilEmf::rms_resampled(const std::uint64_t n_intervals) const
   {
     AssertThrow(n_intervals >= 1,
                 dealii::ExcMessage("CoilEmf: resampling needs at least one "
@@ -96,7 +96,7 @@ namespace ferroslosh
     };
     std::array<double, 2> sum      = {{0, 0}};
     std::array<double, 2> previous = linkage(rms_start);
-    for (unsigned int k = 1; k <= n_intervals; ++k)
+    for (std::uint64_t k = 1; k <= n_intervals; ++k)
       {
         const auto next =
           linkage(k == n_intervals ? rms_end : rms_start + k * h);

@@ -21,10 +21,12 @@ namespace ferroslosh
 {
   namespace
   {
-    /** Columns of point.csv and sweep.csv. */
-    const char *point_header = "frequency_Hz,emf_rms_horizontal_V,"
-                               "emf_rms_vertical_V,peak_elevation_m,steps,"
-                               "wall_time_s";
+    /** Columns of point.csv and sweep.csv; point.csv files written before
+     * 2026-12-23 end with wall_time_s. */
+    const char *point_header =
+      "frequency_Hz,emf_rms_horizontal_V,emf_rms_vertical_V,"
+      "peak_elevation_m,steps,wall_time_s,emf_rms_resampled_horizontal_V,"
+      "emf_rms_resampled_vertical_V";
   } // namespace
 
 
@@ -62,14 +64,21 @@ namespace ferroslosh
     std::vector<double> values;
     for (const auto &item : Utilities::split_string_list(line, ','))
       values.push_back(std::strtod(item.c_str(), nullptr));
-    if (values.size() != 6 || std::abs(values[0] - frequency) > 1e-9)
+    if ((values.size() != 6 && values.size() != 8) ||
+        std::abs(values[0] - frequency) > 1e-9)
       return false;
-    point = {values[0],
-             values[1],
-             values[2],
-             values[3],
-             static_cast<unsigned int>(values[4]),
-             values[5]};
+    point                    = Point();
+    point.frequency          = values[0];
+    point.emf_rms_horizontal = values[1];
+    point.emf_rms_vertical   = values[2];
+    point.peak_elevation     = values[3];
+    point.steps              = static_cast<unsigned int>(values[4]);
+    point.wall_time          = values[5];
+    if (values.size() == 8)
+      {
+        point.emf_rms_resampled_horizontal = values[6];
+        point.emf_rms_resampled_vertical   = values[7];
+      }
     return true;
   }
 
@@ -112,9 +121,13 @@ namespace ferroslosh
       const auto &summary      = harvester.get_run_summary();
       point.emf_rms_horizontal = summary.emf_rms[CoilEmf::horizontal];
       point.emf_rms_vertical   = summary.emf_rms[CoilEmf::vertical];
-      point.peak_elevation     = summary.peak_elevation;
-      point.steps              = summary.steps;
-      point.stopped            = summary.stopped;
+      point.emf_rms_resampled_horizontal =
+        summary.emf_rms_resampled[CoilEmf::horizontal];
+      point.emf_rms_resampled_vertical =
+        summary.emf_rms_resampled[CoilEmf::vertical];
+      point.peak_elevation = summary.peak_elevation;
+      point.steps          = summary.steps;
+      point.stopped        = summary.stopped;
       // A resumed point's wall time includes its earlier segments.
       point.wall_time = summary.wall_time_before_resume;
     }
@@ -130,7 +143,9 @@ namespace ferroslosh
         << std::scientific << std::setprecision(12) << point.frequency << ','
         << point.emf_rms_horizontal << ',' << point.emf_rms_vertical << ','
         << point.peak_elevation << ',' << point.steps << ',' << std::fixed
-        << std::setprecision(3) << point.wall_time << '\n';
+        << std::setprecision(3) << point.wall_time << ',' << std::scientific
+        << std::setprecision(12) << point.emf_rms_resampled_horizontal << ','
+        << point.emf_rms_resampled_vertical << '\n';
     OutputWriter(communicator, point_parameters.output.directory)
       .write_text_file("point.csv", csv.str());
     return point;
@@ -208,10 +223,11 @@ namespace ferroslosh
                          point_directory(parameters.output.directory,
                                          frequencies[i]))
               .write_text_file("failed.txt", std::string(e.what()) + "\n");
-            std::cerr << "harvester: the sweep point at " << frequencies[i]
-                      << " Hz failed (its failed.txt has the message); the "
-                         "sweep goes on."
-                      << std::endl;
+            if (Utilities::MPI::this_mpi_process(group_communicator) == 0)
+              std::cerr << "harvester: the sweep point at " << frequencies[i]
+                        << " Hz failed (its failed.txt has the message); the "
+                           "sweep goes on."
+                        << std::endl;
             continue;
           }
         if (points[i].stopped)
@@ -250,8 +266,11 @@ namespace ferroslosh
         for (const unsigned int i : pending)
           if (!read_point(frequencies[i], points[i]))
             {
-              const double nan = std::numeric_limits<double>::quiet_NaN();
-              points[i]        = {frequencies[i], nan, nan, nan, 0, nan};
+              const double nan    = std::numeric_limits<double>::quiet_NaN();
+              points[i]           = Point();
+              points[i].frequency = frequencies[i];
+              points[i].emf_rms_horizontal = points[i].emf_rms_vertical = nan;
+              points[i].peak_elevation = points[i].wall_time = nan;
             }
         write_sweep(points, pending.size());
       }
@@ -270,21 +289,27 @@ namespace ferroslosh
     csv << "# frequency sweep <" << parameters.scene.name
         << ">: EMF RMS of both windings over cycles "
         << parameters.flow.rms_cycles
-        << " (V), peak free-surface elevation (m), steps, wall time (s)\n"
+        << " (V), peak free-surface elevation (m), steps, wall time (s), EMF "
+        << "RMS of both windings from the linkage resampled "
+        << parameters.flow.emf_samples_per_cycle
+        << " times per cycle (V; NaN when 0)\n"
         << point_header << '\n';
     for (const auto &p : points)
       csv << std::scientific << std::setprecision(10) << p.frequency << ','
           << p.emf_rms_horizontal << ',' << p.emf_rms_vertical << ','
           << p.peak_elevation << ',' << p.steps << ',' << std::fixed
-          << std::setprecision(3) << p.wall_time << '\n';
+          << std::setprecision(3) << p.wall_time << ',' << std::scientific
+          << std::setprecision(10) << p.emf_rms_resampled_horizontal << ','
+          << p.emf_rms_resampled_vertical << '\n';
     writer.write_text_file("sweep.csv", csv.str());
     for (const auto &p : points)
       std::cout << "  f = " << std::fixed << std::setprecision(4) << p.frequency
                 << " Hz: EMF RMS horizontal " << std::scientific
                 << std::setprecision(4) << p.emf_rms_horizontal
-                << " V, vertical " << p.emf_rms_vertical
-                << " V, peak elevation " << p.peak_elevation << " m"
-                << std::endl;
+                << " V, vertical " << p.emf_rms_vertical << " V (resampled "
+                << p.emf_rms_resampled_horizontal << " / "
+                << p.emf_rms_resampled_vertical << " V), peak elevation "
+                << p.peak_elevation << " m" << std::endl;
 
     // The resonance of each winding: the frequency of its largest EMF.
     JsonObject summary;
@@ -294,30 +319,48 @@ namespace ferroslosh
       .set("points_computed_this_run", n_computed)
       .set("points_reused",
            static_cast<unsigned int>(points.size()) - n_computed);
-    const char *names[2] = {"horizontal", "vertical"};
+    // The point of the largest finite value of a column (failed points are
+    // NaN); the first point if none is finite.
+    const auto largest = [&](double Point::*column) -> const Point & {
+      unsigned int best = 0;
+      for (unsigned int i = 1; i < points.size(); ++i)
+        if (std::isfinite(points[i].*column) &&
+            (!std::isfinite(points[best].*column) ||
+             points[i].*column > points[best].*column))
+          best = i;
+      return points[best];
+    };
+    const char *names[2]              = {"horizontal", "vertical"};
+    double Point::*const per_step[2]  = {&Point::emf_rms_horizontal,
+                                         &Point::emf_rms_vertical};
+    double Point::*const resampled[2] = {&Point::emf_rms_resampled_horizontal,
+                                         &Point::emf_rms_resampled_vertical};
+    const unsigned int   samples      = parameters.flow.emf_samples_per_cycle;
+    if (samples > 0)
+      summary.set("emf_samples_per_cycle", samples);
     std::cout << "Sweep:";
     for (unsigned int w = 0; w < 2; ++w)
       {
-        // The largest finite EMF (failed points are NaN).
-        const auto emf_of = [&](const unsigned int i) {
-          return w == 0 ? points[i].emf_rms_horizontal :
-                          points[i].emf_rms_vertical;
-        };
-        unsigned int best = 0;
-        for (unsigned int i = 1; i < points.size(); ++i)
-          if (std::isfinite(emf_of(i)) &&
-              (!std::isfinite(emf_of(best)) || emf_of(i) > emf_of(best)))
-            best = i;
-        const double emf = w == 0 ? points[best].emf_rms_horizontal :
-                                    points[best].emf_rms_vertical;
+        const Point &best = largest(per_step[w]);
         summary
           .set(std::string("resonance_frequency_") + names[w] + "_Hz",
-               points[best].frequency)
-          .set(std::string("max_emf_rms_") + names[w] + "_V", emf);
+               best.frequency)
+          .set(std::string("max_emf_rms_") + names[w] + "_V",
+               best.*per_step[w]);
+        if (samples > 0)
+          {
+            const Point &best_resampled = largest(resampled[w]);
+            summary
+              .set(std::string("resonance_frequency_resampled_") + names[w] +
+                     "_Hz",
+                   best_resampled.frequency)
+              .set(std::string("max_emf_rms_resampled_") + names[w] + "_V",
+                   best_resampled.*resampled[w]);
+          }
         std::cout << (w == 0 ? " " : ", ") << names[w] << " winding peaks at "
-                  << std::fixed << std::setprecision(4)
-                  << points[best].frequency << " Hz (" << std::scientific
-                  << std::setprecision(4) << emf << " V)";
+                  << std::fixed << std::setprecision(4) << best.frequency
+                  << " Hz (" << std::scientific << std::setprecision(4)
+                  << best.*per_step[w] << " V)";
       }
     std::cout << std::endl;
     writer.write_text_file("summary.json", summary.str() + "\n");

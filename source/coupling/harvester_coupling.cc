@@ -8,6 +8,7 @@
 #include <ferroslosh/magnetic/magnetic_problem.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <iomanip>
 #include <sstream>
 
@@ -241,8 +242,10 @@ namespace ferroslosh
     std::array<double, 2> resampled{};
     if (samples > 0)
       {
-        resampled =
-          coil_emf->rms_resampled(samples * (window.second - window.first));
+        // 64 bits: up to 1e5 samples per cycle times any number of cycles.
+        resampled = coil_emf->rms_resampled(std::uint64_t(samples) *
+                                            (window.second - window.first));
+        run_summary.emf_rms_resampled = resampled;
         pcout << std::scientific << std::setprecision(6)
               << "emf_rms_resampled_horizontal = "
               << resampled[CoilEmf::horizontal]

@@ -2,6 +2,7 @@
 #define ferroslosh_coupling_coil_emf_h
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -58,7 +59,7 @@ namespace ferroslosh
      * NaN while the record does not cover the window; n_intervals >= 1.
      */
     std::array<double, 2>
-    rms_resampled(const unsigned int n_intervals) const;
+    rms_resampled(const std::uint64_t n_intervals) const;
 
     /** The largest |EMF| (V) of each winding over the whole record. */
     std::array<double, 2>

@@ -63,6 +63,11 @@ namespace ferroslosh
       std::array<double, 2> emf_rms = {
         {std::numeric_limits<double>::quiet_NaN(),
          std::numeric_limits<double>::quiet_NaN()}};
+      /** The same from the linkage resampled <Excitation/EMF samples per
+       * cycle> times per cycle (NaN when that is 0, or without magnetics). */
+      std::array<double, 2> emf_rms_resampled = {
+        {std::numeric_limits<double>::quiet_NaN(),
+         std::numeric_limits<double>::quiet_NaN()}};
       /** Largest |column height - mean level| over the run (m). */
       double       peak_elevation = 0;
       unsigned int steps          = 0;

@@ -5,6 +5,7 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,13 @@ namespace ferroslosh
       double       peak_elevation     = 0;
       unsigned int steps              = 0;
       double       wall_time          = 0;
+      /** EMF RMS (V) from the linkage resampled <Excitation/EMF samples
+       * per cycle> times per cycle (NaN when that is 0, and in a point.csv
+       * written before 2026-12-23). */
+      double emf_rms_resampled_horizontal =
+        std::numeric_limits<double>::quiet_NaN();
+      double emf_rms_resampled_vertical =
+        std::numeric_limits<double>::quiet_NaN();
       /** Stopped after a checkpoint (Checkpoint/Stop after step): not
        * done, no point.csv. */
       bool stopped = false;

@@ -256,8 +256,15 @@ namespace ferroslosh
         TimerOutput::Scope scope(timer, "flow: setup");
         sloshing->setup_dofs();
       }
-      pcout << "Flow: Q1-Q1 SUPG/PSPG/LSIC, " << sloshing->n_dofs()
-            << " DoFs; interface: " << ip.normal << " normals"
+      // The linear solver only where it is not the default: the solves
+      // are converged either way.
+      const std::string solver = parameters.flow.linear_solver == "gmres" ?
+                                   std::string() :
+                                   ", " + parameters.flow.linear_solver +
+                                     " solves (" +
+                                     parameters.flow.direct_solver + ")";
+      pcout << "Flow: Q1-Q1 SUPG/PSPG/LSIC, " << sloshing->n_dofs() << " DoFs"
+            << solver << "; interface: " << ip.normal << " normals"
             << (capillarity ? ", surface tension with " + ip.curvature :
                               std::string())
             << std::endl

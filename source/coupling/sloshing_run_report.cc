@@ -95,6 +95,7 @@ namespace ferroslosh
       // Iteration counts depend on round-off: reported with the timing.
       if (parameters.output.print_timing)
         pcout << "Linear solver (" << parameters.flow.linear_solver
+              << "; direct: " << parameters.flow.direct_solver
               << "): " << solver.solves << " solves, " << solver.factorizations
               << " factorisations, " << std::fixed << std::setprecision(1)
               << (solver.solves > 0 ?
@@ -109,6 +110,7 @@ namespace ferroslosh
               << " s)" << std::defaultfloat << std::endl;
       JsonObject json;
       json.set("linear_solver", parameters.flow.linear_solver)
+        .set("direct_solver", parameters.flow.direct_solver)
         .set("solves", solver.solves)
         .set("factorizations", solver.factorizations)
         .set("direct_fallbacks", solver.fallbacks)

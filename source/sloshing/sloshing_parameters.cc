@@ -86,10 +86,21 @@ namespace ferroslosh
                       defaults.linear_solver,
                       Patterns::Selection("lagged direct|direct|gmres"),
                       "Solver of each Newton correction: lagged direct "
-                      "(GMRES preconditioned by the KLU factorisation of an "
-                      "earlier Jacobian, refactorised when GMRES needs more "
-                      "than 8 iterations), direct (Trilinos Amesos KLU every "
-                      "correction) or gmres (ILU(2)-preconditioned).");
+                      "(GMRES preconditioned by the direct factorisation of "
+                      "an earlier Jacobian, refactorised when GMRES needs "
+                      "more than 8 iterations), direct (a factorisation "
+                      "every correction) or gmres (ILU(2)-preconditioned, "
+                      "a direct solve where it fails).");
+    prm.declare_entry(
+      "Direct solver",
+      defaults.direct_solver,
+      Patterns::Selection("klu|mumps"),
+      "Sparse direct solver of <Linear solver> = direct and lagged direct "
+      "and of gmres's fallback: klu (Trilinos Amesos KLU; under MPI the "
+      "matrix is gathered on one rank) or mumps (Amesos MUMPS, distributed "
+      "over the ranks; it pays off only with an optimised BLAS such as "
+      "Debian's libopenblas0-serial, doc/sloshing.md). Both analyse the "
+      "sparsity pattern once and refactorise only the values.");
     prm.declare_entry(
       "Boundary conditions",
       defaults.boundary_conditions,
@@ -288,6 +299,7 @@ namespace ferroslosh
       maximum_nonlinear_iterations = maximum;
     }
     linear_solver               = prm.get("Linear solver");
+    direct_solver               = prm.get("Direct solver");
     boundary_conditions         = prm.get("Boundary conditions");
     body_acceleration           = prm.get("Body acceleration");
     gravity                     = prm.get_double("Gravity");

@@ -20,6 +20,9 @@
 
 #include <deal.II/numerics/vector_tools.h>
 
+#include <Amesos.h>
+#include <Amesos_BaseSolver.h>
+#include <Epetra_LinearProblem.h>
 #include <Ifpack_Preconditioner.h>
 #include <cmath>
 #include <limits>
@@ -365,11 +368,14 @@ namespace ferroslosh
   template <int dim>
   struct SloshingProblem<dim>::Factorization
   {
-    // Amesos KLU. (UMFPACK on a serial copy was tried: with Debian's
-    // reference BLAS it factorises 7x slower than KLU at 24 000 DoFs.)
-    Factorization()
-      : control(1, 0, false, false)
-      , solver(control)
+    /** @p package: "klu" or "mumps" (<Flow/Direct solver>). UMFPACK on a
+     * serial copy was tried too: with Debian's reference BLAS it factorises
+     * 7x slower than KLU at 24 000 DoFs. deal.II's SolverDirect is not
+     * used: it analyses the pattern anew at every factorisation, and with
+     * Amesos_Mumps (Debian's Trilinos 13.2) it crashes in its first
+     * initialize(). */
+    explicit Factorization(const std::string &package)
+      : package(package == "mumps" ? "Amesos_Mumps" : "Amesos_Klu")
     {
     }
 
@@ -377,10 +383,11 @@ namespace ferroslosh
     unsigned int last_iterations = 0;
     bool         valid           = false;
     /** A copy of the factorised Jacobian (the system matrix is
-     * reassembled in place). */
-    TrilinosWrappers::SparseMatrix matrix;
-    SolverControl                  control;
-    TrilinosWrappers::SolverDirect solver;
+     * reassembled in place): the operator of the Amesos solver. */
+    TrilinosWrappers::SparseMatrix        matrix;
+    std::string                           package;
+    std::unique_ptr<Epetra_LinearProblem> problem;
+    std::unique_ptr<Amesos_BaseSolver>    direct;
     /** The ILU(2) of the gmres solver. Its fill pattern depends only on
      * the sparsity pattern, which never changes: it is built once and
      * only the numerical factorisation is redone for each correction. */
@@ -406,12 +413,36 @@ namespace ferroslosh
                              "failed."));
     }
 
+    /** Factorise the values of @p jacobian; the first call also analyses
+     * its sparsity pattern, which the later ones share. */
     void
     factorize(const TrilinosWrappers::SparseMatrix &jacobian)
     {
-      valid = true;
       matrix.copy_from(jacobian);
-      solver.initialize(matrix);
+      if (!direct)
+        {
+          problem = std::make_unique<Epetra_LinearProblem>();
+          problem->SetOperator(
+            const_cast<Epetra_CrsMatrix *>(&matrix.trilinos_matrix()));
+          Amesos factory;
+          direct.reset(factory.Create(package.c_str(), *problem));
+          AssertThrow(direct != nullptr,
+                      ExcMessage("This Trilinos has no " + package + "."));
+          AssertThrow(direct->SymbolicFactorization() == 0,
+                      ExcMessage(package + ": the symbolic factorisation "
+                                           "of the flow Jacobian failed."));
+        }
+      // copy_from() of the same pattern copies the values in place.
+      AssertThrow(problem->GetMatrix() == &matrix.trilinos_matrix(),
+                  ExcInternalError());
+      valid           = false;
+      const int error = direct->NumericFactorization();
+      AssertThrow(error == 0,
+                  ExcMessage(package +
+                             ": the factorisation of the flow "
+                             "Jacobian failed (error " +
+                             std::to_string(error) + ")."));
+      valid = true;
     }
 
     /** dst = A^-1 src with the factors (also the preconditioner of the
@@ -420,7 +451,10 @@ namespace ferroslosh
     vmult(TrilinosWrappers::MPI::Vector       &dst,
           const TrilinosWrappers::MPI::Vector &src) const
     {
-      const_cast<TrilinosWrappers::SolverDirect &>(solver).solve(dst, src);
+      problem->SetLHS(&dst.trilinos_vector());
+      problem->SetRHS(const_cast<Epetra_MultiVector *>(&src.trilinos_vector()));
+      AssertThrow(direct->Solve() == 0,
+                  ExcMessage(package + ": the direct solve failed."));
     }
   };
 
@@ -463,7 +497,7 @@ namespace ferroslosh
     ++statistics.solves;
 
     if (!factorization)
-      factorization = std::make_unique<Factorization>();
+      factorization = std::make_unique<Factorization>(parameters.direct_solver);
     if (parameters.linear_solver == "direct")
       {
         factorization->factorize(system_matrix);

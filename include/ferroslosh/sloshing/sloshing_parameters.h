@@ -33,9 +33,13 @@ namespace ferroslosh
      * `nonlinear_iterations`. */
     double       nonlinear_tolerance          = 0;
     unsigned int maximum_nonlinear_iterations = 8;
-    /** lagged direct (GMRES with an earlier step's KLU factorisation),
-     * direct (Amesos KLU) or gmres (ILU(2) preconditioned). */
+    /** lagged direct (GMRES with an earlier step's factorisation), direct
+     * (a factorisation every correction) or gmres (ILU(2) preconditioned). */
     std::string linear_solver = "gmres";
+    /** The sparse direct solver of direct, lagged direct and gmres's
+     * fallback: klu (Amesos KLU, on one rank) or mumps (Amesos MUMPS,
+     * distributed). */
+    std::string direct_solver = "klu";
     /** no-slip, slip (no penetration) at every wall, or periodic x with
      * slip or no-slip walls in y. */
     std::string boundary_conditions = "no-slip";

@@ -320,7 +320,8 @@ namespace ferroslosh
       .set("points_reused",
            static_cast<unsigned int>(points.size()) - n_computed);
     // The point of the largest finite value of a column (failed points are
-    // NaN); the first point if none is finite.
+    // NaN); the first point if none is finite (its frequency is then not
+    // written as a resonance).
     const auto largest = [&](double Point::*column) -> const Point & {
       unsigned int best = 0;
       for (unsigned int i = 1; i < points.size(); ++i)
@@ -344,7 +345,9 @@ namespace ferroslosh
         const Point &best = largest(per_step[w]);
         summary
           .set(std::string("resonance_frequency_") + names[w] + "_Hz",
-               best.frequency)
+               std::isfinite(best.*per_step[w]) ?
+                 best.frequency :
+                 std::numeric_limits<double>::quiet_NaN())
           .set(std::string("max_emf_rms_") + names[w] + "_V",
                best.*per_step[w]);
         if (samples > 0)
@@ -353,7 +356,9 @@ namespace ferroslosh
             summary
               .set(std::string("resonance_frequency_resampled_") + names[w] +
                      "_Hz",
-                   best_resampled.frequency)
+                   std::isfinite(best_resampled.*resampled[w]) ?
+                     best_resampled.frequency :
+                     std::numeric_limits<double>::quiet_NaN())
               .set(std::string("max_emf_rms_resampled_") + names[w] + "_V",
                    best_resampled.*resampled[w]);
           }

@@ -435,8 +435,12 @@ namespace ferroslosh
       // copy_from() of the same pattern copies the values in place.
       AssertThrow(problem->GetMatrix() == &matrix.trilinos_matrix(),
                   ExcInternalError());
-      valid           = false;
-      const int error = direct->NumericFactorization();
+      valid     = false;
+      int error = direct->NumericFactorization();
+      // The analysis of the first Jacobian may not suit a later one (MUMPS
+      // sizes its workspace from it): analysed anew once.
+      if (error != 0 && direct->SymbolicFactorization() == 0)
+        error = direct->NumericFactorization();
       AssertThrow(error == 0,
                   ExcMessage(package +
                              ": the factorisation of the flow "

@@ -41,7 +41,7 @@ cut -d, -f1-5 out/sweep.csv > b.csv
 cmp -s a.csv b.csv || { echo "FAIL: sweep.csv differs after resuming"; diff a.csv b.csv; fail=1; }
 first_kept=$(sed -n 3p first_sweep.csv | cut -d, -f7-)
 first_removed=$(sed -n 4p first_sweep.csv | cut -d, -f7-)
-[ -n "$first_kept" ] && ! grep -qi nan <<< "$first_kept$first_removed" || { echo "FAIL: the first sweep has no resampled RMS"; cat first_sweep.csv; fail=1; }
+[ -n "$first_kept" ] && [ -n "$first_removed" ] && ! grep -qi nan <<< "$first_kept$first_removed" || { echo "FAIL: the first sweep has no resampled RMS"; cat first_sweep.csv; fail=1; }
 [ "$(sed -n 4p out/sweep.csv | cut -d, -f7-)" = "$first_removed" ] || { echo "FAIL: the recomputed point's resampled RMS differs"; cat out/sweep.csv; fail=1; }
 [ "$(sed -n 3p out/sweep.csv | cut -d, -f7- | tr A-Z a-z | tr -d -)" = "nan,nan" ] || { echo "FAIL: the six-column point.csv was not read as done with a NaN resampled RMS"; cat out/sweep.csv; fail=1; }
 # A point stopped after its checkpoint is no result: the sweep's files

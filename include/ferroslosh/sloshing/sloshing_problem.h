@@ -246,7 +246,8 @@ namespace ferroslosh
     /** (v, p) and their rates (a, dp/dt), owned and ghosted. */
     TrilinosWrappers::MPI::Vector solution, rate;
     TrilinosWrappers::MPI::Vector ghosted_solution, ghosted_rate;
-    /** The lagged factorisation (Linear solver = lagged direct). */
+    /** The direct factorisation (Flow/Direct solver) of the direct and lagged
+     * direct solvers and of gmres's fallback. */
     struct Factorization;
     std::unique_ptr<Factorization> factorization;
     SolverStatistics               statistics;

@@ -108,7 +108,8 @@ namespace ferroslosh
       magnetics->prepare_preconditioner();
     }
     TimerOutput::Scope scope(timer, "magnetics: solve");
-    const auto         report = magnetics->solve();
+    const auto         report =
+      magnetics->solve(parameters.magnetics.extrapolated_start);
     ++field_solves;
     ++field_resolves;
     field_solve_iterations += report.iterations;

@@ -385,6 +385,11 @@ namespace ferroslosh
       if (flux_adjoints)
         print << ", adjoint refresh interval "
               << parameters.magnetics.adjoint_refresh_interval;
+      // With extrapolated re-solves it holds the field before the last too.
+      extrapolated_field = magnetic && !one_way && !nonlinear_field &&
+                           parameters.magnetics.extrapolated_start;
+      if (extrapolated_field)
+        print << ", extrapolated field start";
       fingerprint = print.str();
     }
 

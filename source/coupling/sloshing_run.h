@@ -133,6 +133,7 @@ namespace ferroslosh
       bool graphics               = false;
       bool nonlinear_field        = false;
       bool flux_adjoints          = false;
+      bool extrapolated_field     = false;
       bool live_progress          = false;
 
       // The initial fluid and the run's length.

@@ -119,6 +119,8 @@ namespace ferroslosh
               local.put(state.solution);
               if (flux_adjoints)
                 local.put(state.flux_adjoints);
+              if (extrapolated_field)
+                local.put(state.previous_solution);
             }
         }
       // Last, so that a checkpoint of an older version, which ends before
@@ -290,6 +292,8 @@ namespace ferroslosh
               state.solution = local.get_vector();
               if (flux_adjoints)
                 state.flux_adjoints = local.get_vector();
+              if (extrapolated_field)
+                state.previous_solution = local.get_vector();
               TimerOutput::Scope scope(timer, "checkpoint");
               harvester.magnetics->set_state(state,
                                              interface->get_volume_fractions());

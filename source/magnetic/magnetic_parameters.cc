@@ -53,6 +53,16 @@ namespace ferroslosh
                       "ones, to <Correction tolerance>), which keeps the "
                       "per-step flux change accurate at a looser "
                       "<Correction tolerance> (doc/harvester.md).");
+    prm.declare_entry(
+      "Extrapolated start",
+      defaults.extrapolated_start ? "true" : "false",
+      Patterns::Bool(),
+      "Harvester scenes with a linear magnetization law and two-way "
+      "coupling: true starts each re-solve from the field extrapolated "
+      "linearly from the last two steps, 2 psi_n - psi_(n-1), and stops it at "
+      "the residual the start from psi_n would stop at (<Correction "
+      "tolerance> times the residual psi_n leaves in the new matrix): as "
+      "accurate, in fewer CG iterations. false: start from psi_n.");
     prm.declare_entry("Maximum iterations",
                       std::to_string(defaults.max_iterations),
                       Patterns::Integer(1),
@@ -112,6 +122,7 @@ namespace ferroslosh
     correction_tolerance     = prm.get_double("Correction tolerance");
     max_iterations           = prm.get_integer("Maximum iterations");
     adjoint_refresh_interval = prm.get_integer("Adjoint refresh interval");
+    extrapolated_start       = prm.get_bool("Extrapolated start");
     magnetization_law        = prm.get("Magnetization law");
     saturation_magnetization = prm.get_double("Saturation magnetization");
     magnetization_table      = prm.get("Magnetization table");

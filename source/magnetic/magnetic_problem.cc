@@ -341,7 +341,7 @@ namespace ferroslosh
 
   template <int dim>
   typename MagneticProblem<dim>::SolverReport
-  MagneticProblem<dim>::solve()
+  MagneticProblem<dim>::solve(const bool extrapolate)
   {
     const bool rebuild = prepare_preconditioner();
 
@@ -363,6 +363,22 @@ namespace ferroslosh
           system_matrix.residual(residual_scratch, solution, system_rhs);
         tolerance =
           std::max(tolerance, parameters.correction_tolerance * initial);
+        if (extrapolate)
+          {
+            // The field follows the fluid smoothly from step to step:
+            // 2 psi_n - psi_{n-1} leaves a smaller residual than psi_n,
+            // and the same tolerance then takes fewer iterations.
+            if (have_previous_solution)
+              {
+                residual_scratch = solution;
+                solution.sadd(2., -1., previous_solution);
+                previous_solution = residual_scratch;
+                constraints.set_zero(solution);
+              }
+            else
+              previous_solution = solution;
+            have_previous_solution = true;
+          }
       }
     SolverControl control(parameters.max_iterations,
                           std::max(tolerance, 1e-300),
@@ -561,6 +577,9 @@ namespace ferroslosh
     for (const auto &adjoint : flux_adjoints)
       for (const auto i : locally_owned_dofs)
         state.flux_adjoints.push_back(adjoint[i]);
+    if (have_previous_solution)
+      for (const auto i : locally_owned_dofs)
+        state.previous_solution.push_back(previous_solution[i]);
     return state;
   }
 
@@ -598,6 +617,20 @@ namespace ferroslosh
     solution.compress(VectorOperation::insert);
     locally_relevant_solution = solution;
     have_solution             = true;
+
+    have_previous_solution = !state.previous_solution.empty();
+    if (have_previous_solution)
+      {
+        AssertThrow(state.previous_solution.size() ==
+                      locally_owned_dofs.n_elements(),
+                    ExcMessage("The checkpoint's previous field does not fit "
+                               "this mesh."));
+        previous_solution.reinit(locally_owned_dofs, mpi_communicator);
+        k = 0;
+        for (const auto i : locally_owned_dofs)
+          previous_solution[i] = state.previous_solution[k++];
+        previous_solution.compress(VectorOperation::insert);
+      }
 
     flux_adjoints.clear();
     if (!state.flux_adjoints.empty())

@@ -82,15 +82,39 @@ namespace ferroslosh
                       Patterns::Integer(),
                       "Most Newton corrections of a step with <Nonlinear "
                       "tolerance> > 0, >= <Nonlinear iterations>.");
-    prm.declare_entry("Linear solver",
-                      defaults.linear_solver,
-                      Patterns::Selection("lagged direct|direct|gmres"),
-                      "Solver of each Newton correction: lagged direct "
-                      "(GMRES preconditioned by the direct factorisation of "
-                      "an earlier Jacobian, refactorised when GMRES needs "
-                      "more than 8 iterations), direct (a factorisation "
-                      "every correction) or gmres (ILU(2)-preconditioned, "
-                      "a direct solve where it fails).");
+    prm.declare_entry(
+      "Linear solver",
+      defaults.linear_solver,
+      Patterns::Selection("lagged direct|direct|gmres"),
+      "Solver of each Newton correction: lagged direct "
+      "(GMRES preconditioned by the direct factorisation of "
+      "an earlier Jacobian, refactorised when GMRES needs "
+      "more than 8 iterations), direct (a factorisation "
+      "every correction) or gmres (ILU-preconditioned, <ILU fill level>, "
+      "a direct solve where it fails).");
+    prm.declare_entry(
+      "Linear tolerance",
+      number_to_string(defaults.linear_tolerance),
+      Patterns::Double(0, 0.5),
+      "The forcing term eta of the inexact Newton method, in [0, 0.5]: the "
+      "Krylov solve of each Newton correction (gmres, lagged direct) stops "
+      "once its residual has fallen to eta times that correction's "
+      "right-hand side, the nonlinear residual. 0: every correction to "
+      "1e-10 of the step's first residual (an exact Newton step).");
+    prm.declare_entry(
+      "Preconditioner refresh",
+      "every correction",
+      Patterns::Selection("every correction|every step"),
+      "gmres: when its ILU is refactorised: for every Newton correction, or "
+      "for the first correction of every step, the later corrections of the "
+      "step reusing it (refactorised again within the step once a solve "
+      "needs more than twice the iterations of the step's first, or "
+      "fails).");
+    prm.declare_entry("ILU fill level",
+                      std::to_string(defaults.ilu_fill_level),
+                      Patterns::Integer(0, 4),
+                      "gmres: the fill level k of its ILU(k) preconditioner, "
+                      "in [0, 4].");
     prm.declare_entry(
       "Direct solver",
       defaults.direct_solver,
@@ -298,14 +322,19 @@ namespace ferroslosh
                              std::to_string(nonlinear_iterations) + ", 100]");
       maximum_nonlinear_iterations = maximum;
     }
-    linear_solver               = prm.get("Linear solver");
-    direct_solver               = prm.get("Direct solver");
-    boundary_conditions         = prm.get("Boundary conditions");
-    body_acceleration           = prm.get("Body acceleration");
-    gravity                     = prm.get_double("Gravity");
-    body_force_form             = prm.get("Body force form");
-    kelvin_force_form           = prm.get("Kelvin force form");
-    momentum_form               = prm.get("Momentum form");
+    linear_solver          = prm.get("Linear solver");
+    direct_solver          = prm.get("Direct solver");
+    linear_tolerance       = prm.get_double("Linear tolerance");
+    preconditioner_refresh = prm.get("Preconditioner refresh") == "every step" ?
+                               PreconditionerRefresh::every_step :
+                               PreconditionerRefresh::every_correction;
+    ilu_fill_level         = prm.get_integer("ILU fill level");
+    boundary_conditions    = prm.get("Boundary conditions");
+    body_acceleration      = prm.get("Body acceleration");
+    gravity                = prm.get_double("Gravity");
+    body_force_form        = prm.get("Body force form");
+    kelvin_force_form      = prm.get("Kelvin force form");
+    momentum_form          = prm.get("Momentum form");
     energy_stable_gas_weighting = prm.get_double("Energy-stable gas weighting");
     interface_velocity          = prm.get("Interface velocity");
     surface_tension_integration = prm.get("Surface tension integration");

@@ -138,6 +138,7 @@ namespace ferroslosh
                          dsp,
                          mpi_communicator);
     system_rhs.reinit(locally_owned_dofs, mpi_communicator);
+    assembly_cache = AssemblyCache();
     solution.reinit(locally_owned_dofs, mpi_communicator);
     rate.reinit(locally_owned_dofs, mpi_communicator);
     ghosted_solution.reinit(locally_owned_dofs,
@@ -329,11 +330,23 @@ namespace ferroslosh
         assemble_system(time, time_step, volume_fraction, cell_force);
         statistics.assembly_time += timer.wall_time();
         timer.restart();
-        // Each correction to 1e-10 of the step's first residual: the later
-        // ones start near round-off and need no more.
+        // Each correction to 1e-10 of the step's first residual (the later
+        // ones start near round-off and need no more), or, with a forcing
+        // term eta (Flow/Linear tolerance), to eta of its own residual: the
+        // inexact Newton method, whose corrections need not be more
+        // accurate than the linearisation they solve. The first step from
+        // rest is solved exactly all the same: its residual is the
+        // pressure field (hundreds of Pa) while the acceleration is nearly
+        // zero, so eta of the residual would leave an acceleration error
+        // many times the acceleration, and the step would be rejected.
+        const double residual = system_rhs.l2_norm();
         if (iteration == 0)
-          first_residual = system_rhs.l2_norm();
-        solve_linear_system(increment, 1e-10 * first_residual);
+          first_residual = residual;
+        const double forcing = has_rate ? parameters.linear_tolerance : 0.;
+        solve_linear_system(increment,
+                            std::max(forcing * residual,
+                                     1e-10 * first_residual),
+                            iteration == 0);
         statistics.solve_time += timer.wall_time();
         constraints.distribute(increment);
         // Correctors (91)-(94).
@@ -393,16 +406,36 @@ namespace ferroslosh
      * only the numerical factorisation is redone for each correction. */
     TrilinosWrappers::PreconditionILU ilu;
     bool                              ilu_pattern_valid = false;
+    /** Corrections solved with the current ILU factors, and the GMRES
+     * iterations of the first of them (Flow/Preconditioner refresh). */
+    unsigned int ilu_uses = 0, ilu_first_iterations = 0;
+    bool         ilu_stale = false;
 
-    /** The ILU(2) of the current values of @p jacobian (the same matrix
+    /** Count a solve with the current factors; it marks them stale once
+     * it needed more than twice the iterations of the first one. */
+    void
+    record_ilu_use(const unsigned int iterations)
+    {
+      if (ilu_uses == 0)
+        ilu_first_iterations = iterations;
+      else if (iterations > 2 * ilu_first_iterations)
+        ilu_stale = true;
+      ++ilu_uses;
+    }
+
+    /** The ILU(k) of the current values of @p jacobian (the same matrix
      * object at every call). */
     void
-    refactorize_ilu(const TrilinosWrappers::SparseMatrix &jacobian)
+    refactorize_ilu(const TrilinosWrappers::SparseMatrix &jacobian,
+                    const unsigned int                    fill_level)
     {
+      ilu_uses  = 0;
+      ilu_stale = false;
       if (!ilu_pattern_valid)
         {
           ilu.initialize(jacobian,
-                         TrilinosWrappers::PreconditionILU::AdditionalData(2));
+                         TrilinosWrappers::PreconditionILU::AdditionalData(
+                           fill_level));
           ilu_pattern_valid = true;
           return;
         }
@@ -496,7 +529,8 @@ namespace ferroslosh
   void
   SloshingProblem<dim>::solve_linear_system(
     TrilinosWrappers::MPI::Vector &increment,
-    const double                   tolerance)
+    const double                   tolerance,
+    const bool                     first_correction)
   {
     ++statistics.solves;
 
@@ -511,18 +545,27 @@ namespace ferroslosh
       }
     if (parameters.linear_solver == "gmres")
       {
-        // GMRES with ILU(2) on the Cuthill-McKee ordering: about 30
-        // iterations at 80^2 cells, the ILU refactorised for each
-        // correction (keeping the factors over corrections and steps saved
-        // nothing: the extra iterations cost what the factorisations did;
-        // doc/sloshing.md), on a fill pattern computed once. Where it
-        // stalls (breaking waves at a large density ratio) the correction
-        // is solved directly.
-        Timer build;
-        factorization->refactorize_ilu(system_matrix);
-        const auto &ilu = factorization->ilu;
-        ++statistics.preconditioner_builds;
-        statistics.preconditioner_time += build.wall_time();
+        // GMRES with ILU(k) on the Cuthill-McKee ordering: about 30
+        // iterations at 80^2 cells for ILU(2) and a tolerance of 1e-10,
+        // the ILU refactorised for each correction or kept over
+        // the step (Flow/Preconditioner refresh, doc/sloshing.md), on a
+        // fill pattern computed once. Where it stalls (breaking waves at a
+        // large density ratio) the correction is solved directly.
+        // Refactorised at each step's first correction in either mode, so
+        // that a run resumed from a checkpoint (taken between steps) solves
+        // with the same factors as the uninterrupted run.
+        if (!factorization->ilu_pattern_valid || first_correction ||
+            factorization->ilu_stale ||
+            parameters.preconditioner_refresh ==
+              SloshingParameters::PreconditionerRefresh::every_correction)
+          {
+            Timer build;
+            factorization->refactorize_ilu(system_matrix,
+                                           parameters.ilu_fill_level);
+            ++statistics.preconditioner_builds;
+            statistics.preconditioner_time += build.wall_time();
+          }
+        const auto                   &ilu = factorization->ilu;
         SolverControl                 control(400, tolerance, false, false);
         TrilinosWrappers::SolverGMRES gmres(
           control,
@@ -532,6 +575,7 @@ namespace ferroslosh
           {
             gmres.solve(system_matrix, increment, system_rhs, ilu);
             statistics.iterations += control.last_step();
+            factorization->record_ilu_use(control.last_step());
             return;
           }
         catch (const std::exception &)
@@ -540,6 +584,7 @@ namespace ferroslosh
             // ill-conditioned" when the residual is already near
             // round-off (its step count is then meaningless).
             ++statistics.fallbacks;
+            factorization->ilu_stale = true;
           }
         factorization->factorize(system_matrix);
         ++statistics.factorizations;

@@ -20,7 +20,9 @@
 
 #include <deal.II/numerics/vector_tools.h>
 
+#include <Epetra_CrsMatrix.h>
 #include <Ifpack_Preconditioner.h>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -56,6 +58,58 @@ namespace ferroslosh
              t * ((1 - s) * at(i, j + 1) + s * at(i + 1, j + 1));
     }
   } // namespace
+
+
+
+  template <int dim>
+  void
+  SloshingProblem<dim>::build_assembly_cache()
+  {
+    auto &matrix =
+      const_cast<Epetra_CrsMatrix &>(system_matrix.trilinos_matrix());
+    const Epetra_BlockMap &rows = matrix.RowMap(), &columns = matrix.ColMap();
+    const Epetra_BlockMap &rhs_map = system_rhs.trilinos_vector().Map();
+    const unsigned int     n_dofs  = fe.n_dofs_per_cell();
+    AssemblyCache         &cache   = assembly_cache;
+    cache                          = AssemblyCache();
+    std::vector<types::global_dof_index> dof_indices(n_dofs);
+    using Index = TrilinosWrappers::types::int_type;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_indices(dof_indices);
+          bool plain = true;
+          for (const auto index : dof_indices)
+            plain = plain && !constraints.is_constrained(index) &&
+                    locally_owned_dofs.is_element(index);
+          cache.cell_is_cached.push_back(plain);
+          if (!plain)
+            continue;
+          for (const auto row : dof_indices)
+            {
+              const int local_row = rows.LID(static_cast<Index>(row));
+              int       n_entries = 0;
+              double   *values    = nullptr;
+              int      *indices   = nullptr;
+              AssertThrow(matrix.ExtractMyRowView(local_row,
+                                                  n_entries,
+                                                  values,
+                                                  indices) == 0,
+                          ExcInternalError());
+              for (const auto column : dof_indices)
+                {
+                  const int local_column =
+                    columns.LID(static_cast<Index>(column));
+                  const int *const found =
+                    std::find(indices, indices + n_entries, local_column);
+                  AssertThrow(found != indices + n_entries, ExcInternalError());
+                  cache.matrix_entries.push_back(values + (found - indices));
+                }
+              cache.rhs_entries.push_back(rhs_map.LID(static_cast<Index>(row)));
+            }
+        }
+    cache.valid = true;
+  }
 
 
 
@@ -165,6 +219,11 @@ namespace ferroslosh
     // v, c = d rho/dt + div(rho v) (below).
     const bool   energy_stable = parameters.momentum_form == "energy-stable";
     const double gas_weighting = parameters.energy_stable_gas_weighting;
+
+    if (!assembly_cache.valid)
+      build_assembly_cache();
+    double *const rhs_values  = system_rhs.trilinos_vector()[0];
+    unsigned int  cell_number = 0, cached_cells = 0;
 
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -441,11 +500,29 @@ namespace ferroslosh
                     }
                 }
             }
-          constraints.distribute_local_to_global(cell_matrix,
-                                                 cell_rhs,
-                                                 dof_indices,
-                                                 system_matrix,
-                                                 system_rhs);
+          // Each entry receives the cells' contributions in the same order
+          // either way: the sums are the same to the bit.
+          if (assembly_cache.cell_is_cached[cell_number++])
+            {
+              double *const *entry =
+                &assembly_cache.matrix_entries[cached_cells * n_dofs * n_dofs];
+              const int *rhs_entry =
+                &assembly_cache.rhs_entries[cached_cells * n_dofs];
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                {
+                  for (unsigned int j = 0; j < n_dofs; ++j)
+                    *entry[j] += cell_matrix(i, j);
+                  entry += n_dofs;
+                  rhs_values[rhs_entry[i]] += cell_rhs(i);
+                }
+              ++cached_cells;
+            }
+          else
+            constraints.distribute_local_to_global(cell_matrix,
+                                                   cell_rhs,
+                                                   dof_indices,
+                                                   system_matrix,
+                                                   system_rhs);
         }
     system_matrix.compress(VectorOperation::add);
     system_rhs.compress(VectorOperation::add);

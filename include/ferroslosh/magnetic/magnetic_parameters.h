@@ -28,6 +28,9 @@ namespace ferroslosh
      * solutions (MagneticProblem::flux_correction()) recomputed
      * every n steps, so a looser <Correction tolerance> suffices. */
     unsigned int adjoint_refresh_interval = 0;
+    /** The coupled harvester's re-solves start from the field extrapolated
+     * from the last two steps (MagneticProblem::solve(true)). */
+    bool extrapolated_start = false;
 
     /**
      * linear: M = chi H with chi = <Ferrofluid/Susceptibility> (Sec. 2.2.1);

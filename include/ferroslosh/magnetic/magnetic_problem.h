@@ -143,9 +143,15 @@ namespace ferroslosh
      * first solve after the last build). A cold solve stops at <Solver
      * tolerance> times |b|; a re-solve also once its residual has fallen by
      * <Correction tolerance>. Throws if CG does not converge.
+     *
+     * With @p extrapolate, a re-solve starts from the field extrapolated
+     * linearly from the last two solutions, 2 psi_n - psi_{n-1}, and stops
+     * at the residual the start from psi_n would stop at (<Correction
+     * tolerance> times the residual psi_n leaves): as accurate, from a
+     * start closer to the solution (<Magnetics/Extrapolated start>).
      */
     SolverReport
-    solve();
+    solve(const bool extrapolate = false);
 
     /** psi, H, B, M, M1, H1, chi and the material id for DataOut. */
     void
@@ -346,6 +352,9 @@ namespace ferroslosh
       /** The flux adjoints' owned entries, component after component;
        * empty before compute_flux_adjoints(). */
       std::vector<double> flux_adjoints;
+      /** The owned entries of the solution before the last extrapolated
+       * solve (solve(true)); empty if there was none. */
+      std::vector<double> previous_solution;
     };
     State
     get_state() const;
@@ -439,6 +448,10 @@ namespace ferroslosh
     double convergence_rate_after_build =
       std::numeric_limits<double>::quiet_NaN();
     bool have_solution = false;
+    /** The solution before the last solve(true), the start of the next
+     * extrapolation. */
+    TrilinosWrappers::MPI::Vector previous_solution;
+    bool                          have_previous_solution = false;
 
     /** Adjoint solutions of the flux functionals (compute_flux_adjoints). */
     std::vector<TrilinosWrappers::MPI::Vector> flux_adjoints;

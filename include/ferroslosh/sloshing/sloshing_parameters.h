@@ -36,6 +36,24 @@ namespace ferroslosh
     /** lagged direct (GMRES with an earlier step's factorisation), direct
      * (a factorisation every correction) or gmres (ILU(2) preconditioned). */
     std::string linear_solver = "gmres";
+    /** The forcing term eta of the inexact Newton method: each correction's
+     * Krylov solve stops once its residual is eta times that correction's
+     * right-hand side (the nonlinear residual), in [0, 0.5]; 0: every
+     * correction to 1e-10 of the step's first residual. */
+    double linear_tolerance = 0;
+    /** When gmres refactorises its ILU: for every Newton correction, or
+     * for the first correction of every step (and again within the step
+     * once a solve needs more than twice the iterations of the step's
+     * first, or fails). */
+    enum class PreconditionerRefresh
+    {
+      every_correction,
+      every_step
+    };
+    PreconditionerRefresh preconditioner_refresh =
+      PreconditionerRefresh::every_correction;
+    /** gmres: the fill level k of its ILU(k), in [0, 4]. */
+    unsigned int ilu_fill_level = 2;
     /** The sparse direct solver of direct, lagged direct and gmres's
      * fallback: klu (Amesos KLU, on one rank) or mumps (Amesos MUMPS,
      * distributed). */

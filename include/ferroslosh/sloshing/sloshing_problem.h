@@ -243,6 +243,22 @@ namespace ferroslosh
 
     TrilinosWrappers::SparseMatrix system_matrix;
     TrilinosWrappers::MPI::Vector  system_rhs;
+    /** Where the local matrix and right-hand side of each locally owned
+     * cell without constrained or other ranks' DoFs go in the Epetra
+     * storage of system_matrix and system_rhs, in the cells' iteration
+     * order: assemble_system() adds them there directly instead of
+     * searching each entry's column (build_assembly_cache()). Cells not
+     * cached go through the constraints. */
+    struct AssemblyCache
+    {
+      bool                  valid = false;
+      std::vector<bool>     cell_is_cached;
+      std::vector<double *> matrix_entries;
+      std::vector<int>      rhs_entries;
+    };
+    AssemblyCache assembly_cache;
+    void
+    build_assembly_cache();
     /** (v, p) and their rates (a, dp/dt), owned and ghosted. */
     TrilinosWrappers::MPI::Vector solution, rate;
     TrilinosWrappers::MPI::Vector ghosted_solution, ghosted_rate;
@@ -251,9 +267,12 @@ namespace ferroslosh
     struct Factorization;
     std::unique_ptr<Factorization> factorization;
     SolverStatistics               statistics;
+    /** Solve the Newton system for @p increment to the residual
+     * @p tolerance; @p first_correction: the step's first. */
     void
     solve_linear_system(TrilinosWrappers::MPI::Vector &increment,
-                        const double                   tolerance);
+                        const double                   tolerance,
+                        const bool                     first_correction);
 
     /** Whether rate holds the rate of a computed step (false before the
      * first step, which is then taken with beta = 1). */

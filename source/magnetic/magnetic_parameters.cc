@@ -63,6 +63,13 @@ namespace ferroslosh
       "the residual the start from psi_n would stop at (<Correction "
       "tolerance> times the residual psi_n leaves in the new matrix): as "
       "accurate, in fewer CG iterations. false: start from psi_n.");
+    prm.declare_entry("AMG smoother sweeps",
+                      std::to_string(defaults.smoother_sweeps),
+                      Patterns::Integer(1, 6),
+                      "The degree of the Chebyshev smoother of the field's "
+                      "algebraic multigrid (ML), in [1, 6]: a higher degree "
+                      "costs more per CG iteration and takes fewer "
+                      "iterations.");
     prm.declare_entry("Maximum iterations",
                       std::to_string(defaults.max_iterations),
                       Patterns::Integer(1),
@@ -123,6 +130,7 @@ namespace ferroslosh
     max_iterations           = prm.get_integer("Maximum iterations");
     adjoint_refresh_interval = prm.get_integer("Adjoint refresh interval");
     extrapolated_start       = prm.get_bool("Extrapolated start");
+    smoother_sweeps          = prm.get_integer("AMG smoother sweeps");
     magnetization_law        = prm.get("Magnetization law");
     saturation_magnetization = prm.get_double("Saturation magnetization");
     magnetization_table      = prm.get("Magnetization table");

@@ -298,9 +298,10 @@ namespace ferroslosh
     TrilinosWrappers::PreconditionAMG::AdditionalData data;
     data.elliptic              = true;
     data.higher_order_elements = true;
-    // Three Chebyshev sweeps: 44 instead of 56 CG iterations on the harvester
-    // mesh for 10% more work per cycle (measured, doc/magnetics.md).
-    data.smoother_sweeps       = 3;
+    // Magnetics/AMG smoother sweeps: the default 3 takes 44 instead of 56
+    // CG iterations in a cold solve on the harvester mesh for 10% more work
+    // per cycle than 2 (measured, doc/magnetics.md).
+    data.smoother_sweeps       = parameters.smoother_sweeps;
     data.aggregation_threshold = 0.02;
     // ML keeps a pointer to the matrix it was built from and its Chebyshev
     // smoother the spectrum bounds of that matrix: it must see a snapshot,

@@ -31,6 +31,8 @@ namespace ferroslosh
     /** The coupled harvester's re-solves start from the field extrapolated
      * from the last two steps (MagneticProblem::solve(true)). */
     bool extrapolated_start = false;
+    /** The degree of the AMG's Chebyshev smoother, in [1, 6]. */
+    unsigned int smoother_sweeps = 3;
 
     /**
      * linear: M = chi H with chi = <Ferrofluid/Susceptibility> (Sec. 2.2.1);

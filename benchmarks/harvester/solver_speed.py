@@ -61,7 +61,14 @@ VARIANTS = {
     "shipped_correction_1e-1": [("Magnetics", "Correction tolerance", "1e-1"),
                                 ("Magnetics", "Adjoint refresh interval",
                                  "10")],
+    "shipped_correction_3e-2": [("Magnetics", "Correction tolerance",
+                                 "3e-2")],
+    "shipped_smoother_3": [("Magnetics", "AMG smoother sweeps", "3")],
     "shipped_courant_0.5": [("Time", "Courant number", "0.5")],
+    "shipped_courant_0.125": [("Time", "Courant number", "0.125")],
+    "shipped_subcycles_2": [("Time", "Interface subcycles", "2")],
+    "shipped_subcycles_8": [("Time", "Interface subcycles", "8")],
+    "shipped_20": [("Mesh", "Tank cells", "20, 20")],
     "shipped_40": [("Mesh", "Tank cells", "40, 40")],
 }
 

@@ -73,6 +73,17 @@ VARIANTS = {
     "shipped_courant_0.125": [("Time", "Courant number", "0.125")],
     "shipped_subcycles_2": [("Time", "Interface subcycles", "2")],
     "shipped_subcycles_8": [("Time", "Interface subcycles", "8")],
+    # From the first shipped settings of 2026-12-24 (field re-solves to
+    # 1e-2, adjoints every 50 steps), as the 40^2 frontier ran them.
+    "c1e-2_nonlinear_0.25": [
+        ("Magnetics", "Correction tolerance", "1e-2"),
+        ("Magnetics", "Adjoint refresh interval", "50"),
+        ("Flow", "Nonlinear tolerance", "0.25"),
+        ("Flow", "Maximum nonlinear iterations", "4")],
+    "c1e-2_courant_0.5": [
+        ("Magnetics", "Correction tolerance", "1e-2"),
+        ("Magnetics", "Adjoint refresh interval", "50"),
+        ("Time", "Courant number", "0.5")],
     "shipped_20": [("Mesh", "Tank cells", "20, 20")],
     "shipped_40": [("Mesh", "Tank cells", "40, 40")],
 }

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The coupled point's cost against its solver settings (issue 35).
 
   solver_speed.py HARVESTER [--cells N] [--cycles N1 N2] [--frequency F]

@@ -251,14 +251,14 @@ def main():
             fig, ax = plt.subplots(figsize=(6, 4))
             for r in rows:
                 for key, marker in (("dH_%", "o"), ("dV_%", "s")):
-                    ax.plot(r["total_s"], abs(r[key]) + 1e-3, marker,
+                    ax.plot(r["cpu_s"], abs(r[key]) + 1e-3, marker,
                             color="C0" if key == "dH_%" else "C1")
-                ax.annotate(r["variant"], (r["total_s"], abs(r["dH_%"]) +
+                ax.annotate(r["variant"], (r["cpu_s"], abs(r["dH_%"]) +
                                            1e-3), fontsize=7)
             ax.set_xscale("log")
             ax.set_yscale("log")
-            ax.set_xlabel("wall time (s), one core")
-            ax.set_ylabel("|EMF RMS - reference| (%)  (o: H, s: V)")
+            ax.set_xlabel("CPU time (s), one core")
+            ax.set_ylabel("|EMF RMS - reference| + 0.001 (%)  (o: H, s: V)")
             ax.set_title("Config. 1: error against cost per setting")
             fig.tight_layout()
             fig.savefig(os.path.join(results, args.results + ".png"),

@@ -44,6 +44,8 @@ REFERENCE = [
     ("Flow", "Nonlinear tolerance", "0"),
     ("Magnetics", "Extrapolated start", "false"),
     ("Magnetics", "AMG smoother sweeps", "3"),
+    ("Magnetics", "Correction tolerance", "1e-2"),
+    ("Magnetics", "Adjoint refresh interval", "50"),
 ]
 VARIANTS = {
     "reference": REFERENCE,
@@ -54,6 +56,9 @@ VARIANTS = {
     [("Flow", "Preconditioner refresh", "every step")],
     "field_extrapolated": REFERENCE[:3] + REFERENCE[4:] +
     [("Magnetics", "Extrapolated start", "true")],
+    "field_correction_1e-1": REFERENCE[:5] +
+    [("Magnetics", "Correction tolerance", "1e-1"),
+     ("Magnetics", "Adjoint refresh interval", "10")],
     # From the shipped settings.
     "shipped_nonlinear_0.25": [("Flow", "Nonlinear tolerance", "0.25"),
                                ("Flow", "Maximum nonlinear iterations", "4")],

@@ -192,15 +192,6 @@ namespace ferroslosh
 
 
   template <int dim>
-  const TankBlock<dim> &
-  InterfaceTracker<dim>::get_tank() const
-  {
-    return tank;
-  }
-
-
-
-  template <int dim>
   const std::vector<double> &
   InterfaceTracker<dim>::get_curvature() const
   {

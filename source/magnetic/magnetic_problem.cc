@@ -521,21 +521,6 @@ namespace ferroslosh
 
 
   template <int dim>
-  std::pair<Tensor<1, dim>, Tensor<1, dim>>
-  MagneticProblem<dim>::fluid_fields(const double          volume_fraction,
-                                     const Tensor<1, dim> &averaged_field) const
-  {
-    if (volume_fraction <= 0 || fluid_susceptibility == 0)
-      return {Tensor<1, dim>(), Tensor<1, dim>()};
-    // (2.33): M1 = M_bar / f = chi_bar / f H_bar; (2.34): H1 = M1 / chi_1.
-    const Tensor<1, dim> M1 = averaged_susceptibility(volume_fraction) /
-                              volume_fraction * averaged_field;
-    return {M1, M1 / fluid_susceptibility};
-  }
-
-
-
-  template <int dim>
   types::global_dof_index
   MagneticProblem<dim>::n_dofs() const
   {

@@ -181,13 +181,12 @@ namespace ferroslosh
       "conservation). With the advective form alone the kinetic energy "
       "changes by the work of the forces plus int c |v|^2 / 2, and where the "
       "VOF-carried density and the velocity disagree (breaking waves, thin "
-      "films at a large density ratio) c > 0 feeds the gas until the run "
-      "diverges; the energy-stable form removes that source, and damps "
-      "breaking waves by several per cent (Config. 1 at 80^2: -6 % EMF over "
-      "the second cycle), which is why the scenes keep advective "
-      "(doc/sloshing.md). d rho/dt is taken between the interfaces before "
-      "and after the step's advection; with <Body force form = volume> "
-      "only from the cell fractions, without the jumps between cells.");
+      "films at a large density ratio) c > 0 feeds the gas; the "
+      "energy-stable form removes that source and also damps breaking "
+      "waves somewhat (doc/sloshing.md, \"The momentum form\"). d rho/dt is "
+      "taken between the interfaces before and after the step's advection; "
+      "with <Body force form = volume> only from the cell fractions, "
+      "without the jumps between cells.");
     prm.declare_entry(
       "Energy-stable gas weighting",
       number_to_string(defaults.energy_stable_gas_weighting),
@@ -249,7 +248,9 @@ namespace ferroslosh
                       Patterns::Double(),
                       "Shaker displacement amplitude A (m), >= 0: x_b = A "
                       "sin(2 pi f t), applied as the tank-frame body force "
-                      "-rho x_b'' (Eq. 2.22).");
+                      "-rho x_b'' (the body force of Eq. 2.22, whose cos "
+                      "form is the same motion shifted by a quarter "
+                      "period).");
     prm.declare_entry("Frequency",
                       number_to_string(defaults.excitation_frequency),
                       Patterns::Double(),

@@ -137,14 +137,10 @@ namespace ferroslosh
     const unsigned int     n_dofs  = fe.n_dofs_per_cell();
     const double           beta_dt = step_beta * time_step;
     const double           cell_h  = [&]() {
-      double volume = 1;
-      for (unsigned int d = 0; d < dim; ++d)
-        volume *= tank.cell_size(d);
       // The length of (2.43) at rest: the diameter over sqrt(dim).
       double diagonal = 0;
       for (unsigned int d = 0; d < dim; ++d)
         diagonal += tank.cell_size(d) * tank.cell_size(d);
-      (void)volume;
       return std::sqrt(diagonal / dim);
     }();
     std::vector<std::array<double, n_nodes>>         N(n_q);

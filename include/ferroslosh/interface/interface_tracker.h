@@ -251,9 +251,6 @@ namespace ferroslosh
     std::vector<std::array<double, 4>>
     interface_segments() const;
 
-    const TankBlock<dim> &
-    get_tank() const;
-
     /** Centre of the PLIC segment of tank cell `cell` (the cell centre if
      * it has none), in m. */
     Tensor<1, 2>

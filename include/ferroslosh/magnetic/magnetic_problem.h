@@ -267,18 +267,6 @@ namespace ferroslosh
     CellFieldMoments
     cell_field_moments() const;
 
-    /**
-     * The fluid's own magnetization M1 and field H1 in a cell with volume
-     * fraction f and cell field H_bar, Eqs. (2.33)-(2.34):
-     * \f$\mathbf M_1 = \bar\chi/f\,\bar{\mathbf H}\f$,
-     * \f$\mathbf H_1 = \mathbf M_1/\chi_1\f$ (with the harmonic mean,
-     * \f$\mathbf H_1 = \bar{\mathbf H}/(1 + (1 - f)\chi_1)\f$); zero where
-     * f = 0. Written to the graphics as M1 and H1.
-     */
-    std::pair<Tensor<1, dim>, Tensor<1, dim>>
-    fluid_fields(const double          volume_fraction,
-                 const Tensor<1, dim> &averaged_field) const;
-
     /** Averaged susceptibility of Eq. (2.29) (or 2.27) for fraction f. */
     double
     averaged_susceptibility(const double volume_fraction) const;

@@ -401,7 +401,7 @@ namespace ferroslosh
     std::string                           package;
     std::unique_ptr<Epetra_LinearProblem> problem;
     std::unique_ptr<Amesos_BaseSolver>    direct;
-    /** The ILU(2) of the gmres solver. Its fill pattern depends only on
+    /** The ILU(k) of the gmres solver. Its fill pattern depends only on
      * the sparsity pattern, which never changes: it is built once and
      * only the numerical factorisation is redone for each correction. */
     TrilinosWrappers::PreconditionILU ilu;

@@ -34,7 +34,8 @@ namespace ferroslosh
     double       nonlinear_tolerance          = 0;
     unsigned int maximum_nonlinear_iterations = 8;
     /** lagged direct (GMRES with an earlier step's factorisation), direct
-     * (a factorisation every correction) or gmres (ILU(2) preconditioned). */
+     * (a factorisation every correction) or gmres (ILU(k) preconditioned,
+     * k = `ilu_fill_level`). */
     std::string linear_solver = "gmres";
     /** The forcing term eta of the inexact Newton method: each correction's
      * Krylov solve stops once its residual is eta times that correction's

@@ -7,38 +7,18 @@
 // the extrapolated start must take fewer CG iterations and reach at least
 // the same accuracy (it stops at the residual the plain start stops at).
 
-#include <ferroslosh/core/initial_fluid.h>
-#include <ferroslosh/magnetic/verification.h>
 
 #include <deal.II/base/mpi.h>
 
 #include <cmath>
 
 #include "../tests.h"
+#include "tilted_layer.h"
 
 using namespace ferroslosh;
 
-namespace
-{
-  HarvesterParameters
-  scene(const double correction_tolerance)
-  {
-    return HarvesterParameters::from_string(verification::scene_text(
-      "subsection Mesh\n  set Tank cells = 40, 40\nend\n"
-      "subsection Magnetics\n  set Correction tolerance = " +
-      number_to_string(correction_tolerance) + "\nend\n"));
-  }
-
-  std::vector<double>
-  tilted(const TankBlock<2> &tank, const double tilt)
-  {
-    GeometryParameters geometry;
-    geometry.initial_fluid = "level set";
-    geometry.level_set =
-      "y - (-0.0635 + 0.025 + " + number_to_string(tilt) + " * x / 0.0635)";
-    return initial_volume_fractions(tank, geometry);
-  }
-} // namespace
+using tests::scene;
+using tests::tilted;
 
 int
 main(int argc, char *argv[])
@@ -46,7 +26,7 @@ main(int argc, char *argv[])
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   initlog();
 
-  const std::vector<double> tilts = {1e-3, 2e-3, 3e-3};
+  const std::vector<std::string> tilts = {"0.001", "0.002", "0.003"};
 
   verification::StaticMagneticSolve<2> reference(MPI_COMM_WORLD, scene(1e-8));
   const double                         flat =
@@ -66,7 +46,7 @@ main(int argc, char *argv[])
     {
       verification::StaticMagneticSolve<2> run(MPI_COMM_WORLD, scene(1e-2));
       deallog << (extrapolate ? "extrapolated" : "plain") << " start:";
-      for (const double tilt : tilts)
+      for (const auto &tilt : tilts)
         {
           run.problem->update_volume_fraction(tilted(run.tank, tilt));
           const auto report = run.problem->solve(extrapolate);

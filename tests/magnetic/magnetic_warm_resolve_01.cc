@@ -11,37 +11,18 @@
 //    correction with the refreshed adjoints is more accurate than with the
 //    stale ones.
 
-#include <ferroslosh/core/initial_fluid.h>
-#include <ferroslosh/magnetic/verification.h>
 
 #include <deal.II/base/mpi.h>
 
 #include <cmath>
 
 #include "../tests.h"
+#include "tilted_layer.h"
 
 using namespace ferroslosh;
 
-namespace
-{
-  HarvesterParameters
-  scene(const double correction_tolerance)
-  {
-    return HarvesterParameters::from_string(verification::scene_text(
-      "subsection Mesh\n  set Tank cells = 40, 40\nend\n"
-      "subsection Magnetics\n  set Correction tolerance = " +
-      number_to_string(correction_tolerance) + "\nend\n"));
-  }
-
-  std::vector<double>
-  tilted(const TankBlock<2> &tank)
-  {
-    GeometryParameters geometry;
-    geometry.initial_fluid = "level set";
-    geometry.level_set     = "y - (-0.0635 + 0.025 + 0.002 * x / 0.0635)";
-    return initial_volume_fractions(tank, geometry);
-  }
-} // namespace
+using tests::scene;
+using tests::tilted;
 
 int
 main(int argc, char *argv[])
@@ -51,7 +32,7 @@ main(int argc, char *argv[])
 
   // Reference: the tilted state assembled and solved cold.
   verification::StaticMagneticSolve<2> reference(MPI_COMM_WORLD, scene(1e-8));
-  const auto                           fractions = tilted(reference.tank);
+  const auto fractions = tilted(reference.tank, "0.002");
   reference.problem->setup_dofs(); // forget the flat solution: a cold solve
   reference.problem->assemble_system(fractions);
   reference.problem->build_preconditioner();

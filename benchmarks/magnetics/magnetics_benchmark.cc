@@ -5,7 +5,9 @@
 //      (Eq. 2.29) and arithmetic (Eq. 2.27) averaging;
 //  (c) the re-solve after the fluid moves by one time step (a few interface
 //      cells change chi): incremental matrix update, AMG kept, warm start,
-//      against a cold solve (DoFs, assembly, AMG set-up, solve).
+//      against a cold solve (DoFs, assembly, AMG set-up, solve);
+//  (d) AMG against the geometric multigrid on tank meshes 20 ... 160: cold
+//      CG iterations and time, warm re-solves and their flux-change error.
 // Prints tables (resolution, DoFs, iterations, error, observed order, wall
 // time, memory). See benchmarks/magnetics/README.md.
 
@@ -195,6 +197,131 @@ namespace
                     << "\n";
         }
   }
+
+
+  // (d) The preconditioners against the mesh: for each tank mesh and each
+  // variant (lines for subsection Magnetics), the cold solve and the warm
+  // re-solves of (c) with adjoint-corrected fluxes at two correction
+  // tolerances, the per-step flux change against cold solves of every state.
+  void
+  preconditioner_ladder(const std::vector<unsigned int> &meshes)
+  {
+    const std::vector<std::pair<std::string, std::string>> variants = {
+      {"AMG, sweeps 3", "set Preconditioner = algebraic multigrid\n"},
+      {"AMG, sweeps 2",
+       "set Preconditioner = algebraic multigrid\nset AMG smoother sweeps = "
+       "2\n"},
+      {"GMG, degree 2",
+       "set Preconditioner = geometric multigrid\nset Multigrid smoother "
+       "degree = 2\n"},
+      {"GMG, degree 4",
+       "set Preconditioner = geometric multigrid\nset Multigrid smoother "
+       "degree = 4\n"},
+      {"GMG, degree 6",
+       "set Preconditioner = geometric multigrid\nset Multigrid smoother "
+       "degree = 6\n"}};
+    const std::vector<double> tolerances = {1e-2, 1e-3};
+
+    std::cout << "\n(d) Field preconditioners against the tank mesh "
+                 "(Config. 1 with its initial fluid; cold: DoFs + assembly + "
+                 "preconditioner + CG to 1e-10 |b|; warm: 12 steps of (c), "
+                 "adjoint-corrected flux, mean per step)\n"
+              << "tank cells |    DoFs | preconditioner | cold its | cold s "
+                 "| s/it   ";
+    for (const double tolerance : tolerances)
+      std::cout << "| tol " << std::scientific << std::setprecision(0)
+                << tolerance << ": its | warm/cold | err dPhi ";
+    std::cout << std::defaultfloat << "\n";
+
+    for (const unsigned int n : meshes)
+      {
+        const auto scene = [&](const std::string &lines,
+                               const double       correction_tolerance) {
+          std::ostringstream text;
+          text << "subsection Mesh\n  set Tank cells = " << n << ", " << n
+               << "\nend\nsubsection Magnetics\n"
+               << lines << "set Correction tolerance = " << correction_tolerance
+               << "\nend\n";
+          return HarvesterParameters::from_string(
+            verification::scene_text(text.str()));
+        };
+        const double           h  = 0.127 / n;
+        const double           dt = 0.25 * h / (0.005 * 2 * numbers::PI * 1.9);
+        constexpr unsigned int n_steps = 12;
+
+        std::vector<double> reference_flux;
+        {
+          verification::StaticMagneticSolve<2> cold(MPI_COMM_WORLD,
+                                                    scene(variants[0].second,
+                                                          1e-14));
+          for (unsigned int step = 0; step <= n_steps; ++step)
+            {
+              cold.problem->assemble_system(
+                sloshing_fractions(cold.tank, step * dt));
+              cold.problem->build_preconditioner();
+              cold.problem->solve();
+              // Each state solved to the solver tolerance from the last:
+              // the correction tolerance of 1e-14 leaves only Solver
+              // tolerance * |b|.
+              reference_flux.push_back(
+                cold.problem->flux_integrals(cold.layout.coil_region)
+                  .flux_density[0]);
+            }
+        }
+
+        for (const auto &[name, lines] : variants)
+          {
+            verification::StaticMagneticSolve<2> cold(MPI_COMM_WORLD,
+                                                      scene(lines, 1e-14));
+            const double                         cold_time =
+              cold.setup_time + cold.preconditioner_time + cold.solve_time;
+            std::cout << std::setw(6) << n << "^2   | " << std::setw(7)
+                      << cold.problem->n_dofs() << " | " << std::setw(14)
+                      << name << " | " << std::setw(8) << cold.report.iterations
+                      << " | " << std::fixed << std::setprecision(3)
+                      << std::setw(6) << cold_time << " | "
+                      << std::setprecision(4) << std::setw(6)
+                      << cold.solve_time / cold.report.iterations << " ";
+
+            for (const double tolerance : tolerances)
+              {
+                verification::StaticMagneticSolve<2> warm(MPI_COMM_WORLD,
+                                                          scene(lines,
+                                                                tolerance));
+                warm.problem->compute_flux_adjoints(warm.layout.coil_region);
+                double previous = warm.problem->corrected_flux_integrals(
+                  warm.layout.coil_region)[0];
+                double       total_time = 0, worst = 0;
+                unsigned int total_iterations = 0;
+                for (unsigned int step = 1; step <= n_steps; ++step)
+                  {
+                    const auto fractions =
+                      sloshing_fractions(warm.tank, step * dt);
+                    Timer timer;
+                    warm.problem->update_volume_fraction(fractions);
+                    total_iterations += warm.problem->solve().iterations;
+                    total_time += timer.wall_time();
+                    const double flux = warm.problem->corrected_flux_integrals(
+                      warm.layout.coil_region)[0];
+                    const double exact_change =
+                      reference_flux[step] - reference_flux[step - 1];
+                    worst =
+                      std::max(worst,
+                               std::abs((flux - previous) - exact_change) /
+                                 std::abs(exact_change));
+                    previous = flux;
+                  }
+                std::cout << "| " << std::setprecision(1) << std::setw(12)
+                          << double(total_iterations) / n_steps << " | "
+                          << std::setprecision(4) << std::setw(9)
+                          << total_time / n_steps / cold_time << " | "
+                          << std::scientific << std::setprecision(2)
+                          << std::setw(8) << worst << std::fixed << " ";
+              }
+            std::cout << std::defaultfloat << std::endl;
+          }
+      }
+  }
 } // namespace
 
 
@@ -203,11 +330,17 @@ int
 main(int argc, char *argv[])
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  // Arguments select parts: magnetics_benchmark [a] [b] [c]; none: all.
-  const std::string parts = argc > 1 ?
-                              std::string(argv[1]) + (argc > 2 ? argv[2] : "") +
-                                (argc > 3 ? argv[3] : "") :
-                              "abc";
+  // Arguments select parts: magnetics_benchmark [a] [b] [c] [d] [small]
+  // (small: part d on 20^2 and 40^2 only); none: all.
+  std::string parts;
+  bool        small = false;
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "small")
+      small = true;
+    else
+      parts += argv[i];
+  if (parts.empty())
+    parts = "abcd";
   std::cout << "ferroslosh magnetics benchmark, "
             << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
             << " MPI rank(s)\n";
@@ -249,4 +382,8 @@ main(int argc, char *argv[])
       warm_resolve_study(80);
       warm_resolve_study(160);
     }
+
+  if (parts.find('d') != std::string::npos)
+    preconditioner_ladder(small ? std::vector<unsigned int>{20, 40} :
+                                  std::vector<unsigned int>{20, 40, 80, 160});
 }

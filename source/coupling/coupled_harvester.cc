@@ -52,7 +52,8 @@ namespace ferroslosh
             TimerOutput::never,
             TimerOutput::wall_times)
     , triangulation(mpi_communicator,
-                    Triangulation<dim>::limit_level_difference_at_vertices)
+                    Triangulation<dim>::limit_level_difference_at_vertices,
+                    multigrid_settings<dim>(parameters.magnetics))
     , tank_triangulation(mpi_communicator,
                          Triangulation<dim>::limit_level_difference_at_vertices)
     , layout(parameters.geometry, parameters.magnets)

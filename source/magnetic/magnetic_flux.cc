@@ -87,7 +87,7 @@ namespace ferroslosh
             }
         functional.compress(VectorOperation::add);
 
-        if (!preconditioner)
+        if (!(preconditioner || multigrid))
           build_preconditioner();
         // The first solve is cold, to Solver tolerance * |l_d|; a refresh
         // starts from the last adjoint and, like a re-solve of the field,
@@ -106,12 +106,11 @@ namespace ferroslosh
           }
         else
           flux_adjoints[d].reinit(locally_owned_dofs, mpi_communicator);
-        SolverControl              control(parameters.max_iterations,
+        SolverControl control(parameters.max_iterations,
                               tolerance,
                               false,
                               false);
-        TrilinosWrappers::SolverCG cg(control);
-        cg.solve(system_matrix, flux_adjoints[d], functional, *preconditioner);
+        conjugate_gradient(control, flux_adjoints[d], functional);
         constraints.set_zero(flux_adjoints[d]);
         adjoint_iterations += control.last_step();
       }

@@ -70,6 +70,24 @@ namespace ferroslosh
                       "algebraic multigrid (ML), in [1, 6]: a higher degree "
                       "costs more per CG iteration and takes fewer "
                       "iterations.");
+    prm.declare_entry(
+      "Preconditioner",
+      "algebraic multigrid",
+      Patterns::Selection("algebraic multigrid|geometric multigrid"),
+      "The preconditioner of CG on the field equation. algebraic multigrid: "
+      "Trilinos ML built from the assembled matrix (<AMG smoother sweeps>); "
+      "a rebuild copies and coarsens the matrix. geometric multigrid: a "
+      "V-cycle over the refinement levels of the mesh with matrix-free "
+      "level operators (<Multigrid smoother degree>), whose iteration count "
+      "does not grow with the mesh; a rebuild only refreshes the cell "
+      "coefficients.");
+    prm.declare_entry("Multigrid smoother degree",
+                      std::to_string(defaults.multigrid_smoother_degree),
+                      Patterns::Integer(1, 10),
+                      "<Preconditioner> = geometric multigrid: the degree of "
+                      "the Chebyshev smoother on each level, in [1, 10]: a "
+                      "higher degree costs more per V-cycle and takes fewer "
+                      "CG iterations.");
     prm.declare_entry("Maximum iterations",
                       std::to_string(defaults.max_iterations),
                       Patterns::Integer(1),
@@ -131,11 +149,15 @@ namespace ferroslosh
     adjoint_refresh_interval = prm.get_integer("Adjoint refresh interval");
     extrapolated_start       = prm.get_bool("Extrapolated start");
     smoother_sweeps          = prm.get_integer("AMG smoother sweeps");
-    magnetization_law        = prm.get("Magnetization law");
-    saturation_magnetization = prm.get_double("Saturation magnetization");
-    magnetization_table      = prm.get("Magnetization table");
-    picard_tolerance         = prm.get_double("Picard tolerance");
-    picard_iterations        = prm.get_integer("Picard iterations");
+    preconditioner = prm.get("Preconditioner") == "geometric multigrid" ?
+                       Preconditioner::geometric_multigrid :
+                       Preconditioner::algebraic_multigrid;
+    multigrid_smoother_degree = prm.get_integer("Multigrid smoother degree");
+    magnetization_law         = prm.get("Magnetization law");
+    saturation_magnetization  = prm.get_double("Saturation magnetization");
+    magnetization_table       = prm.get("Magnetization table");
+    picard_tolerance          = prm.get_double("Picard tolerance");
+    picard_iterations         = prm.get_integer("Picard iterations");
     prm.leave_subsection();
     require_above("Magnetics/Saturation magnetization",
                   saturation_magnetization,

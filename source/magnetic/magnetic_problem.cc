@@ -14,11 +14,32 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
 namespace ferroslosh
 {
+  namespace
+  {
+    /** A preconditioner whose vmult is a callable. */
+    template <typename Operation>
+    struct PreconditionByFunction
+    {
+      const Operation &operation;
+
+      void
+      vmult(TrilinosWrappers::MPI::Vector       &dst,
+            const TrilinosWrappers::MPI::Vector &src) const
+      {
+        operation(dst, src);
+      }
+    };
+  } // namespace
+
+
+
   template <int dim>
   MagneticProblem<dim>::MagneticProblem(
     const MPI_Comm                               mpi_communicator,
@@ -102,6 +123,9 @@ namespace ferroslosh
   MagneticProblem<dim>::setup_dofs()
   {
     dof_handler.distribute_dofs(fe);
+    if (parameters.preconditioner ==
+        MagneticParameters::Preconditioner::geometric_multigrid)
+      dof_handler.distribute_mg_dofs();
     locally_owned_dofs = dof_handler.locally_owned_dofs();
     DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant_dofs);
 
@@ -135,7 +159,9 @@ namespace ferroslosh
     locally_relevant_solution.reinit(locally_owned_dofs,
                                      locally_relevant_dofs,
                                      mpi_communicator);
+    multigrid_scratch.reinit(locally_owned_dofs, mpi_communicator);
     preconditioner.reset();
+    multigrid.reset();
     have_solution = false;
   }
 
@@ -295,6 +321,32 @@ namespace ferroslosh
   void
   MagneticProblem<dim>::build_preconditioner()
   {
+    if (parameters.preconditioner ==
+        MagneticParameters::Preconditioner::geometric_multigrid)
+      {
+        // The level operators and the transfer depend on the mesh only:
+        // built once; a rebuild refreshes the coefficient (no matrix).
+        if (!multigrid)
+          {
+            Point<dim> pinned_point = layout.domain.center();
+            pinned_point[1]         = layout.domain.upper_bound(1);
+            multigrid               = std::make_unique<FieldMultigrid<dim>>(
+              dof_handler,
+              pinned_point,
+              parameters.multigrid_smoother_degree,
+              mpi_communicator);
+          }
+        multigrid->set_coefficient(
+          [this](const typename Triangulation<dim>::cell_iterator &cell) {
+            return level_cell_coefficient(cell);
+          });
+        ++preconditioner_builds;
+        convergence_rate_after_build = std::numeric_limits<double>::quiet_NaN();
+        preconditioner_volume_fraction      = tank_volume_fraction;
+        preconditioner_fluid_susceptibility = tank_fluid_susceptibility;
+        return;
+      }
+
     TrilinosWrappers::PreconditionAMG::AdditionalData data;
     data.elliptic              = true;
     data.higher_order_elements = true;
@@ -322,7 +374,8 @@ namespace ferroslosh
   bool
   MagneticProblem<dim>::prepare_preconditioner()
   {
-    const bool rebuild = !preconditioner || preconditioner_is_stale;
+    const bool rebuild =
+      !(preconditioner || multigrid) || preconditioner_is_stale;
     if (rebuild)
       build_preconditioner();
     preconditioner_is_stale = false;
@@ -386,10 +439,9 @@ namespace ferroslosh
                           false,
                           false);
     control.enable_history_data();
-    TrilinosWrappers::SolverCG cg(control);
     try
       {
-        cg.solve(system_matrix, solution, system_rhs, *preconditioner);
+        conjugate_gradient(control, solution, system_rhs);
       }
     catch (const SolverControl::NoConvergence &e)
       {
@@ -428,6 +480,84 @@ namespace ferroslosh
             history.empty() ? 0. : history.front(),
             control.last_value(),
             rebuild};
+  }
+
+
+
+  template <int dim>
+  void
+  MagneticProblem<dim>::conjugate_gradient(
+    SolverControl                       &control,
+    TrilinosWrappers::MPI::Vector       &x,
+    const TrilinosWrappers::MPI::Vector &b) const
+  {
+    if (!multigrid)
+      {
+        TrilinosWrappers::SolverCG cg(control);
+        cg.solve(system_matrix, x, b, *preconditioner);
+        return;
+      }
+    // The constrained rows are the identity times a diagonal with zero
+    // right-hand side: the V-cycle sees and returns zeros there, so that
+    // CG stays in the unconstrained subspace.
+    const auto precondition = [this](TrilinosWrappers::MPI::Vector       &dst,
+                                     const TrilinosWrappers::MPI::Vector &src) {
+      multigrid_scratch = src;
+      constraints.set_zero(multigrid_scratch);
+      multigrid->vmult(dst, multigrid_scratch);
+      constraints.set_zero(dst);
+    };
+    SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
+    cg.solve(system_matrix,
+             x,
+             b,
+             PreconditionByFunction<decltype(precondition)>{precondition});
+  }
+
+
+
+  template <int dim>
+  double
+  MagneticProblem<dim>::level_cell_coefficient(
+    const typename Triangulation<dim>::cell_iterator &cell) const
+  {
+    if (!tank.contains(cell->center()))
+      return 1.;
+    // The tank block is aligned with the coarse cells: a level cell inside
+    // it covers a block of whole tank cells.
+    const BoundingBox<dim>        box = cell->bounding_box();
+    std::array<unsigned int, dim> first, last;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        const double h     = tank.cell_size(d);
+        const double lower = tank.box().lower_bound(d);
+        const auto   index = [&](const double x) {
+          return static_cast<unsigned int>(
+            std::clamp(std::floor((x - lower) / h + 0.5),
+                       0.,
+                       double(tank.n_cells(d))));
+        };
+        first[d] = index(box.lower_bound(d));
+        last[d]  = std::max(index(box.upper_bound(d)), first[d] + 1);
+        last[d]  = std::min(last[d], tank.n_cells(d));
+      }
+    double       sum = 0;
+    unsigned int n   = 0;
+    for (unsigned int j = first[1]; j < last[1]; ++j)
+      for (unsigned int i = first[0]; i < last[0]; ++i)
+        for (unsigned int k = (dim == 3 ? first[dim - 1] : 0);
+             k < (dim == 3 ? last[dim - 1] : 1);
+             ++k)
+          {
+            Point<dim>                        centre;
+            const std::array<unsigned int, 3> ijk = {{i, j, k}};
+            for (unsigned int d = 0; d < dim; ++d)
+              centre[d] =
+                tank.box().lower_bound(d) + (ijk[d] + 0.5) * tank.cell_size(d);
+            sum += tank_susceptibility[tank.index_of(centre)];
+            ++n;
+          }
+    return 1. + (n > 0 ? sum / n : 0.);
   }
 
 

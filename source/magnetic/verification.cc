@@ -66,7 +66,8 @@ namespace ferroslosh
       const MPI_Comm             mpi_communicator,
       const HarvesterParameters &parameters)
       : triangulation(mpi_communicator,
-                      Triangulation<dim>::limit_level_difference_at_vertices)
+                      Triangulation<dim>::limit_level_difference_at_vertices,
+                      multigrid_settings<dim>(parameters.magnetics))
       , layout(parameters.geometry, parameters.magnets)
       , tank(layout.tank.get_boundary_points().first,
              layout.tank.get_boundary_points().second,

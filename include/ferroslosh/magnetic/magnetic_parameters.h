@@ -33,6 +33,18 @@ namespace ferroslosh
     bool extrapolated_start = false;
     /** The degree of the AMG's Chebyshev smoother, in [1, 6]. */
     unsigned int smoother_sweeps = 3;
+    /** How CG on the field equation is preconditioned. */
+    enum class Preconditioner
+    {
+      /** Trilinos ML on the assembled matrix. */
+      algebraic_multigrid,
+      /** FieldMultigrid: matrix-free levels of the mesh. */
+      geometric_multigrid
+    };
+    Preconditioner preconditioner = Preconditioner::algebraic_multigrid;
+    /** The degree of the geometric multigrid's level Chebyshev smoothers,
+     * in [1, 10]. */
+    unsigned int multigrid_smoother_degree = 4;
 
     /**
      * linear: M = chi H with chi = <Ferrofluid/Susceptibility> (Sec. 2.2.1);

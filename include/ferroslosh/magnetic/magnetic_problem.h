@@ -3,6 +3,7 @@
 
 #include <ferroslosh/core/harvester_mesh.h>
 #include <ferroslosh/core/parameters.h>
+#include <ferroslosh/magnetic/field_multigrid.h>
 #include <ferroslosh/magnetic/magnetic_parameters.h>
 
 #include <deal.II/base/bounding_box.h>
@@ -12,6 +13,7 @@
 #include <deal.II/base/tensor.h>
 
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
@@ -51,7 +53,9 @@ namespace ferroslosh
    * \f$\bar\chi = f\chi_1/(1+(1-f)\chi_1)\f$ (2.29), a natural boundary
    * condition on the outer boundary (zero flux (2.10), or the flux of a
    * uniform applied field) and psi = 0 at the centre of the top boundary
-   * (2.11). Solved by CG with Trilinos' algebraic multigrid.
+   * (2.11). Solved by CG with Trilinos' algebraic multigrid or a geometric
+   * multigrid on the mesh's levels (FieldMultigrid, <Magnetics/
+   * Preconditioner>).
    *
    * From psi it gives H, B (2.5)-(2.7), the fluid's M1 and H1 in partly
    * filled cells (2.33)-(2.34), the Kelvin force and the coil flux integrals
@@ -122,7 +126,8 @@ namespace ferroslosh
     unsigned int
     update_volume_fraction(const std::vector<double> &volume_fraction);
 
-    /** Set up the AMG preconditioner from the current matrix. */
+    /** Set up the preconditioner (AMG or geometric multigrid) for the
+     * current matrix. */
     void
     build_preconditioner();
 
@@ -371,6 +376,19 @@ namespace ferroslosh
     updated_fluid_susceptibility(
       const std::vector<double> &volume_fraction) const;
 
+    /** CG on the system matrix with the preconditioner of <Magnetics/
+     * Preconditioner>, from `x`; throws SolverControl::NoConvergence. */
+    void
+    conjugate_gradient(SolverControl                       &control,
+                       TrilinosWrappers::MPI::Vector       &x,
+                       const TrilinosWrappers::MPI::Vector &b) const;
+
+    /** The geometric multigrid's coefficient of a level cell: 1 + chi
+     * averaged over the tank cells it covers (1 outside the tank). */
+    double
+    level_cell_coefficient(
+      const typename Triangulation<dim>::cell_iterator &cell) const;
+
     /** Evaluate H, B at reference point `unit_point` of a cell. */
     FieldSample
     sample_in_cell(const typename DoFHandler<dim>::active_cell_iterator &cell,
@@ -429,8 +447,12 @@ namespace ferroslosh
     /** The matrix the AMG was built from (a snapshot, see solve()). */
     TrilinosWrappers::SparseMatrix                     preconditioner_matrix;
     std::unique_ptr<TrilinosWrappers::PreconditionAMG> preconditioner;
-    bool         preconditioner_is_stale = false;
-    unsigned int preconditioner_builds   = 0;
+    /** The geometric multigrid, instead of `preconditioner`. */
+    std::unique_ptr<FieldMultigrid<dim>> multigrid;
+    /** Scratch of the multigrid's vmult (constrained entries zeroed). */
+    mutable TrilinosWrappers::MPI::Vector multigrid_scratch;
+    bool                                  preconditioner_is_stale = false;
+    unsigned int                          preconditioner_builds   = 0;
     /** log(residual reduction) per CG iteration in the first solve after
      * the last AMG build (NaN until known). */
     double convergence_rate_after_build =

@@ -30,12 +30,12 @@ namespace
 
 
   void
-  curvature_ladder(const std::string &method)
+  curvature_ladder(const InterfaceParameters::Curvature method)
   {
     std::printf("# (a) circle curvature, %s (Youngs normals), "
                 "R = 0.16 in the unit box,\n#     8 centres off the grid; "
                 "errors |kappa R - 1| over all interface cells\n",
-                method.c_str());
+                option_name(method).c_str());
     std::printf("%8s %6s %12s %12s %12s %8s %8s  %s\n",
                 "R/dx",
                 "cells",
@@ -60,11 +60,14 @@ namespace
             const double       cx = 0.37 * k / n_centres / n + 0.0123;
             const double       cy = 0.61 * k / n_centres / n - 0.0217;
             GeometryParameters geometry;
-            geometry.initial_fluid = "level set";
-            geometry.level_set     = "sqrt((x - " + number_to_string(cx) +
+            geometry.initial_fluid =
+              GeometryParameters::InitialFluid::level_set;
+            geometry.level_set = "sqrt((x - " + number_to_string(cx) +
                                  ")^2 + (y - " + number_to_string(cy) +
                                  ")^2) - " + number_to_string(radius);
-            InterfaceTracker<2> tracker(tank, "youngs", method);
+            InterfaceTracker<2> tracker(tank,
+                                        InterfaceParameters::Normal::youngs,
+                                        method);
             tracker.set_volume_fractions(
               initial_volume_fractions(tank, geometry));
             const auto statistics = tracker.compute_curvature();
@@ -123,12 +126,12 @@ namespace
 
 
   void
-  step_cost(const std::string &normal)
+  step_cost(const InterfaceParameters::Normal normal)
   {
     const unsigned int n = 128;
     const TankBlock<2> tank(Point<2>(-0.5, -0.5), Point<2>(0.5, 0.5), {n, n});
     GeometryParameters geometry;
-    geometry.initial_fluid = "level set";
+    geometry.initial_fluid = GeometryParameters::InitialFluid::level_set;
     geometry.level_set     = "sqrt(x^2 + (y - 0.25)^2) - 0.15";
     InterfaceTracker<2> tracker(tank, normal);
     tracker.set_volume_fractions(initial_volume_fractions(tank, geometry));
@@ -154,7 +157,7 @@ namespace
         step_time += seconds_since(start);
       }
     std::printf("%8s %6u^2 %8u %14.1f %14.1f %16.3f\n",
-                normal.c_str(),
+                option_name(normal).c_str(),
                 n,
                 interface_cells,
                 1e9 * step_time / steps / tank.n_cells(),
@@ -169,8 +172,8 @@ int
 main(int argc, char *argv[])
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  curvature_ladder("height function");
-  curvature_ladder("corrected height function");
+  curvature_ladder(InterfaceParameters::Curvature::height_function);
+  curvature_ladder(InterfaceParameters::Curvature::corrected_height_function);
   std::printf("\n# (b) cost of one VOF step on one core, reversed vortex, "
               "1000 steps from t = 0 (Courant 0.5)\n");
   std::printf("%8s %8s %8s %14s %14s %16s\n",
@@ -180,6 +183,6 @@ main(int argc, char *argv[])
               "step ns/cell",
               "psi ns/cell",
               "step ms");
-  step_cost("youngs");
-  step_cost("elvira");
+  step_cost(InterfaceParameters::Normal::youngs);
+  step_cost(InterfaceParameters::Normal::elvira);
 }

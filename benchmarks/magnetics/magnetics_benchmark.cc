@@ -75,7 +75,7 @@ namespace
   sloshing_fractions(const TankBlock<2> &tank, const double t)
   {
     GeometryParameters geometry;
-    geometry.initial_fluid = "level set";
+    geometry.initial_fluid = GeometryParameters::InitialFluid::level_set;
     geometry.level_set =
       "y - (-0.0635 + 0.025 + 0.005 * cos(pi * (x + 0.0635) / 0.127) * "
       "sin(2 * pi * 1.9 * " +

@@ -106,7 +106,7 @@ namespace ferroslosh
                            const GeometryParameters &geometry)
   {
     std::vector<double> fraction(tank.n_cells(), 0.);
-    if (geometry.initial_fluid == "flat")
+    if (geometry.initial_fluid == GeometryParameters::InitialFluid::flat)
       {
         const double surface = tank.box().lower_bound(1) + geometry.fill_depth;
         for (unsigned int i = 0; i < fraction.size(); ++i)
@@ -118,7 +118,8 @@ namespace ferroslosh
                          1.);
           }
       }
-    else if (geometry.initial_fluid == "level set")
+    else if (geometry.initial_fluid ==
+             GeometryParameters::InitialFluid::level_set)
       {
         FunctionParser<dim> level_set(1);
         const std::string   variables = (dim == 2) ? "x,y" : "x,y,z";

@@ -202,15 +202,13 @@ namespace ferroslosh
 
 
 
-  OutputWriter::OutputWriter(const MPI_Comm     mpi_communicator,
-                             const std::string &directory,
-                             const std::string &format)
+  OutputWriter::OutputWriter(const MPI_Comm                 mpi_communicator,
+                             const std::string             &directory,
+                             const OutputParameters::Format format)
     : mpi_communicator(mpi_communicator)
     , output_directory(directory)
     , format(format)
   {
-    AssertThrow(format == "vtu" || format == "hdf5",
-                ExcMessage("Unknown output format <" + format + ">."));
   }
 
 
@@ -266,7 +264,7 @@ namespace ferroslosh
     const std::string base = name + "-" + Utilities::int_to_string(step, 4);
 
     auto &series = records[name];
-    if (format == "hdf5")
+    if (format == OutputParameters::Format::hdf5)
       {
         // Mesh and data of this step in one file, written by all ranks
         // together; cell data stays piecewise constant (no merging of the

@@ -83,6 +83,13 @@ namespace ferroslosh
 
 
 
+    /** The bounds of the Patterns of lengths (m): a positive length, and
+     * far beyond any tank, coil or magnet this code is meant for. */
+    const double minimum_length = 1e-4;
+    const double maximum_length = 1e3;
+
+
+
     std::string
     trim(const std::string &s)
     {
@@ -273,6 +280,66 @@ namespace ferroslosh
 
 
 
+  const std::vector<std::string> &
+  option_names(SceneParameters::Coupling)
+  {
+    static const std::vector<std::string> names = {"two-way",
+                                                   "one-way",
+                                                   "none"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(GeometryParameters::InitialFluid)
+  {
+    static const std::vector<std::string> names = {"flat", "level set", "none"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(MagnetParameters::Arrangement)
+  {
+    static const std::vector<std::string> names = {"none",
+                                                   "explicit",
+                                                   "beside tank",
+                                                   "above and below tank"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(MagnetParameters::Magnetization)
+  {
+    static const std::vector<std::string> names = {"normal to face",
+                                                   "along face"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(MagnetParameters::Poles)
+  {
+    static const std::vector<std::string> names = {"aligned", "facing", "away"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(OutputParameters::Format)
+  {
+    static const std::vector<std::string> names = {"vtu", "hdf5"};
+    return names;
+  }
+
+
+
   // ---------------------------------------------------------------- Scene
 
   bool
@@ -308,8 +375,8 @@ namespace ferroslosh
       "interface[, surface tension] (sloshing); magnetics, flow, interface[, "
       "surface tension] (the harvester and its EMF); particles.");
     prm.declare_entry("Coupling",
-                      defaults.coupling,
-                      Patterns::Selection("two-way|one-way|none"),
+                      option_name(defaults.coupling),
+                      option_pattern<Coupling>(),
                       "With magnetics and flow: two-way: the field is "
                       "re-solved every step with the moving fluid, and its "
                       "Kelvin force drives the fluid; one-way (Sec. 2.3.2.5): "
@@ -334,7 +401,7 @@ namespace ferroslosh
     if (name.empty() || name.find('/') != std::string::npos)
       throw_out_of_range("Scene/Name", name, "a non-empty name without '/'");
     physics   = Utilities::split_string_list(prm.get("Physics"), ',');
-    coupling  = prm.get("Coupling");
+    coupling  = get_option<Coupling>(prm, "Scene", "Coupling");
     dimension = prm.get_integer("Dimension");
     prm.leave_subsection();
   }
@@ -350,26 +417,30 @@ namespace ferroslosh
     prm.enter_subsection("Geometry");
     prm.declare_entry("Tank length",
                       to_string(defaults.tank_length),
-                      Patterns::Double(),
-                      "Inner length L_t of the tank along x (m), > 0. The tank "
-                      "is centred at the origin.");
+                      Patterns::Double(minimum_length, maximum_length),
+                      "Inner length L_t of the tank along x (m), in [1e-4, "
+                      "1e3]. The tank is centred at the origin.");
     prm.declare_entry("Tank height",
                       to_string(defaults.tank_height),
-                      Patterns::Double(),
-                      "Inner height H_t of the tank along y (m), > 0.");
+                      Patterns::Double(minimum_length, maximum_length),
+                      "Inner height H_t of the tank along y (m), in [1e-4, "
+                      "1e3].");
     prm.declare_entry("Tank width",
                       to_string(defaults.tank_width),
-                      Patterns::Double(),
-                      "Inner width of the tank along z (m), > 0; 3-D only.");
+                      Patterns::Double(minimum_length, maximum_length),
+                      "Inner width of the tank along z (m), in [1e-4, 1e3]; "
+                      "3-D only.");
     prm.declare_entry("Initial fluid",
-                      defaults.initial_fluid,
-                      Patterns::Selection("flat|level set|none"),
-                      "flat: a layer of depth <Fill depth> on the tank floor; "
-                      "level set: the fluid is where <Level set> < 0; none.");
+                      option_name(defaults.initial_fluid),
+                      option_pattern<InitialFluid>(),
+                      "The fluid at t = 0. flat: a layer of depth <Fill "
+                      "depth> on the tank floor; level set: the fluid is "
+                      "where <Level set> < 0; none: no fluid.");
     prm.declare_entry("Fill depth",
                       to_string(defaults.fill_depth),
-                      Patterns::Double(),
-                      "Depth D of the flat layer (m), in (0, Tank height).");
+                      Patterns::Double(0),
+                      "Depth D of the flat layer (m); with <Initial fluid> = "
+                      "flat in (0, Tank height).");
     prm.declare_entry("Level set",
                       defaults.level_set,
                       Patterns::Anything(),
@@ -378,25 +449,26 @@ namespace ferroslosh
                       "the exact volume fraction by sub-cell integration.");
     prm.declare_entry("Domain factor",
                       to_string(defaults.domain_factor),
-                      Patterns::Double(),
+                      Patterns::Double(2),
                       "Size of the computational domain as a multiple of the "
-                      "box around tank, coil and magnets, >= 2 (Sec. 2.2.1.1: "
-                      "10 is converged).");
+                      "box around tank, coil and magnets (dimensionless), "
+                      ">= 2 (Sec. 2.2.1.1 finds 10 converged).");
     prm.declare_entry("Coil gap",
                       to_string(defaults.coil_gap),
-                      Patterns::Double(),
+                      Patterns::Double(0, maximum_length),
                       "Gap between the tank's inner wall and the coil (m), "
-                      ">= 0; the coil region of Eqs. (2.13)-(2.17) is the tank "
-                      "grown by this gap on every side (Sec. 2.3.2).");
+                      "in [0, 1e3]; the coil region of Eqs. (2.13)-(2.17) is "
+                      "the tank grown by this gap on every side (Sec. "
+                      "2.3.2).");
     prm.declare_entry("Coil turns",
                       to_string(defaults.coil_turns),
-                      Patterns::Double(),
-                      "Number of turns N_turns of each winding, > 0.");
+                      Patterns::Double(1),
+                      "Number of turns N_turns of each winding, >= 1.");
     prm.declare_entry(
       "Coil depth",
       to_string(defaults.coil_depth),
-      Patterns::Double(),
-      "Extent W_t of the coil along z (m), > 0, multiplying the "
+      Patterns::Double(minimum_length, maximum_length),
+      "Extent W_t of the coil along z (m), in [1e-4, 1e3], multiplying the "
       "2-D flux integrals (Sec. 2.3.2: 0.134).");
     prm.leave_subsection();
   }
@@ -410,7 +482,7 @@ namespace ferroslosh
     tank_length   = prm.get_double("Tank length");
     tank_height   = prm.get_double("Tank height");
     tank_width    = prm.get_double("Tank width");
-    initial_fluid = prm.get("Initial fluid");
+    initial_fluid = get_option<InitialFluid>(prm, "Geometry", "Initial fluid");
     fill_depth    = prm.get_double("Fill depth");
     level_set     = prm.get("Level set");
     domain_factor = prm.get_double("Domain factor");
@@ -419,16 +491,13 @@ namespace ferroslosh
     coil_depth    = prm.get_double("Coil depth");
     prm.leave_subsection();
 
-    require_above("Geometry/Tank length", tank_length, 0, true, "m");
-    require_above("Geometry/Tank height", tank_height, 0, true, "m");
-    require_above("Geometry/Tank width", tank_width, 0, true, "m");
-    if (initial_fluid == "flat" &&
+    if (initial_fluid == InitialFluid::flat &&
         !(fill_depth > 0 && fill_depth < tank_height))
       throw_out_of_range("Geometry/Fill depth",
                          to_string(fill_depth),
                          "(0, " + to_string(tank_height) +
                            ") m, i.e. (0, Tank height)");
-    if (initial_fluid == "level set")
+    if (initial_fluid == InitialFluid::level_set)
       {
         try
           {
@@ -447,10 +516,6 @@ namespace ferroslosh
                              "(and z in 3-D).");
           }
       }
-    require_above("Geometry/Domain factor", domain_factor, 2, false);
-    require_above("Geometry/Coil gap", coil_gap, 0, false, "m");
-    require_above("Geometry/Coil turns", coil_turns, 0, true);
-    require_above("Geometry/Coil depth", coil_depth, 0, true, "m");
   }
 
 
@@ -464,38 +529,45 @@ namespace ferroslosh
     prm.enter_subsection("Magnets");
     prm.declare_entry(
       "Arrangement",
-      defaults.arrangement,
-      Patterns::Selection("none|explicit|beside tank|above and below tank"),
+      option_name(defaults.arrangement),
+      option_pattern<Arrangement>(),
       "beside tank: Configs. 1-2 of Fig. 2.1b (one magnet left, one right of "
       "the tank); above and below tank: Configs. 3-4; explicit: the lists "
       "<Centres>, <Sizes>, <Remanent flux densities>; none.");
     prm.declare_entry("Distance to tank",
                       to_string(defaults.distance_to_tank),
-                      Patterns::Double(),
-                      "Distance d_m from the tank's inner wall to the nearest "
-                      "magnet face (m), > 0 and larger than <Coil gap> "
+                      Patterns::Double(minimum_length, maximum_length),
+                      "beside tank, above and below tank: distance d_m from "
+                      "the tank's inner wall to the nearest magnet face (m), "
+                      "in [1e-4, 1e3] and larger than <Geometry/Coil gap> "
                       "(Sec. 2.1: 0.04).");
     prm.declare_entry("Height above surface",
                       to_string(defaults.height_above_surface),
-                      Patterns::Double(),
+                      Patterns::Double(-maximum_length, maximum_length),
                       "beside tank: height h_m of the magnet centres above the "
-                      "initial free surface (m) (Sec. 2.1: 0.025).");
+                      "initial free surface (m), in [-1e3, 1e3]; negative "
+                      "places them below it (Sec. 2.1: 0.025).");
     prm.declare_entry("Size",
                       "0.0127, 0.0245, 0.3048",
-                      Patterns::List(Patterns::Double(0), 3, 3, ","),
+                      Patterns::List(Patterns::Double(minimum_length,
+                                                      maximum_length),
+                                     3,
+                                     3,
+                                     ","),
                       "Extents of each magnet (m): normal to the face that "
                       "looks at the tank, along that face in the sloshing "
                       "plane, and along z (Sec. 2.1: 30.48 x 2.45 x 1.27 cm "
-                      "bars; doc/magnets.md explains the default).");
+                      "bars; doc/magnets.md explains the default), each in "
+                      "[1e-4, 1e3].");
     prm.declare_entry("Magnetization",
-                      defaults.magnetization,
-                      Patterns::Selection("normal to face|along face"),
+                      option_name(defaults.magnetization),
+                      option_pattern<Magnetization>(),
                       "Direction of the remanent flux density: normal to the "
                       "tank-facing face (poles on the large faces) or along "
                       "it.");
     prm.declare_entry("Poles",
-                      defaults.poles,
-                      Patterns::Selection("aligned|facing|away"),
+                      option_name(defaults.poles),
+                      option_pattern<Poles>(),
                       "aligned: both magnetized the same way (Configs. 1, 3); "
                       "facing: north poles towards each other (Configs. 2, 4; "
                       "Sec. 2.3.1.1); away: south poles towards each other. "
@@ -504,9 +576,10 @@ namespace ferroslosh
                       "opposite.");
     prm.declare_entry("Remanence",
                       to_string(defaults.remanence),
-                      Patterns::Double(),
-                      "Magnitude of the remanent flux density B0 (T), > 0 "
-                      "(ferrite: 0.38).");
+                      Patterns::Double(1e-3, 10),
+                      "beside tank, above and below tank: magnitude of the "
+                      "remanent flux density B0 (T), in [1e-3, 10] (ferrite: "
+                      "0.38, NdFeB: about 1.2).");
     prm.declare_entry("Centres",
                       defaults.centres,
                       Patterns::Anything(),
@@ -532,32 +605,20 @@ namespace ferroslosh
   MagnetParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Magnets");
-    arrangement          = prm.get("Arrangement");
-    distance_to_tank     = prm.get_double("Distance to tank");
+    arrangement      = get_option<Arrangement>(prm, "Magnets", "Arrangement");
+    distance_to_tank = prm.get_double("Distance to tank");
     height_above_surface = prm.get_double("Height above surface");
     const auto s         = Utilities::string_to_double(
       Utilities::split_string_list(prm.get("Size")));
     for (unsigned int d = 0; d < 3; ++d)
       size[d] = s[d];
-    magnetization = prm.get("Magnetization");
-    poles         = prm.get("Poles");
+    magnetization = get_option<Magnetization>(prm, "Magnets", "Magnetization");
+    poles         = get_option<Poles>(prm, "Magnets", "Poles");
     remanence     = prm.get_double("Remanence");
     centres       = prm.get("Centres");
     sizes         = prm.get("Sizes");
     remanences    = prm.get("Remanent flux densities");
     prm.leave_subsection();
-
-    if (arrangement == "beside tank" || arrangement == "above and below tank")
-      {
-        require_above("Magnets/Distance to tank",
-                      distance_to_tank,
-                      0,
-                      true,
-                      "m");
-        for (unsigned int d = 0; d < 3; ++d)
-          require_above("Magnets/Size", size[d], 0, true, "m (each extent)");
-        require_above("Magnets/Remanence", remanence, 0, true, "T");
-      }
   }
 
 
@@ -588,7 +649,7 @@ namespace ferroslosh
     std::vector<Magnet> magnets;
     const double        L = geometry.tank_length, H = geometry.tank_height;
 
-    if (arrangement == "explicit")
+    if (arrangement == Arrangement::explicit_)
       {
         const auto c = parse_point_list(centres, "Magnets/Centres");
         const auto s = parse_point_list(sizes, "Magnets/Sizes");
@@ -614,14 +675,14 @@ namespace ferroslosh
             magnets.push_back(magnet);
           }
       }
-    else if (arrangement == "beside tank" ||
-             arrangement == "above and below tank")
+    else if (arrangement == Arrangement::beside_tank ||
+             arrangement == Arrangement::above_and_below_tank)
       {
-        const bool         beside = (arrangement == "beside tank");
+        const bool         beside = (arrangement == Arrangement::beside_tank);
         const unsigned int normal = beside ? 0 : 1; // axis towards the tank
         const unsigned int along  = beside ? 1 : 0;
         const unsigned int axis =
-          (magnetization == "normal to face") ? normal : along;
+          (magnetization == Magnetization::normal_to_face) ? normal : along;
 
         std::array<double, 3> extent;
         extent[normal] = size[0];
@@ -642,9 +703,9 @@ namespace ferroslosh
             magnet.size                  = extent;
             magnet.remanent_flux_density = {{0., 0., 0.}};
             double sign                  = +1;
-            if (poles == "facing")
+            if (poles == Poles::facing)
               sign = (side < 0 ? +1 : -1);
-            else if (poles == "away")
+            else if (poles == Poles::away)
               sign = (side < 0 ? -1 : +1);
             magnet.remanent_flux_density[axis] = sign * remanence;
             magnets.push_back(magnet);
@@ -697,33 +758,36 @@ namespace ferroslosh
     prm.enter_subsection("Ferrofluid");
     prm.declare_entry("Susceptibility",
                       to_string(defaults.susceptibility),
-                      Patterns::Double(),
-                      "Initial magnetic susceptibility chi of the ferrofluid, "
-                      ">= 0 (EFH3: 3.52), M = chi H, Eq. (2.8).");
+                      Patterns::Double(0, 100),
+                      "Initial magnetic susceptibility chi of the ferrofluid "
+                      "(dimensionless), in [0, 100] (EFH3: 3.52), M = chi H, "
+                      "Eq. (2.8).");
     prm.declare_entry("Density",
                       to_string(defaults.ferrofluid_density),
-                      Patterns::Double(),
-                      "Density of the ferrofluid (kg/m^3), > 0 (EFH3: 1420).");
+                      Patterns::Double(1e-4, 1e5),
+                      "Density of the ferrofluid (kg/m^3), in [1e-4, 1e5] "
+                      "(EFH3: 1420).");
     prm.declare_entry("Viscosity",
                       to_string(defaults.ferrofluid_viscosity),
-                      Patterns::Double(),
-                      "Dynamic viscosity of the ferrofluid (Pa s), >= 0 "
-                      "(EFH3: 0.012).");
+                      Patterns::Double(0, 1e3),
+                      "Dynamic viscosity of the ferrofluid (Pa s), in [0, "
+                      "1e3] (EFH3: 0.012).");
     prm.declare_entry("Surface tension",
                       to_string(defaults.surface_tension),
-                      Patterns::Double(),
-                      "Surface tension coefficient (N/m), >= 0 (EFH3: "
+                      Patterns::Double(0, 10),
+                      "Surface tension coefficient (N/m), in [0, 10] (EFH3: "
                       "0.02415).");
     prm.leave_subsection();
     prm.enter_subsection("Gas");
     prm.declare_entry("Density",
                       to_string(defaults.gas_density),
-                      Patterns::Double(),
-                      "Density of the gas above the fluid (kg/m^3), > 0.");
+                      Patterns::Double(1e-4, 1e5),
+                      "Density of the gas above the fluid (kg/m^3), in "
+                      "[1e-4, 1e5].");
     prm.declare_entry("Viscosity",
                       to_string(defaults.gas_viscosity),
-                      Patterns::Double(),
-                      "Dynamic viscosity of the gas (Pa s), >= 0.");
+                      Patterns::Double(0, 1e3),
+                      "Dynamic viscosity of the gas (Pa s), in [0, 1e3].");
     prm.leave_subsection();
   }
 
@@ -742,21 +806,6 @@ namespace ferroslosh
     gas_density   = prm.get_double("Density");
     gas_viscosity = prm.get_double("Viscosity");
     prm.leave_subsection();
-
-    require_above("Ferrofluid/Susceptibility", susceptibility, 0, false);
-    require_above("Ferrofluid/Density", ferrofluid_density, 0, true, "kg/m^3");
-    require_above("Ferrofluid/Viscosity",
-                  ferrofluid_viscosity,
-                  0,
-                  false,
-                  "Pa s");
-    require_above("Ferrofluid/Surface tension",
-                  surface_tension,
-                  0,
-                  false,
-                  "N/m");
-    require_above("Gas/Density", gas_density, 0, true, "kg/m^3");
-    require_above("Gas/Viscosity", gas_viscosity, 0, false, "Pa s");
   }
 
 
@@ -777,13 +826,14 @@ namespace ferroslosh
     prm.declare_entry(
       "Far field growth ratio",
       to_string(defaults.growth_ratio),
-      Patterns::Double(),
+      Patterns::Double(1, 2),
       "Ratio of neighbouring cell sizes from the box around "
-      "tank and magnets out to the domain boundary, in [1, 2].");
+      "tank and magnets out to the domain boundary (dimensionless), in [1, "
+      "2].");
     prm.declare_entry(
       "Wall refinement",
       "0",
-      Patterns::Integer(),
+      Patterns::Integer(0, 4),
       "Refinement levels L of the flow's cells at the tank walls, in [0, 4]: "
       "the tank cells touching a wall are split into 2^L x 2^L flow cells, "
       "the next ring into 2^(L-1) x 2^(L-1), and so on, so that the no-slip "
@@ -813,14 +863,6 @@ namespace ferroslosh
                        std::to_string(dimension) + ".");
     tank_cells.assign(cells.begin(), cells.end());
     tank_cells.resize(3, tank_cells.back());
-    if (!(growth_ratio >= 1 && growth_ratio <= 2))
-      throw_out_of_range("Mesh/Far field growth ratio",
-                         to_string(growth_ratio),
-                         "[1, 2]");
-    if (refinement < 0 || refinement > 4)
-      throw_out_of_range("Mesh/Wall refinement",
-                         std::to_string(refinement),
-                         "[0, 4]");
     wall_refinement = static_cast<unsigned int>(refinement);
   }
 
@@ -846,7 +888,7 @@ namespace ferroslosh
                       "format>.");
     prm.declare_entry("Output format",
                       "vtu",
-                      Patterns::Selection("vtu|hdf5"),
+                      option_pattern<Format>(),
                       "vtu: <series>-NNNN.vtu (.pvtu + one .vtu per rank in "
                       "parallel) listed in <series>.pvd. hdf5: one "
                       "<series>-NNNN.h5 per output step holding mesh and data "
@@ -892,7 +934,7 @@ namespace ferroslosh
     prm.enter_subsection("Output");
     directory        = prm.get("Output directory");
     write_graphics   = prm.get_bool("Write graphics");
-    format           = prm.get("Output format");
+    format           = get_option<Format>(prm, "Output", "Output format");
     print_timing     = prm.get_bool("Print timing");
     subdivisions     = prm.get_integer("Subdivisions");
     const auto start = Utilities::string_to_double(

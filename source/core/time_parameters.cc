@@ -3,6 +3,15 @@
 
 namespace ferroslosh
 {
+  const std::vector<std::string> &
+  option_names(TimeParameters::CourantVelocity)
+  {
+    static const std::vector<std::string> names = {"all", "near fluid"};
+    return names;
+  }
+
+
+
   void
   TimeParameters::declare_parameters(ParameterHandler &prm)
   {
@@ -10,52 +19,53 @@ namespace ferroslosh
     prm.enter_subsection("Time");
     prm.declare_entry("End time",
                       number_to_string(defaults.end_time),
-                      Patterns::Double(),
+                      Patterns::Double(0),
                       "Simulated time (s), >= 0; 0 evaluates the initial "
                       "state only.");
     prm.declare_entry("Courant number",
                       number_to_string(defaults.courant_number),
-                      Patterns::Double(),
-                      "Largest |u| dt / dx of a step along any direction, in "
-                      "(0, 1]; the split VOF advection needs <= 1.");
+                      Patterns::Double(1e-3, 1),
+                      "Largest |u| dt / dx of a step along any direction "
+                      "(dimensionless), in [1e-3, 1]; the split VOF "
+                      "advection needs <= 1.");
     prm.declare_entry("Courant velocity",
-                      defaults.courant_velocity,
-                      Patterns::Selection("all|near fluid"),
+                      option_name(defaults.courant_velocity),
+                      option_pattern<CourantVelocity>(),
                       "Which velocities the Courant number bounds: all (the "
                       "largest speed anywhere, gas included), or near fluid "
                       "(the cells holding liquid and their neighbours: the "
                       "VOF fluxes stay below the Courant number, the gas "
                       "far from the liquid may move faster than a cell per "
-                      "step; doc/harvester.md has the measured trade).");
+                      "step; the cost and accuracy of both are in "
+                      "doc/harvester.md).");
     prm.declare_entry("Maximum time step",
                       number_to_string(defaults.maximum_time_step),
-                      Patterns::Double(),
-                      "Largest time step (s), > 0.");
+                      Patterns::Double(1e-9),
+                      "Largest time step (s), >= 1e-9.");
     prm.declare_entry(
       "Interface subcycles",
       std::to_string(defaults.interface_subcycles),
-      Patterns::Integer(),
-      "Substeps of the interface per flow step, in [1, 64]. The flow (and "
+      Patterns::Integer(1, 64),
+      "Substeps n of the interface per flow step, in [1, 64]. The flow (and "
       "the field) steps n times the step the Courant number allows, still "
       "bounded by <Maximum time step> and the capillary limit; the VOF "
       "advects in n substeps with the flow's velocity extrapolated to each "
       "substep's midpoint, each within the Courant number. 1: one advection "
-      "per flow step. With Courant velocity = all only; doc/harvester.md "
-      "has the measured trade.");
+      "per flow step. n > 1 needs <Courant velocity> = all. The cost and "
+      "accuracy of subcycling are in doc/harvester.md.");
     prm.declare_entry(
       "Step rejection",
       number_to_string(defaults.step_rejection),
-      Patterns::Double(),
+      Patterns::Double(0),
       "Flow scenes: a step whose last Newton correction, relative to the "
-      "acceleration, exceeds this value, whose flow is not finite, or whose "
-      "VOF substep would exceed Courant number 1, is "
+      "acceleration (dimensionless), exceeds this value, whose flow is not "
+      "finite, or whose VOF substep would exceed Courant number 1, is "
       "undone (flow, interface, field record) and retried with half the "
       "step, up to 16 times. From the first rejection on, each next step is "
       "at most dt (0.7 value / correction)^(1/2), within [0.5, 1.25] dt, "
-      "until that bound passes <Maximum time step>. A healthy step's last "
-      "correction is a few 1e-2; a step that blows up the flow (a gas jet "
-      "at a breaking crest) has about 1 (doc/harvester.md, \"Rejected "
-      "steps\"). 0: never reject. In [0, inf).");
+      "until that bound passes <Maximum time step>. In [0, inf); 0: never "
+      "reject. doc/harvester.md (\"Rejected steps\") has the corrections "
+      "of healthy and of diverging steps.");
     prm.declare_entry("Output interval",
                       std::to_string(defaults.output_interval),
                       Patterns::Integer(0),
@@ -110,21 +120,15 @@ namespace ferroslosh
   TimeParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Time");
-    end_time          = prm.get_double("End time");
-    courant_number    = prm.get_double("Courant number");
-    courant_velocity  = prm.get("Courant velocity");
-    maximum_time_step = prm.get_double("Maximum time step");
-    {
-      const long subcycles = prm.get_integer("Interface subcycles");
-      if (subcycles < 1 || subcycles > 64)
-        throw_out_of_range("Time/Interface subcycles",
-                           std::to_string(subcycles),
-                           "[1, 64]");
-      interface_subcycles = subcycles;
-    }
-    step_rejection  = prm.get_double("Step rejection");
-    output_interval = prm.get_integer("Output interval");
-    step_log        = prm.get_bool("Step log");
+    end_time       = prm.get_double("End time");
+    courant_number = prm.get_double("Courant number");
+    courant_velocity =
+      get_option<CourantVelocity>(prm, "Time", "Courant velocity");
+    maximum_time_step   = prm.get_double("Maximum time step");
+    interface_subcycles = prm.get_integer("Interface subcycles");
+    step_rejection      = prm.get_double("Step rejection");
+    output_interval     = prm.get_integer("Output interval");
+    step_log            = prm.get_bool("Step log");
     prm.leave_subsection();
     prm.enter_subsection("Checkpoint");
     checkpoint_interval = prm.get_integer("Interval");
@@ -138,17 +142,7 @@ namespace ferroslosh
                          "0 or a multiple of <Checkpoint/Interval> = " +
                            std::to_string(checkpoint_interval));
 
-    require_above("Time/End time", end_time, 0, false, "s");
-    if (!(courant_number > 0 && courant_number <= 1))
-      throw_out_of_range("Time/Courant number",
-                         number_to_string(courant_number),
-                         "(0, 1]");
-    require_above("Time/Maximum time step", maximum_time_step, 0, true, "s");
-    if (!(step_rejection >= 0))
-      throw_out_of_range("Time/Step rejection",
-                         number_to_string(step_rejection),
-                         "[0, inf)");
-    if (interface_subcycles > 1 && courant_velocity != "all")
+    if (interface_subcycles > 1 && courant_velocity != CourantVelocity::all)
       throw InputError(
         "<Time/Interface subcycles> = " + std::to_string(interface_subcycles) +
         " needs <Time/Courant velocity> = all: the band near "

@@ -372,7 +372,7 @@ namespace ferroslosh
     double fluid_volume = 0;
     for (const double f : volume_fraction)
       fluid_volume += f * tank.cell_volume();
-    pcout << "Initial fluid: " << parameters.geometry.initial_fluid
+    pcout << "Initial fluid: " << option_name(parameters.geometry.initial_fluid)
           << ", volume " << std::scientific << std::setprecision(8)
           << fluid_volume << (dim == 2 ? " m^2" : " m^3") << std::defaultfloat
           << std::endl;

@@ -314,7 +314,7 @@ namespace ferroslosh
     // The resonance of each winding: the frequency of its largest EMF.
     JsonObject summary;
     summary.set("scene", parameters.scene.name)
-      .set("coupling", parameters.scene.coupling)
+      .set("coupling", option_name(parameters.scene.coupling))
       .set("frequencies_Hz", frequencies)
       .set("points_computed_this_run", n_computed)
       .set("points_reused",

@@ -23,16 +23,17 @@ namespace ferroslosh
   {
     make_mesh();
     setup_magnetics();
-    const std::string &coupling  = parameters.scene.coupling;
+    using Coupling               = SceneParameters::Coupling;
+    const Coupling     coupling  = parameters.scene.coupling;
     const std::string &law       = parameters.magnetics.magnetization_law;
     const bool         nonlinear = law != "linear";
     typename MagneticProblem<dim>::PicardReport report{1, 0., 0, 0.};
     {
       // One-way coupling keeps the field of the magnets alone (no fluid).
       TimerOutput::Scope scope(timer, "magnetics: first solve");
-      if (coupling == "one-way" || !nonlinear)
+      if (coupling == Coupling::one_way || !nonlinear)
         {
-          magnetics->assemble_system(coupling == "one-way" ?
+          magnetics->assemble_system(coupling == Coupling::one_way ?
                                        std::vector<double>(tank.n_cells(), 0.) :
                                        volume_fraction);
           magnetics->build_preconditioner();
@@ -42,14 +43,14 @@ namespace ferroslosh
       else
         report = magnetics->solve_nonlinear(volume_fraction);
     }
-    pcout << "Magnetic solve (" << coupling
+    pcout << "Magnetic solve (" << option_name(coupling)
           << " coupling): " << report.cg_iterations << " CG iterations";
-    if (nonlinear && coupling != "one-way")
+    if (nonlinear && coupling != Coupling::one_way)
       pcout << ", " << report.iterations << " Picard iterations (" << law
             << " law), last relative change of chi " << std::scientific
             << std::setprecision(1) << report.change << std::defaultfloat;
     pcout << std::endl;
-    if (coupling == "one-way")
+    if (coupling == Coupling::one_way)
       {
         const auto moments    = magnetics->cell_field_moments();
         magnet_field_integral = moments.field_integral;
@@ -64,7 +65,8 @@ namespace ferroslosh
           magnet_susceptibility[c] = parameters.magnetics.susceptibility(
             magnet_field_integral[c].norm() / tank.cell_volume(),
             parameters.materials.susceptibility);
-        if (parameters.flow.kelvin_force_form == "interface")
+        if (parameters.flow.kelvin_force_form ==
+            SloshingParameters::KelvinForceForm::interface)
           {
             // The cell mean of H0.
             magnet_kelvin_potential.resize(tank.n_cells());
@@ -85,7 +87,7 @@ namespace ferroslosh
   CoupledHarvester<dim>::transfer_volume_fraction_to_field(
     const std::vector<double> &volume_fraction)
   {
-    if (parameters.scene.coupling == "one-way")
+    if (parameters.scene.coupling == SceneParameters::Coupling::one_way)
       return;
     if (parameters.magnetics.magnetization_law != "linear")
       {
@@ -124,24 +126,26 @@ namespace ferroslosh
     std::vector<Tensor<1, dim>> &force,
     std::vector<double>         &potential)
   {
-    const std::string &coupling = parameters.scene.coupling;
+    using Coupling          = SceneParameters::Coupling;
+    const Coupling coupling = parameters.scene.coupling;
     force.clear();
     potential.clear();
-    if (coupling == "none")
+    if (coupling == Coupling::none)
       return;
     TimerOutput::Scope scope(timer, "magnetics: force");
-    if (parameters.flow.kelvin_force_form == "interface")
+    if (parameters.flow.kelvin_force_form ==
+        SloshingParameters::KelvinForceForm::interface)
       {
         // -phi_K grad H(f), phi_K = mu0 chi_1 |H_1|^2 / 2 (the flow solver
         // adds it to the surface tension's coefficient of grad H).
         // One-way: the magnets' field H0, computed once.
         potential =
-          coupling == "two-way" ?
+          coupling == Coupling::two_way ?
             magnetics->cell_kelvin_potentials(interface->get_normals()) :
             magnet_kelvin_potential;
         return;
       }
-    if (coupling == "two-way")
+    if (coupling == Coupling::two_way)
       force = magnetics->cell_kelvin_forces();
     else
       {
@@ -164,7 +168,8 @@ namespace ferroslosh
     // The adjoints of the flux functionals, recomputed every `refresh`
     // steps as the fluid (and so the matrix) moves on.
     const unsigned int refresh = parameters.magnetics.adjoint_refresh_interval;
-    if (refresh > 0 && parameters.scene.coupling != "one-way" &&
+    if (refresh > 0 &&
+        parameters.scene.coupling != SceneParameters::Coupling::one_way &&
         coil_emf->n_samples() % refresh == 0)
       {
         TimerOutput::Scope scope(timer, "magnetics: adjoints");
@@ -173,7 +178,7 @@ namespace ferroslosh
     TimerOutput::Scope scope(timer, "magnetics: flux");
     // The flux integral and its part mu0 int M.
     Tensor<1, dim> flux, magnetization;
-    if (parameters.scene.coupling == "one-way")
+    if (parameters.scene.coupling == SceneParameters::Coupling::one_way)
       {
         // The magnets' own flux plus mu0 chi int f H0 of the fluid's
         // magnetization; tank cells lie inside the coil region.
@@ -256,7 +261,7 @@ namespace ferroslosh
               << std::endl;
       }
     JsonObject emf;
-    emf.set("coupling", parameters.scene.coupling)
+    emf.set("coupling", option_name(parameters.scene.coupling))
       .set("frequency_Hz", frequency)
       .set("acceleration_amplitude_m_per_s2",
            parameters.flow.excitation_amplitude *
@@ -277,10 +282,10 @@ namespace ferroslosh
         .set("emf_rms_resampled_horizontal_V", resampled[CoilEmf::horizontal])
         .set("emf_rms_resampled_vertical_V", resampled[CoilEmf::vertical]);
     if (parameters.magnetics.adjoint_refresh_interval > 0 &&
-        parameters.scene.coupling != "one-way")
+        parameters.scene.coupling != SceneParameters::Coupling::one_way)
       emf.set("field_adjoint_cg_iterations", magnetics->n_adjoint_iterations());
     if (parameters.magnetics.magnetization_law != "linear" &&
-        parameters.scene.coupling != "one-way")
+        parameters.scene.coupling != SceneParameters::Coupling::one_way)
       {
         const double mean_picard =
           field_resolves > 0 ? double(field_solves) / field_resolves : 0.;

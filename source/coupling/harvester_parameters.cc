@@ -104,7 +104,7 @@ namespace ferroslosh
                            join(scene.physics, ", ") +
                            "> needs <Scene/Dimension> = 2 (the VOF tracker "
                            "is 2-D).");
-        if (geometry.initial_fluid == "none")
+        if (geometry.initial_fluid == GeometryParameters::InitialFluid::none)
           throw InputError("The entry <Geometry/Initial fluid> is <none>, but "
                            "an interface scene needs fluid: flat or level "
                            "set.");
@@ -122,20 +122,25 @@ namespace ferroslosh
     particles.resume              = time.resume;
     particles.stop_after_step     = time.stop_after_step;
     flow.parse_parameters(prm);
-    if (flow.kelvin_force_form == "interface" && scene.has("magnetics") &&
-        flow.body_force_form != "interface")
+    if (flow.kelvin_force_form ==
+          SloshingParameters::KelvinForceForm::interface &&
+        scene.has("magnetics") &&
+        flow.body_force_form != SloshingParameters::BodyForceForm::interface)
       throw InputError("The entry <Flow/Kelvin force form> = interface needs "
                        "<Flow/Body force form> = interface (its density of "
                        "the bilinear H(f) in the inertia), not " +
-                       flow.body_force_form + ".");
-    if (flow.reference_solution == "linear sloshing" &&
-        (flow.probe_positions().empty() || geometry.initial_fluid != "flat" ||
+                       option_name(flow.body_force_form) + ".");
+    if (flow.reference_solution ==
+          SloshingParameters::ReferenceSolution::linear_sloshing &&
+        (flow.probe_positions().empty() ||
+         geometry.initial_fluid != GeometryParameters::InitialFluid::flat ||
          !scene.has("interface")))
       throw InputError("The entry <Flow/Reference solution> = <linear "
                        "sloshing> needs <Scene/Physics> with interface, "
                        "<Geometry/Initial fluid> = flat and at least one "
                        "<Flow/Probe positions>.");
-    if (flow.reference_solution == "capillary wave")
+    if (flow.reference_solution ==
+        SloshingParameters::ReferenceSolution::capillary_wave)
       {
         const double nu_1 = materials.ferrofluid_viscosity /
                             materials.ferrofluid_density,

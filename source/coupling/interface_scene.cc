@@ -221,10 +221,11 @@ namespace ferroslosh
       std::make_unique<InterfaceTracker<dim>>(tank, ip.normal, ip.curvature);
     interface->set_volume_fractions(initial);
     const double initial_volume = interface->volume();
-    pcout << "Interface: VOF/PLIC with " << ip.normal << " normals, "
-          << ip.curvature << " curvature, on " << tank.n_cells(0) << " x "
-          << tank.n_cells(1) << " tank cells" << std::endl
-          << "Initial fluid: " << parameters.geometry.initial_fluid
+    pcout << "Interface: VOF/PLIC with " << option_name(ip.normal)
+          << " normals, " << option_name(ip.curvature) << " curvature, on "
+          << tank.n_cells(0) << " x " << tank.n_cells(1) << " tank cells"
+          << std::endl
+          << "Initial fluid: " << option_name(parameters.geometry.initial_fluid)
           << ", volume " << std::scientific << std::setprecision(8)
           << initial_volume << " m^2" << std::defaultfloat << std::endl;
 
@@ -340,8 +341,9 @@ namespace ferroslosh
     if (!ip.exact_final_level_set.empty())
       {
         GeometryParameters exact_geometry = parameters.geometry;
-        exact_geometry.initial_fluid      = "level set";
-        exact_geometry.level_set          = ip.exact_final_level_set;
+        exact_geometry.initial_fluid =
+          GeometryParameters::InitialFluid::level_set;
+        exact_geometry.level_set = ip.exact_final_level_set;
         exact = initial_volume_fractions(tank, exact_geometry);
       }
     double shape_error = 0;
@@ -367,8 +369,8 @@ namespace ferroslosh
           << ", none " << statistics.failed << std::endl;
 
     JsonObject json;
-    json.set("normal", ip.normal)
-      .set("curvature", ip.curvature)
+    json.set("normal", option_name(ip.normal))
+      .set("curvature", option_name(ip.curvature))
       .set("steps", step)
       .set("end_time_s", time)
       .set("initial_volume", initial_volume)

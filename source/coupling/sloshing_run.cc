@@ -100,7 +100,8 @@ namespace ferroslosh
       // The capillary time-step limit (Brackbill et al.).
       implicit_tension =
         capillarity &&
-        parameters.flow.surface_tension_integration == "semi-implicit";
+        parameters.flow.surface_tension_integration ==
+          SloshingParameters::SurfaceTensionIntegration::semi_implicit;
       const auto &materials = parameters.materials;
       capillary_step =
         capillarity && materials.surface_tension > 0 && !implicit_tension ?
@@ -120,7 +121,8 @@ namespace ferroslosh
                  << "step,t,dt,max_speed," << (dim == 2 ? "x,y" : "x,y,z")
                  << ",newton_correction,interface_courant,fragments,"
                     "detached_volume_rel\n";
-      extrapolate = parameters.flow.interface_velocity == "extrapolated";
+      extrapolate = parameters.flow.interface_velocity ==
+                    SloshingParameters::InterfaceVelocity::extrapolated;
       track();
       record_probes(0.);
       if (graphics)
@@ -146,7 +148,8 @@ namespace ferroslosh
       resume();
 
       energy_stable =
-        has_interface && parameters.flow.momentum_form == "energy-stable";
+        has_interface && parameters.flow.momentum_form ==
+                           SloshingParameters::MomentumForm::energy_stable;
 
       while (time < end_time * (1 - 1e-12))
         {
@@ -195,10 +198,11 @@ namespace ferroslosh
       // ferrofluid: one fluid, f = 1 everywhere.
       has_interface = parameters.scene.has("interface");
       interfacial_body_force =
-        has_interface && parameters.flow.body_force_form == "interface";
+        has_interface && parameters.flow.body_force_form ==
+                           SloshingParameters::BodyForceForm::interface;
       // The harvester: the field on the whole domain and the coil EMF.
       magnetic = parameters.scene.has("magnetics");
-      one_way  = parameters.scene.coupling == "one-way";
+      one_way = parameters.scene.coupling == SceneParameters::Coupling::one_way;
 
       initial.assign(tank.n_cells(), 1.);
       if (has_interface)
@@ -258,19 +262,22 @@ namespace ferroslosh
       }
       // The linear solver only where it is not the default: the solves
       // are converged either way.
-      const std::string solver = parameters.flow.linear_solver == "gmres" ?
-                                   std::string() :
-                                   ", " + parameters.flow.linear_solver +
-                                     " solves (" +
-                                     parameters.flow.direct_solver + ")";
+      const std::string solver =
+        parameters.flow.linear_solver ==
+            SloshingParameters::LinearSolver::gmres ?
+          std::string() :
+          ", " + option_name(parameters.flow.linear_solver) + " solves (" +
+            option_name(parameters.flow.direct_solver) + ")";
       pcout << "Flow: Q1-Q1 SUPG/PSPG/LSIC, " << sloshing->n_dofs() << " DoFs"
-            << solver << "; interface: " << ip.normal << " normals"
-            << (capillarity ? ", surface tension with " + ip.curvature :
-                              std::string())
+            << solver << "; interface: " << option_name(ip.normal) << " normals"
+            << (capillarity ?
+                  ", surface tension with " + option_name(ip.curvature) :
+                  std::string())
             << std::endl
-            << "Initial fluid: " << parameters.geometry.initial_fluid
-            << ", volume " << std::scientific << std::setprecision(8)
-            << initial_volume << " m^2" << std::defaultfloat << std::endl;
+            << "Initial fluid: "
+            << option_name(parameters.geometry.initial_fluid) << ", volume "
+            << std::scientific << std::setprecision(8) << initial_volume
+            << " m^2" << std::defaultfloat << std::endl;
       if (parameters.flow.settling_time > 0)
         pcout << "Settling: at rest until t = " << parameters.flow.settling_time
               << " s, then the shaker starts" << std::endl;
@@ -296,8 +303,8 @@ namespace ferroslosh
         probe_csv << ",x=" << x;
       // The reference solution at the first probe's column, as the
       // elevation above the mean level averaged over the column.
-      const std::string &reference_name = parameters.flow.reference_solution;
-      if (reference_name == "linear sloshing")
+      const auto reference = parameters.flow.reference_solution;
+      if (reference == SloshingParameters::ReferenceSolution::linear_sloshing)
         {
           linear_reference = std::make_unique<LinearSloshing>(
             parameters.geometry.tank_length,
@@ -309,7 +316,8 @@ namespace ferroslosh
             tank.cell_size(0));
           mean_level = parameters.geometry.fill_depth;
         }
-      else if (reference_name == "capillary wave")
+      else if (reference ==
+               SloshingParameters::ReferenceSolution::capillary_wave)
         {
           // A0 cos(k x), k = 2 pi / L: one wavelength across the periodic
           // tank. The mean level is the initial volume over L; A0 is read
@@ -357,19 +365,21 @@ namespace ferroslosh
             << ", flow DoFs " << sloshing->n_dofs() << ", field DoFs "
             << (magnetic ? harvester.magnetics->get_dof_handler().n_dofs() : 0)
             << ", physics " << join(parameters.scene.physics, "+")
-            << ", coupling " << parameters.scene.coupling << ", end time "
-            << end_time << ", frequency "
+            << ", coupling " << option_name(parameters.scene.coupling)
+            << ", end time " << end_time << ", frequency "
             << parameters.flow.excitation_frequency << ", amplitude "
             << parameters.flow.excitation_amplitude << ", Courant "
-            << tp.courant_number << " (" << tp.courant_velocity
-            << "), interface velocity " << parameters.flow.interface_velocity;
+            << tp.courant_number << " (" << option_name(tp.courant_velocity)
+            << "), interface velocity "
+            << option_name(parameters.flow.interface_velocity);
       if (implicit_tension)
         print << ", semi-implicit surface tension";
       if (tp.interface_subcycles > 1)
         print << ", interface subcycles " << tp.interface_subcycles;
       if (tp.step_log)
         print << ", step log";
-      if (magnetic && parameters.flow.kelvin_force_form == "interface")
+      if (magnetic && parameters.flow.kelvin_force_form ==
+                        SloshingParameters::KelvinForceForm::interface)
         print << ", Kelvin force interface";
       if (parameters.flow.settling_time > 0)
         print << ", settling time " << parameters.flow.settling_time;
@@ -438,7 +448,8 @@ namespace ferroslosh
       // near the liquid only.
       near_fluid.clear();
       counted_vertex.clear();
-      if (has_interface && tp.courant_velocity == "near fluid")
+      if (has_interface &&
+          tp.courant_velocity == TimeParameters::CourantVelocity::near_fluid)
         {
           near_fluid            = interface->near_fluid_cells();
           const unsigned int nx = tank.n_cells(0);
@@ -495,7 +506,8 @@ namespace ferroslosh
         ExcMessage("The flow solver diverged at t = " + number_to_string(time) +
                    " s: max |V| = " + number_to_string(speed) +
                    " m/s makes the time step " + number_to_string(dt) + " s. " +
-                   (parameters.flow.time_integration == "theta" &&
+                   (parameters.flow.time_integration ==
+                          SloshingParameters::TimeIntegration::theta &&
                         parameters.flow.integration_parameter < 0.55 ?
                       "<Flow/Time integration = generalized "
                       "alpha> damps the modes the trapezoidal "

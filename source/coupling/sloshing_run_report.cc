@@ -79,7 +79,7 @@ namespace ferroslosh
                                                      "amplitude_error_rms_rel";
           pcout << key << " = " << std::scientific << std::setprecision(4)
                 << error << " (first probe against "
-                << parameters.flow.reference_solution << ", "
+                << option_name(parameters.flow.reference_solution) << ", "
                 << std::defaultfloat << std::setprecision(8)
                 << (linear_reference ? "omega_1 = " : "omega_0 = ")
                 << (linear_reference ?
@@ -94,8 +94,8 @@ namespace ferroslosh
       const auto &solver = sloshing->solver_statistics();
       // Iteration counts depend on round-off: reported with the timing.
       if (parameters.output.print_timing)
-        pcout << "Linear solver (" << parameters.flow.linear_solver
-              << "; direct: " << parameters.flow.direct_solver
+        pcout << "Linear solver (" << option_name(parameters.flow.linear_solver)
+              << "; direct: " << option_name(parameters.flow.direct_solver)
               << "): " << solver.solves << " solves, " << solver.factorizations
               << " factorisations, " << std::fixed << std::setprecision(1)
               << (solver.solves > 0 ?
@@ -109,8 +109,8 @@ namespace ferroslosh
               << " s (of which ILU builds " << solver.preconditioner_time
               << " s)" << std::defaultfloat << std::endl;
       JsonObject json;
-      json.set("linear_solver", parameters.flow.linear_solver)
-        .set("direct_solver", parameters.flow.direct_solver)
+      json.set("linear_solver", option_name(parameters.flow.linear_solver))
+        .set("direct_solver", option_name(parameters.flow.direct_solver))
         .set("solves", solver.solves)
         .set("factorizations", solver.factorizations)
         .set("direct_fallbacks", solver.fallbacks)
@@ -125,7 +125,7 @@ namespace ferroslosh
              static_cast<unsigned long long>(steps_cut_by_extrapolation))
         .set("rejected_steps", static_cast<unsigned long long>(rejected_steps))
         .set("end_time_s", time)
-        .set("time_integration", parameters.flow.time_integration)
+        .set("time_integration", option_name(parameters.flow.time_integration))
         .set("integration_parameter", parameters.flow.integration_parameter)
         .set("spectral_radius", parameters.flow.spectral_radius)
         .set("nonlinear_iterations", parameters.flow.nonlinear_iterations)

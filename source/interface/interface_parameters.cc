@@ -69,29 +69,57 @@ namespace ferroslosh
 
 
 
+  const std::vector<std::string> &
+  option_names(InterfaceParameters::Normal)
+  {
+    static const std::vector<std::string> names = {"youngs", "elvira"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(InterfaceParameters::Curvature)
+  {
+    static const std::vector<std::string> names = {"height function",
+                                                   "corrected height function"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(InterfaceParameters::Heaviside)
+  {
+    static const std::vector<std::string> names = {"cell average",
+                                                   "plic distance"};
+    return names;
+  }
+
+
+
   void
   InterfaceParameters::declare_parameters(ParameterHandler &prm)
   {
     const InterfaceParameters defaults;
     prm.enter_subsection("Interface");
     prm.declare_entry("Normal",
-                      defaults.normal,
-                      Patterns::Selection("youngs|elvira"),
+                      option_name(defaults.normal),
+                      option_pattern<Normal>(),
                       "Interface normal of the PLIC reconstruction: youngs "
                       "(Eqs. 2.51-2.54, validated by the dissertation) or "
                       "elvira (exact for straight lines).");
     prm.declare_entry("Curvature",
-                      defaults.curvature,
-                      Patterns::Selection(
-                        "height function|corrected height function"),
+                      option_name(defaults.curvature),
+                      option_pattern<Curvature>(),
                       "height function: Eqs. (2.81)-(2.82) with the fallbacks "
                       "of (2.83)-(2.85), as validated by the dissertation; "
                       "corrected height function: the same with the leading "
                       "truncation error of the column sums removed "
                       "(doc/interface.md).");
     prm.declare_entry("Heaviside",
-                      defaults.heaviside,
-                      Patterns::Selection("cell average|plic distance"),
+                      option_name(defaults.heaviside),
+                      option_pattern<Heaviside>(),
                       "The nodal H(f) whose bilinear interpolant carries the "
                       "surface tension, the interface form of the body force "
                       "and the mixture density: cell average: the mean f of "
@@ -135,12 +163,12 @@ namespace ferroslosh
                                         const unsigned int dimension)
   {
     prm.enter_subsection("Interface");
-    normal                = prm.get("Normal");
-    curvature             = prm.get("Curvature");
-    heaviside             = prm.get("Heaviside");
-    velocity              = prm.get("Prescribed velocity");
-    stream_function       = prm.get("Prescribed stream function");
-    exact_curvature       = prm.get("Exact curvature");
+    normal          = get_option<Normal>(prm, "Interface", "Normal");
+    curvature       = get_option<Curvature>(prm, "Interface", "Curvature");
+    heaviside       = get_option<Heaviside>(prm, "Interface", "Heaviside");
+    velocity        = prm.get("Prescribed velocity");
+    stream_function = prm.get("Prescribed stream function");
+    exact_curvature = prm.get("Exact curvature");
     exact_final_level_set = prm.get("Exact final level set");
     prm.leave_subsection();
 

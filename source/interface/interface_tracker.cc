@@ -23,12 +23,15 @@ namespace ferroslosh
 
 
   template <int dim>
-  InterfaceTracker<dim>::InterfaceTracker(const TankBlock<dim> &tank,
-                                          const std::string    &normal_method,
-                                          const std::string &curvature_method)
+  InterfaceTracker<dim>::InterfaceTracker(
+    const TankBlock<dim>                &tank,
+    const InterfaceParameters::Normal    normal_method,
+    const InterfaceParameters::Curvature curvature_method)
     : tank(tank)
-    , use_elvira(normal_method == "elvira")
-    , corrected_heights(curvature_method == "corrected height function")
+    , use_elvira(normal_method == InterfaceParameters::Normal::elvira)
+    , corrected_heights(
+        curvature_method ==
+        InterfaceParameters::Curvature::corrected_height_function)
     , nx(tank.n_cells(0))
     , ny(tank.n_cells(1))
     , dx(tank.cell_size(0))
@@ -38,14 +41,6 @@ namespace ferroslosh
     AssertThrow(dim == 2,
                 ExcMessage("The InterfaceTracker (VOF) is implemented in 2-D "
                            "only; set <Scene/Dimension> = 2."));
-    AssertThrow(normal_method == "youngs" || normal_method == "elvira",
-                ExcMessage("Unknown interface normal <" + normal_method +
-                           ">: youngs or elvira."));
-    AssertThrow(curvature_method == "height function" ||
-                  curvature_method == "corrected height function",
-                ExcMessage("Unknown curvature method <" + curvature_method +
-                           ">: height function or corrected height "
-                           "function."));
     origin[0] = tank.box().get_boundary_points().first[0];
     origin[1] = tank.box().get_boundary_points().first[1];
     volume_fraction.assign(tank.n_cells(), 0.);
@@ -809,12 +804,11 @@ namespace ferroslosh
 
   template <int dim>
   void
-  InterfaceTracker<dim>::set_heaviside_method(const std::string &method)
+  InterfaceTracker<dim>::set_heaviside_method(
+    const InterfaceParameters::Heaviside method)
   {
-    AssertThrow(method == "cell average" || method == "plic distance",
-                ExcMessage("Unknown Heaviside method <" + method +
-                           ">: cell average or plic distance."));
-    plic_distance_heaviside = method == "plic distance";
+    plic_distance_heaviside =
+      method == InterfaceParameters::Heaviside::plic_distance;
   }
 
 

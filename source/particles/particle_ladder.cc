@@ -68,9 +68,9 @@ namespace ferroslosh
     , values(parameters.ladder_values)
   {
     // Replicas of a single run: a ladder of one alpha.
-    if (entry.empty())
+    if (entry == ParticleParameters::LadderEntry::none)
       {
-        entry  = "Langevin parameter";
+        entry  = ParticleParameters::LadderEntry::langevin_parameter;
         values = {parameters.langevin_parameter};
       }
   }
@@ -81,7 +81,7 @@ namespace ferroslosh
   ParticleLadder::point_directory(const double       value,
                                   const unsigned int replica) const
   {
-    std::string name = slug(entry) + "_" + number_to_string(value);
+    std::string name = slug(option_name(entry)) + "_" + number_to_string(value);
     if (parameters.replicas > 1)
       name += "_r" + std::to_string(replica);
     return output.directory + "/" + name;
@@ -215,7 +215,7 @@ namespace ferroslosh
     if (root)
       {
         screen << "ferroslosh: particle ladder <" << scene_name << ">: <"
-               << entry << "> = ";
+               << option_name(entry) << "> = ";
         for (unsigned int i = 0; i < values.size(); ++i)
           screen << (i > 0 ? ", " : "") << values[i];
         screen << ", " << parameters.replicas
@@ -223,8 +223,9 @@ namespace ferroslosh
                << points.size() - pending.size() << " already done, "
                << pending.size() << " to run on " << n_ranks
                << " MPI rank(s) in " << n_groups << " group(s); each in "
-               << output.directory << "/" << slug(entry) << "_<value>"
-               << (parameters.replicas > 1 ? "_r<k>" : "") << "/" << std::endl;
+               << output.directory << "/" << slug(option_name(entry))
+               << "_<value>" << (parameters.replicas > 1 ? "_r<k>" : "") << "/"
+               << std::endl;
       }
     MPI_Comm group_communicator;
     MPI_Comm_split(mpi_communicator, group, rank, &group_communicator);
@@ -242,8 +243,8 @@ namespace ferroslosh
             continue;
           }
         if (group_root)
-          screen << "  " << entry << " = " << point.value << ", replica "
-                 << point.replica << " done (" << std::fixed
+          screen << "  " << option_name(entry) << " = " << point.value
+                 << ", replica " << point.replica << " done (" << std::fixed
                  << std::setprecision(0) << point.wall_time
                  << " s): M_theta/M_sat = " << std::setprecision(4)
                  << point.result.m_theta.mean << " +- "
@@ -285,7 +286,8 @@ namespace ferroslosh
   {
     OutputWriter       writer(MPI_COMM_SELF, output.directory);
     std::ostringstream csv;
-    csv << "# particle ladder <" << scene_name << "> over <Particles/" << entry
+    csv << "# particle ladder <" << scene_name << "> over <Particles/"
+        << option_name(entry)
         << ">: magnetization over M_sat with block standard errors, spin, "
            "C_avg, theory, cost\n"
         << point_header << '\n'
@@ -306,7 +308,7 @@ namespace ferroslosh
     const unsigned int R = parameters.replicas;
     std::ostringstream mean_csv;
     mean_csv << "# particle ladder <" << scene_name << ">: per value of <"
-             << entry << "> the mean over " << R
+             << option_name(entry) << "> the mean over " << R
              << " replica(s); _se_replicas from their spread, _se_blocks the "
                 "block errors combined\n"
              << "value,replicas";
@@ -322,7 +324,7 @@ namespace ferroslosh
     mean_csv << ",langevin_law,mmf2,M_theta_minus_mmf2_percent\n"
              << std::setprecision(10);
     JsonObject per_value;
-    screen << "Ladder over <" << entry << "> (" << R
+    screen << "Ladder over <" << option_name(entry) << "> (" << R
            << " replica(s) per value; M over M_sat):" << std::endl;
     for (unsigned int v = 0; v < values.size(); ++v)
       {
@@ -365,12 +367,13 @@ namespace ferroslosh
                  << 100. * (m_theta - mmf2) / mmf2 << '\n';
         value_json.set("langevin_law", langevin_law).set("mmf2", mmf2);
         per_value.set(number_to_string(values[v]), value_json);
-        screen << "  " << entry << " = " << values[v]
+        screen << "  " << option_name(entry) << " = " << values[v]
                << ": M_theta = " << std::fixed << std::setprecision(4)
                << m_theta << " +- " << m_theta_blocks << " (blocks)";
         if (R > 1)
           screen << " +- " << m_theta_replicas << " (replicas)";
-        if (parameters.dipolar_solver == "none")
+        if (parameters.dipolar_solver ==
+            ParticleParameters::DipolarSolver::none)
           {
             // Ideal dipoles: the exact answer is the Langevin law.
             const double deviation =
@@ -393,7 +396,7 @@ namespace ferroslosh
     JsonObject summary;
     summary.set("scene", scene_name)
       .set("physics", "particles")
-      .set("ladder_entry", entry)
+      .set("ladder_entry", option_name(entry))
       .set("ladder_values", values)
       .set("replicas", R)
       .set("mpi_ranks", Utilities::MPI::n_mpi_processes(mpi_communicator))

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace ferroslosh
 {
@@ -33,7 +34,37 @@ namespace ferroslosh
                              (upper_open ? ")" : "]") +
                              (unit.empty() ? "" : " " + unit));
     }
+
+    /** The largest count of steps: LAMMPS counts them in an int. */
+    const int maximum_steps = 2000000000;
   } // namespace
+
+
+
+  const std::vector<std::string> &
+  option_names(ParticleParameters::DipolarSolver)
+  {
+    static const std::vector<std::string> names = {"pppm/dipole",
+                                                   "ewald/disp",
+                                                   "none"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(ParticleParameters::LadderEntry)
+  {
+    static const std::vector<std::string> names = {
+      "",
+      "Langevin parameter",
+      "Shear rate",
+      "Field angle",
+      "Volume fraction",
+      "Large particle volume fraction",
+      "Dipolar coupling"};
+    return names;
+  }
 
 
 
@@ -44,129 +75,132 @@ namespace ferroslosh
     prm.enter_subsection("Particles");
     prm.declare_entry("Number of particles",
                       std::to_string(d.n_particles),
-                      Patterns::Integer(),
+                      Patterns::Integer(8, 64000),
                       "N = N_s + N_l, a cube n^3 with 2 <= n <= 40 (the run "
                       "starts from a simple cubic lattice); the split into "
                       "species follows from the volume fractions.");
     prm.declare_entry("Volume fraction",
                       number_to_string(d.volume_fraction),
-                      Patterns::Double(),
+                      Patterns::Double(1e-6, 0.4),
                       "Total volume fraction phi = phi_s + phi_l of Eq. "
-                      "(4.12), in (0, 0.4]; sets the cubic box.");
+                      "(4.12), in [1e-6, 0.4]; sets the cubic box.");
     prm.declare_entry("Large particle volume fraction",
                       number_to_string(d.large_volume_fraction),
-                      Patterns::Double(),
+                      Patterns::Double(0, 0.4),
                       "phi_l of Eq. (4.12), in [0, phi]; 0 is a monodisperse "
                       "system of small particles, phi one of large ones.");
     prm.declare_entry("Size ratio",
                       number_to_string(d.size_ratio),
-                      Patterns::Double(),
+                      Patterns::Double(1, 5),
                       "sigma_l / sigma_s, in [1, 5]; m_l = m_s sigma^3, "
                       "M_l = M_s sigma^3, I_l = I_s sigma^5 (Sec. 4.1).");
     prm.declare_entry("Dipolar coupling",
                       number_to_string(d.dipolar_coupling),
-                      Patterns::Double(),
-                      "lambda_s = m_s*^2 / T* of Eq. (4.13), in (0, 20]; "
+                      Patterns::Double(1e-6, 20),
+                      "lambda_s = m_s*^2 / T* of Eq. (4.13), in [1e-6, 20]; "
                       "lambda_l = lambda_s sigma^3.");
     prm.declare_entry("Langevin parameter",
                       number_to_string(d.langevin_parameter),
-                      Patterns::Double(),
+                      Patterns::Double(0, 1000),
                       "alpha = m_s* H* / T* of Eq. (4.13), in [0, 1000].");
     prm.declare_entry("Field angle",
                       number_to_string(d.field_angle),
-                      Patterns::Double(),
+                      Patterns::Double(0, 360),
                       "theta of H = H (cos theta, sin theta, 0), in degrees, "
-                      "[0, 360); 90 is the flow-gradient direction y.");
+                      "[0, 360]; 90 is the flow-gradient direction y.");
     prm.declare_entry("Shear rate",
                       number_to_string(d.shear_rate),
-                      Patterns::Double(),
+                      Patterns::Double(0, 10),
                       "gamma* of the shear flow V = (gamma y, 0, 0), in [0, "
                       "10]; > 0 needs <Dipolar solver> = ewald/disp or none "
                       "(the box deforms into a triclinic one).");
     prm.declare_entry("Translational friction",
                       number_to_string(d.translational_friction),
-                      Patterns::Double(),
-                      "Gamma_Ts* of the small particles, Eq. (4.9), > 0 "
+                      Patterns::Double(1e-6),
+                      "Gamma_Ts* of the small particles, Eq. (4.9), >= 1e-6 "
                       "(Eq. 4.16: 241 for water at 300 K, 10 in Sec. 4.2).");
     prm.declare_entry("Rotational friction",
                       number_to_string(d.rotational_friction),
-                      Patterns::Double(),
-                      "Gamma_Rs* of the small particles, > 0 (Eq. 4.16: "
+                      Patterns::Double(1e-6),
+                      "Gamma_Rs* of the small particles, >= 1e-6 (Eq. 4.16: "
                       "Gamma_Ts*/3).");
     prm.declare_entry("Large translational friction",
                       number_to_string(d.large_translational_friction),
-                      Patterns::Double(),
-                      "Gamma_Tl*, > 0 (Eq. 4.16: sigma Gamma_Ts*).");
+                      Patterns::Double(1e-6),
+                      "Gamma_Tl*, >= 1e-6 (Eq. 4.16: sigma Gamma_Ts*).");
     prm.declare_entry("Large rotational friction",
                       number_to_string(d.large_rotational_friction),
-                      Patterns::Double(),
-                      "Gamma_Rl*, > 0 (Eq. 4.16: sigma^3 Gamma_Rs*).");
+                      Patterns::Double(1e-6),
+                      "Gamma_Rl*, >= 1e-6 (Eq. 4.16: sigma^3 Gamma_Rs*).");
     prm.declare_entry("Temperature",
                       number_to_string(d.temperature),
-                      Patterns::Double(),
-                      "T* = k_B T / epsilon, in (0, 100].");
+                      Patterns::Double(1e-6, 100),
+                      "T* = k_B T / epsilon, in [1e-6, 100].");
     prm.declare_entry("Time step",
                       number_to_string(d.time_step),
-                      Patterns::Double(),
+                      Patterns::Double(0),
                       "dt*, > 0 and below min(M_i*/Gamma_Ti*, "
                       "I_i*/Gamma_Ri*) over the species present (the "
                       "friction relaxation times).");
     prm.declare_entry("Equilibration steps",
                       std::to_string(d.equilibration_steps),
-                      Patterns::Integer(),
-                      "Steps run before sampling, >= 0.");
+                      Patterns::Integer(0, maximum_steps),
+                      "Steps run before sampling, in [0, 2e9] with the "
+                      "sampling steps.");
     prm.declare_entry("Sampling steps",
                       std::to_string(d.sampling_steps),
-                      Patterns::Integer(),
+                      Patterns::Integer(0, maximum_steps),
                       "Steps sampled, >= <Sample interval> x <Number of "
-                      "blocks>.");
+                      "blocks>, and with the equilibration steps at most "
+                      "2e9.");
     prm.declare_entry("Sample interval",
                       std::to_string(d.sample_interval),
-                      Patterns::Integer(),
+                      Patterns::Integer(1, maximum_steps),
                       "M, the spin and the velocity profile are sampled "
-                      "every this many steps, >= 1.");
+                      "every this many steps, in [1, 2e9].");
     prm.declare_entry("Number of blocks",
                       std::to_string(d.n_blocks),
-                      Patterns::Integer(),
+                      Patterns::Integer(2, maximum_steps),
                       "The sampling phase is cut into this many blocks; the "
-                      "standard errors are those of the block means, >= 2.");
+                      "standard errors are those of the block means, in [2, "
+                      "2e9].");
     prm.declare_entry("Cluster interval",
                       std::to_string(d.cluster_interval),
-                      Patterns::Integer(),
+                      Patterns::Integer(1, maximum_steps),
                       "Cluster analysis every this many sampling steps, "
-                      ">= 1.");
+                      "in [1, 2e9].");
     prm.declare_entry("Snapshot interval",
                       std::to_string(d.snapshot_interval),
-                      Patterns::Integer(),
+                      Patterns::Integer(0, maximum_steps),
                       "Particle snapshots (particles-NNNN.vtp) every this "
-                      "many steps with <Output/Write graphics>; 0: the first "
-                      "and the last state only.");
+                      "many steps with <Output/Write graphics>, in [0, 2e9]; "
+                      "0: the first and the last state only.");
     prm.declare_entry("Random seed",
                       std::to_string(d.random_seed),
-                      Patterns::Integer(),
+                      Patterns::Integer(1, 900000000),
                       "Seed of the lattice species, the random dipoles, the "
                       "velocities and the Brownian noise, in [1, 900000000].");
     prm.declare_entry("Dipolar solver",
-                      d.dipolar_solver,
-                      Patterns::Selection("pppm/dipole|ewald/disp|none"),
+                      option_name(d.dipolar_solver),
+                      option_pattern<DipolarSolver>(),
                       "Long-range dipolar sums with metallic (tin-foil) "
                       "boundaries: pppm/dipole (fast, orthogonal box only), "
                       "ewald/disp (accepts the sheared box); none: no "
                       "dipole-dipole interaction (ideal dipoles, for tests).");
     prm.declare_entry("Solver accuracy",
                       number_to_string(d.solver_accuracy),
-                      Patterns::Double(),
+                      Patterns::Double(1e-12, 1e-2),
                       "Absolute rms error of the dipolar forces in reduced "
-                      "units (LAMMPS' kspace accuracy), in (0, 1e-2]. The "
+                      "units (LAMMPS' kspace accuracy), in [1e-12, 1e-2]. The "
                       "dissertation's 1e-4 m_s*^2 is 3e-4 at lambda = 3; "
                       "1e-4 is stricter.");
     prm.declare_entry("Real-space cutoff",
                       number_to_string(d.real_space_cutoff),
-                      Patterns::Double(),
+                      Patterns::Double(1),
                       "Real-space cutoff of the dipolar sums in sigma_s, "
                       "above the WCA range 2^(1/6) sigma_l and at most half "
-                      "the box (doc/particles.md: 7 for pppm/dipole, 8 for "
-                      "ewald/disp at N = 1000).");
+                      "the box (doc/particles.md has the cutoffs the studies "
+                      "use).");
     prm.declare_entry("Vorticity torque",
                       d.vorticity_torque ? "true" : "false",
                       Patterns::Bool(),
@@ -176,8 +210,8 @@ namespace ferroslosh
                       "fix langevin ... omega yes does; only for the control "
                       "experiment that shows what the vorticity term does.");
     prm.declare_entry("Ladder entry",
-                      "",
-                      Patterns::Selection(std::string("|") + ladder_entries()),
+                      option_name(d.ladder_entry),
+                      option_pattern<LadderEntry>(),
                       "Run a ladder of independent points instead of one "
                       "run: the entry of this section that takes the values "
                       "of <Ladder values> (empty: a single run). Each point "
@@ -191,7 +225,7 @@ namespace ferroslosh
                       "must be a valid value of that entry.");
     prm.declare_entry("Replicas",
                       std::to_string(d.replicas),
-                      Patterns::Integer(),
+                      Patterns::Integer(1, 1000),
                       "Independent replicas of each point (a single run or "
                       "each ladder value), in [1, 1000]: replica k runs with "
                       "<Random seed> + 7919 k. Their spread gives a standard "
@@ -205,13 +239,9 @@ namespace ferroslosh
   ParticleParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Particles");
+    // The Patterns hold the counts in [0, 2e9].
     const auto get_count = [&prm](const std::string &entry) {
-      const long value = prm.get_integer(entry);
-      if (value < 0 || value > 2000000000L)
-        throw_out_of_range("Particles/" + entry,
-                           std::to_string(value),
-                           "[0, 2000000000]");
-      return static_cast<unsigned int>(value);
+      return static_cast<unsigned int>(prm.get_integer(entry));
     };
     n_particles            = get_count("Number of particles");
     volume_fraction        = prm.get_double("Volume fraction");
@@ -235,29 +265,51 @@ namespace ferroslosh
     cluster_interval          = get_count("Cluster interval");
     snapshot_interval         = get_count("Snapshot interval");
     random_seed               = get_count("Random seed");
-    dipolar_solver            = prm.get("Dipolar solver");
-    solver_accuracy           = prm.get_double("Solver accuracy");
-    real_space_cutoff         = prm.get_double("Real-space cutoff");
-    vorticity_torque          = prm.get_bool("Vorticity torque");
-    ladder_entry              = prm.get("Ladder entry");
+    dipolar_solver =
+      get_option<DipolarSolver>(prm, "Particles", "Dipolar solver");
+    solver_accuracy   = prm.get_double("Solver accuracy");
+    real_space_cutoff = prm.get_double("Real-space cutoff");
+    vorticity_torque  = prm.get_bool("Vorticity torque");
+    ladder_entry = get_option<LadderEntry>(prm, "Particles", "Ladder entry");
     ladder_values.clear();
-    for (const auto &item :
-         Utilities::split_string_list(prm.get("Ladder values"), ','))
+    const std::string values = prm.get("Ladder values");
+    for (const auto &item : Utilities::split_string_list(values, ','))
       ladder_values.push_back(Utilities::string_to_double(item));
-    const long n_replicas = prm.get_integer("Replicas");
-    if (n_replicas < 1 || n_replicas > 1000)
-      throw_out_of_range("Particles/Replicas",
-                         std::to_string(n_replicas),
-                         "[1, 1000]");
-    replicas = static_cast<unsigned int>(n_replicas);
-    prm.leave_subsection();
-    check_and_derive();
+    replicas = prm.get_integer("Replicas");
 
-    // Every point of a ladder is checked now, before any run starts.
-    if (ladder_entry.empty() != ladder_values.empty())
+    if ((ladder_entry == LadderEntry::none) != ladder_values.empty())
       throw InputError("The entries <Particles/Ladder entry> and "
                        "<Particles/Ladder values> go together: give both "
                        "(a ladder) or neither (a single run).");
+    // Every point of a ladder is checked now, before any run starts: each
+    // value against the Pattern of its entry (set and restored here), then
+    // with the other entries.
+    const auto fail = [this](const double value, const std::string &why) {
+      throw InputError("The value " + number_to_string(value) +
+                       " of <Particles/Ladder values> is not valid for "
+                       "<Particles/" +
+                       option_name(ladder_entry) + ">: " + why);
+    };
+    if (ladder_entry != LadderEntry::none)
+      {
+        const std::string &entry = option_name(ladder_entry);
+        const std::string  kept  = prm.get(entry);
+        for (const double value : ladder_values)
+          try
+            {
+              prm.set(entry, number_to_string(value));
+            }
+          catch (const ExceptionBase &e)
+            {
+              std::ostringstream message;
+              e.print_info(message);
+              fail(value, Utilities::trim(message.str()));
+            }
+        prm.set(entry, kept);
+      }
+    prm.leave_subsection();
+    check_and_derive();
+
     for (const double value : ladder_values)
       try
         {
@@ -265,47 +317,44 @@ namespace ferroslosh
         }
       catch (const InputError &e)
         {
-          throw InputError("The value " + number_to_string(value) +
-                           " of <Particles/Ladder values> is not valid for "
-                           "<Particles/" +
-                           ladder_entry + ">: " + e.what());
+          fail(value, e.what());
         }
   }
 
 
 
-  const char *
-  ParticleParameters::ladder_entries()
-  {
-    return "Langevin parameter|Shear rate|Field angle|Volume fraction|"
-           "Large particle volume fraction|Dipolar coupling";
-  }
-
-
-
   ParticleParameters
-  ParticleParameters::ladder_point(const std::string &entry,
+  ParticleParameters::ladder_point(const LadderEntry  entry,
                                    const double       value,
                                    const unsigned int replica) const
   {
     ParticleParameters point = *this;
-    point.ladder_entry.clear();
+    point.ladder_entry       = LadderEntry::none;
     point.ladder_values.clear();
     point.replicas = 1;
-    if (entry == "Langevin parameter")
-      point.langevin_parameter = value;
-    else if (entry == "Shear rate")
-      point.shear_rate = value;
-    else if (entry == "Field angle")
-      point.field_angle = value;
-    else if (entry == "Volume fraction")
-      point.volume_fraction = value;
-    else if (entry == "Large particle volume fraction")
-      point.large_volume_fraction = value;
-    else if (entry == "Dipolar coupling")
-      point.dipolar_coupling = value;
-    else
-      Assert(entry.empty(), ExcMessage("Not a ladder entry: " + entry));
+    switch (entry)
+      {
+        case LadderEntry::none:
+          break;
+        case LadderEntry::langevin_parameter:
+          point.langevin_parameter = value;
+          break;
+        case LadderEntry::shear_rate:
+          point.shear_rate = value;
+          break;
+        case LadderEntry::field_angle:
+          point.field_angle = value;
+          break;
+        case LadderEntry::volume_fraction:
+          point.volume_fraction = value;
+          break;
+        case LadderEntry::large_particle_volume_fraction:
+          point.large_volume_fraction = value;
+          break;
+        case LadderEntry::dipolar_coupling:
+          point.dipolar_coupling = value;
+          break;
+      }
     point.random_seed = random_seed + 7919 * replica;
     point.check_and_derive();
     return point;
@@ -325,46 +374,14 @@ namespace ferroslosh
                          std::to_string(n_particles),
                          "a cube n^3 with 2 <= n <= 40 (8, 27, ..., 1000, "
                          "2197, 5832, ..., 64000)");
-    require_in(s + "Volume fraction", volume_fraction, 0, true, 0.4, false);
+    // The ranges of single entries are the Patterns' (each ladder value was
+    // checked against its entry's); what relates entries is checked here.
     require_in(s + "Large particle volume fraction",
                large_volume_fraction,
                0,
                false,
                volume_fraction,
                false);
-    require_in(s + "Size ratio", size_ratio, 1, false, 5, false);
-    require_in(s + "Dipolar coupling", dipolar_coupling, 0, true, 20, false);
-    require_in(s + "Langevin parameter",
-               langevin_parameter,
-               0,
-               false,
-               1000,
-               false);
-    require_in(s + "Field angle", field_angle, 0, false, 360, true, "degrees");
-    require_in(s + "Shear rate", shear_rate, 0, false, 10, false);
-    require_above(s + "Translational friction",
-                  translational_friction,
-                  0,
-                  true);
-    require_above(s + "Rotational friction", rotational_friction, 0, true);
-    require_above(s + "Large translational friction",
-                  large_translational_friction,
-                  0,
-                  true);
-    require_above(s + "Large rotational friction",
-                  large_rotational_friction,
-                  0,
-                  true);
-    require_in(s + "Temperature", temperature, 0, true, 100, false);
-    require_in(s + "Solver accuracy", solver_accuracy, 0, true, 1e-2, false);
-    if (sample_interval < 1)
-      throw_out_of_range(s + "Sample interval", "0", "[1, inf)");
-    if (n_blocks < 2)
-      throw_out_of_range(s + "Number of blocks",
-                         std::to_string(n_blocks),
-                         "[2, inf)");
-    if (cluster_interval < 1)
-      throw_out_of_range(s + "Cluster interval", "0", "[1, inf)");
     if (sampling_steps < double(sample_interval) * n_blocks)
       throw_out_of_range(s + "Sampling steps",
                          std::to_string(sampling_steps),
@@ -375,6 +392,7 @@ namespace ferroslosh
       throw_out_of_range(s + "Sampling steps",
                          std::to_string(sampling_steps),
                          "[0, 2e9 - <Equilibration steps>]");
+    // The seed of the last replica, <Random seed> + 7919 (<Replicas> - 1).
     if (random_seed < 1 || random_seed > 900000000)
       throw_out_of_range(s + "Random seed",
                          std::to_string(random_seed),
@@ -412,12 +430,12 @@ namespace ferroslosh
         " below the largest diameter " + number_to_string(largest) +
         ": the particles would overlap; lower the volume fraction.");
 
-    if (dipolar_solver == "pppm/dipole" && shear_rate > 0)
+    if (dipolar_solver == DipolarSolver::pppm_dipole && shear_rate > 0)
       throw InputError("The entry <Particles/Dipolar solver> = pppm/dipole "
                        "cannot run with <Particles/Shear rate> > 0: "
                        "LAMMPS' PPPM for dipoles refuses the triclinic "
                        "(sheared) box; use ewald/disp.");
-    if (dipolar_solver != "none")
+    if (dipolar_solver != DipolarSolver::none)
       require_in(s + "Real-space cutoff",
                  real_space_cutoff,
                  wca_factor * largest,

@@ -214,9 +214,10 @@ namespace ferroslosh
     // sums; the reciprocal part from the kspace style (metallic boundaries:
     // LAMMPS' dipolar Ewald/PPPM have no surface term).
     const std::string rc = num(p.real_space_cutoff);
-    if (p.dipolar_solver == "pppm/dipole")
+    using DipolarSolver  = ParticleParameters::DipolarSolver;
+    if (p.dipolar_solver == DipolarSolver::pppm_dipole)
       command("pair_style lj/cut/dipole/long " + num(wca_factor) + " " + rc);
-    else if (p.dipolar_solver == "ewald/disp")
+    else if (p.dipolar_solver == DipolarSolver::ewald_disp)
       command("pair_style lj/long/dipole/long cut long " + num(wca_factor) +
               " " + rc);
     else
@@ -230,9 +231,9 @@ namespace ferroslosh
                   num(wca_factor * contact));
         }
     command("pair_modify shift yes");
-    if (p.dipolar_solver == "pppm/dipole")
+    if (p.dipolar_solver == DipolarSolver::pppm_dipole)
       command("kspace_style pppm/dipole " + num(p.solver_accuracy));
-    else if (p.dipolar_solver == "ewald/disp")
+    else if (p.dipolar_solver == DipolarSolver::ewald_disp)
       command("kspace_style ewald/disp " + num(p.solver_accuracy));
     command("neighbor 0.3 bin");
     command("neigh_modify delay 0 every 1 check yes");
@@ -627,8 +628,9 @@ namespace ferroslosh
         if (p.n_large > 0)
           s.out << "; large: Gamma_T* = " << p.large_translational_friction
                 << ", Gamma_R* = " << fixed(p.large_rotational_friction);
-        s.out << std::endl << "  dipolar solver " << p.dipolar_solver;
-        if (p.dipolar_solver != "none")
+        s.out << std::endl
+              << "  dipolar solver " << option_name(p.dipolar_solver);
+        if (p.dipolar_solver != ParticleParameters::DipolarSolver::none)
           s.out << " (accuracy " << p.solver_accuracy << ", real-space cutoff "
                 << p.real_space_cutoff << ")";
         s.out << ", dt* = " << p.time_step << ", " << p.equilibration_steps

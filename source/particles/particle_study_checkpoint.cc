@@ -52,7 +52,7 @@ namespace ferroslosh
       line("Cluster interval", p.cluster_interval);
       line("Snapshot interval", p.snapshot_interval);
       line("Random seed", p.random_seed);
-      line("Dipolar solver", p.dipolar_solver);
+      line("Dipolar solver", option_name(p.dipolar_solver));
       line("Solver accuracy", p.solver_accuracy);
       line("Real-space cutoff", p.real_space_cutoff);
       line("Vorticity torque", p.vorticity_torque ? "true" : "false");

@@ -79,7 +79,8 @@ namespace ferroslosh
       langevin_magnetization(species, p.field_strength, p.temperature) / m_sat;
     const double mmf2 =
       mmf2_magnetization(species, p.field_strength, p.temperature) / m_sat;
-    const bool ideal   = p.dipolar_solver == "none";
+    const bool ideal =
+      p.dipolar_solver == ParticleParameters::DipolarSolver::none;
     const bool sheared = p.shear_rate > 0;
 
     // Clusters: C_avg (4.15) over the analyses, blocked like M.
@@ -245,7 +246,7 @@ namespace ferroslosh
       .set("field_strength_H", p.field_strength)
       .set("field_angle_deg", p.field_angle)
       .set("shear_rate", p.shear_rate)
-      .set("dipolar_solver", p.dipolar_solver)
+      .set("dipolar_solver", option_name(p.dipolar_solver))
       .set("time_step", p.time_step)
       .set("equilibration_steps", p.equilibration_steps)
       .set("sampling_steps", p.sampling_steps);

@@ -30,14 +30,123 @@ namespace ferroslosh
 
 
 
+  const std::vector<std::string> &
+  option_names(SloshingParameters::TimeIntegration)
+  {
+    static const std::vector<std::string> names = {"theta",
+                                                   "generalized alpha"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(SloshingParameters::LinearSolver)
+  {
+    static const std::vector<std::string> names = {"lagged direct",
+                                                   "direct",
+                                                   "gmres"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(SloshingParameters::PreconditionerRefresh)
+  {
+    static const std::vector<std::string> names = {"every correction",
+                                                   "every step"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(SloshingParameters::DirectSolver)
+  {
+    static const std::vector<std::string> names = {"klu", "mumps"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(SloshingParameters::BoundaryConditions)
+  {
+    static const std::vector<std::string> names = {"no-slip",
+                                                   "slip",
+                                                   "periodic x, slip y",
+                                                   "periodic x, no-slip y"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(SloshingParameters::BodyForceForm)
+  {
+    static const std::vector<std::string> names = {"interface", "volume"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(SloshingParameters::KelvinForceForm)
+  {
+    static const std::vector<std::string> names = {"cell", "interface"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(SloshingParameters::MomentumForm)
+  {
+    static const std::vector<std::string> names = {"advective",
+                                                   "energy-stable"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(SloshingParameters::InterfaceVelocity)
+  {
+    static const std::vector<std::string> names = {"extrapolated", "last"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(SloshingParameters::SurfaceTensionIntegration)
+  {
+    static const std::vector<std::string> names = {"explicit", "semi-implicit"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(SloshingParameters::ReferenceSolution)
+  {
+    static const std::vector<std::string> names = {"none",
+                                                   "linear sloshing",
+                                                   "capillary wave"};
+    return names;
+  }
+
+
+
   void
   SloshingParameters::declare_parameters(ParameterHandler &prm)
   {
     const SloshingParameters defaults;
     prm.enter_subsection("Flow");
     prm.declare_entry("Time integration",
-                      defaults.time_integration,
-                      Patterns::Selection("theta|generalized alpha"),
+                      option_name(defaults.time_integration),
+                      option_pattern<TimeIntegration>(),
                       "theta: the predictor-corrector of appendix B (Eqs. "
                       "87-94) with <Integration parameter>, second order "
                       "only at 0.5, which does not damp unresolved modes; "
@@ -46,46 +155,46 @@ namespace ferroslosh
                       "every <Spectral radius at infinity>, which sets how "
                       "much the unresolved modes are damped (the "
                       "Integration parameter is then not used).");
-    prm.declare_entry("Spectral radius at infinity",
-                      number_to_string(defaults.spectral_radius),
-                      Patterns::Double(),
-                      "rho_infinity of <Time integration = generalized "
-                      "alpha>, in [0, 1]: the factor by which a mode far "
-                      "above 1 / dt is multiplied per step (1 is the "
-                      "trapezoidal rule, 0 removes such modes in one step); "
-                      "gamma = 1 / (1 + rho_infinity), alpha_m = gamma + "
-                      "1/2.");
+    prm.declare_entry(
+      "Spectral radius at infinity",
+      number_to_string(defaults.spectral_radius),
+      Patterns::Double(0, 1),
+      "rho_infinity of <Time integration = generalized "
+      "alpha> (dimensionless), in [0, 1]: the factor by which a mode far "
+      "above 1 / dt is multiplied per step (1 is the "
+      "trapezoidal rule, 0 removes such modes in one step); "
+      "gamma = 1 / (1 + rho_infinity), alpha_m = gamma + "
+      "1/2.");
     prm.declare_entry("Integration parameter",
                       number_to_string(defaults.integration_parameter),
-                      Patterns::Double(),
+                      Patterns::Double(0.5, 1),
                       "beta of the predictor-corrector time integration "
                       "(appendix B, Eqs. 87-94), in [0.5, 1]: 0.5 is the "
                       "trapezoidal rule, 1 backward Euler.");
     prm.declare_entry("Nonlinear iterations",
                       std::to_string(defaults.nonlinear_iterations),
-                      Patterns::Integer(),
-                      "Newton iterations per time step (Eqs. 99-100), >= 2 "
-                      "(the first one starts from a zero acceleration).");
+                      Patterns::Integer(2, 100),
+                      "Newton iterations per time step (Eqs. 99-100), in [2, "
+                      "100] (the first one starts from a zero "
+                      "acceleration).");
     prm.declare_entry(
       "Nonlinear tolerance",
       number_to_string(defaults.nonlinear_tolerance),
-      Patterns::Double(),
+      Patterns::Double(0, 1),
       "0: every step takes exactly <Nonlinear iterations> Newton "
       "corrections. > 0: after those, more corrections while the last one, "
-      "relative to the acceleration, exceeds this value (e.g. 1e-3), up to "
-      "<Maximum nonlinear iterations> in all, for flows where two "
-      "corrections leave a large residual. (It does not stabilise the "
-      "harvester's steps at 16 interface subcycles: doc/harvester.md.) "
-      ">= 0.");
+      "relative to the acceleration (dimensionless), exceeds this value "
+      "(e.g. 1e-3), up to <Maximum nonlinear iterations> in all, for flows "
+      "where two corrections leave a large residual. In [0, 1].");
     prm.declare_entry("Maximum nonlinear iterations",
                       std::to_string(defaults.maximum_nonlinear_iterations),
-                      Patterns::Integer(),
+                      Patterns::Integer(2, 100),
                       "Most Newton corrections of a step with <Nonlinear "
-                      "tolerance> > 0, >= <Nonlinear iterations>.");
+                      "tolerance> > 0, in [<Nonlinear iterations>, 100].");
     prm.declare_entry(
       "Linear solver",
-      defaults.linear_solver,
-      Patterns::Selection("lagged direct|direct|gmres"),
+      option_name(defaults.linear_solver),
+      option_pattern<LinearSolver>(),
       "Solver of each Newton correction: lagged direct "
       "(GMRES preconditioned by the direct factorisation of "
       "an earlier Jacobian, refactorised when GMRES needs "
@@ -103,8 +212,8 @@ namespace ferroslosh
       "1e-10 of the step's first residual (an exact Newton step).");
     prm.declare_entry(
       "Preconditioner refresh",
-      "every correction",
-      Patterns::Selection("every correction|every step"),
+      option_name(defaults.preconditioner_refresh),
+      option_pattern<PreconditionerRefresh>(),
       "gmres: when its ILU is refactorised: for every Newton correction, or "
       "for the first correction of every step, the later corrections of the "
       "step reusing it (refactorised again within the step once a solve "
@@ -117,41 +226,40 @@ namespace ferroslosh
                       "in [0, 4].");
     prm.declare_entry(
       "Direct solver",
-      defaults.direct_solver,
-      Patterns::Selection("klu|mumps"),
+      option_name(defaults.direct_solver),
+      option_pattern<DirectSolver>(),
       "Sparse direct solver of <Linear solver> = direct and lagged direct "
       "and of gmres's fallback: klu (Trilinos Amesos KLU; under MPI the "
       "matrix is gathered on one rank) or mumps (Amesos MUMPS, distributed "
-      "over the ranks; it pays off only with an optimised BLAS such as "
-      "Debian's libopenblas0-serial, doc/sloshing.md). Both analyse the "
+      "over the ranks; its speed depends on the BLAS, doc/sloshing.md). Both "
+      "analyse the "
       "sparsity pattern once and refactorise only the values.");
-    prm.declare_entry(
-      "Boundary conditions",
-      defaults.boundary_conditions,
-      Patterns::Selection(
-        "no-slip|slip|periodic x, slip y|periodic x, no-slip y"),
-      "no-slip: all walls (Eq. 2.23); slip: no penetration "
-      "at every wall, the tangential velocity free (an "
-      "inviscid liquid's walls: no boundary layer, which a "
-      "coarse mesh would smear over its first cells); "
-      "periodic x, slip y: "
-      "periodic in x, no penetration at the top and bottom "
-      "(capillary wave); periodic x, no-slip y: a channel "
-      "(Poiseuille). Periodic scenes are flow only for now.");
+    prm.declare_entry("Boundary conditions",
+                      option_name(defaults.boundary_conditions),
+                      option_pattern<BoundaryConditions>(),
+                      "no-slip: all walls (Eq. 2.23); slip: no penetration "
+                      "at every wall, the tangential velocity free (an "
+                      "inviscid liquid's walls: no boundary layer, which a "
+                      "coarse mesh would smear over its first cells); "
+                      "periodic x, slip y: "
+                      "periodic in x, no penetration at the top and bottom "
+                      "(capillary wave); periodic x, no-slip y: a channel "
+                      "(Poiseuille). Periodic scenes are flow only for now.");
     prm.declare_entry("Body acceleration",
                       defaults.body_acceleration,
-                      Patterns::Anything(),
+                      Patterns::List(Patterns::Double(), 2, 2, ","),
                       "A constant acceleration 'ax, ay' (m/s^2) added to "
                       "gravity, e.g. the pressure gradient of a channel "
                       "flow divided by the density.");
     prm.declare_entry("Gravity",
                       number_to_string(defaults.gravity),
-                      Patterns::Double(),
-                      "Gravitational acceleration (m/s^2) along -y, >= 0.");
+                      Patterns::Double(0, 1e3),
+                      "Gravitational acceleration (m/s^2) along -y, in [0, "
+                      "1e3].");
     prm.declare_entry(
       "Kelvin force form",
-      defaults.kelvin_force_form,
-      Patterns::Selection("cell|interface"),
+      option_name(defaults.kelvin_force_form),
+      option_pattern<KelvinForceForm>(),
       "How the harvester's Kelvin force enters the flow: cell: the force "
       "density f mu0 (M_1 . grad) H_1 of each tank cell (Eq. 2.37); "
       "interface: -phi_K grad H(f), phi_K = mu0 chi_1 |H_1|^2 / 2 of the cell "
@@ -160,8 +268,8 @@ namespace ferroslosh
       "the pressure balances like the surface tension, so the field alone "
       "drives no flow in the gas next to the interface (doc/harvester.md).");
     prm.declare_entry("Body force form",
-                      defaults.body_force_form,
-                      Patterns::Selection("interface|volume"),
+                      option_name(defaults.body_force_form),
+                      option_pattern<BodyForceForm>(),
                       "With an interface, how gravity and the shaker's "
                       "acceleration a enter: volume: rho a in every cell "
                       "(Eq. 2.37); interface: rho_gas a plus "
@@ -173,8 +281,8 @@ namespace ferroslosh
                       "Scenes without an interface always use volume.");
     prm.declare_entry(
       "Momentum form",
-      defaults.momentum_form,
-      Patterns::Selection("advective|energy-stable"),
+      option_name(defaults.momentum_form),
+      option_pattern<MomentumForm>(),
       "advective: the inertia rho (a + (grad v) v) of Eq. (2.35); "
       "energy-stable: plus (1/2) max(c, 0) v, c = d rho/dt + div(rho v), "
       "which vanishes where the flow carries its density (mass "
@@ -190,31 +298,30 @@ namespace ferroslosh
     prm.declare_entry(
       "Energy-stable gas weighting",
       number_to_string(defaults.energy_stable_gas_weighting),
-      Patterns::Double(),
-      "k >= 0: with <Momentum form = energy-stable> the term is multiplied by "
-      "(1 - H)^k, H the nodal H(f) at the point. 0 keeps the energy bound "
-      "everywhere; k > 0 confines the term to the gas side of the interface "
-      "band, where the relative source c / rho is about rho_1 / rho_2 times "
-      "that on the liquid side, and leaves the liquid side to the advective "
-      "form. k = 4 still carried the runs that diverged, and cut the damping "
-      "of Config. 1's waves at 80^2 from -6 % to -1.2 % (doc/sloshing.md). "
-      "Only with the interface body-force form.");
+      Patterns::Double(0, 100),
+      "The exponent k (dimensionless), in [0, 100]: with <Momentum form = "
+      "energy-stable> the term is multiplied by (1 - H)^k, H the nodal H(f) "
+      "at the point. 0 keeps the energy bound everywhere; k > 0 confines the "
+      "term to the gas side of the interface band, where the relative "
+      "source c / rho is about rho_1 / rho_2 times that on the liquid side, "
+      "and leaves the liquid side to the advective form (the measured "
+      "effect of k on Config. 1 is in doc/sloshing.md). Only with the "
+      "interface body-force form.");
     prm.declare_entry(
       "Interface velocity",
-      defaults.interface_velocity,
-      Patterns::Selection("extrapolated|last"),
+      option_name(defaults.interface_velocity),
+      option_pattern<InterfaceVelocity>(),
       "The velocity the VOF interface moves with over a step (Fig. 2.10 "
       "advects it before the flow step): last: the last step's u_n, a "
       "first-order kinematic update that feeds energy into surface waves "
-      "(an amplitude growth of dt omega^2 / 4 per second, e.g. 0.06 1/s for "
-      "the harvester tank at dt = 2e-3 s, which only the damping of a "
-      "coarse no-slip wall hides); extrapolated: u_n + (dt_n / 2)(u_n - "
+      "(an amplitude growth of dt omega^2 / 4 per second, omega the wave's "
+      "angular frequency); extrapolated: u_n + (dt_n / 2)(u_n - "
       "u_{n-1}) / dt_{n-1}, the midpoint velocity to second order "
       "(doc/sloshing.md).");
     prm.declare_entry(
       "Surface tension integration",
-      defaults.surface_tension_integration,
-      Patterns::Selection("explicit|semi-implicit"),
+      option_name(defaults.surface_tension_integration),
+      option_pattern<SurfaceTensionIntegration>(),
       "How the surface tension enters a flow step: explicit: the force "
       "sigma kappa grad H of the advected interface, and the step stays "
       "within the capillary limit sqrt((rho_1 + rho_2) h^3 / (4 pi "
@@ -224,9 +331,8 @@ namespace ferroslosh
       "to the new velocity; the capillary limit is then not applied "
       "(doc/sloshing.md).");
     prm.declare_entry("Reference solution",
-                      defaults.reference_solution,
-                      Patterns::Selection(
-                        "none|linear sloshing|capillary wave"),
+                      option_name(defaults.reference_solution),
+                      option_pattern<ReferenceSolution>(),
                       "Compare the first probe with an analytical solution "
                       "and report its RMS over time, divided by the "
                       "reference's maximum, in summary.json. linear "
@@ -237,28 +343,29 @@ namespace ferroslosh
                       "tank (amplitude_error_rms_rel).");
     prm.declare_entry("Probe positions",
                       defaults.probes,
-                      Patterns::Anything(),
+                      Patterns::List(Patterns::Double(), 0, 1000, ","),
                       "x positions (m) where probes.csv records the free-"
                       "surface elevation from the column sums of f, "
                       "comma-separated, inside the tank.");
     prm.leave_subsection();
     prm.enter_subsection("Excitation");
-    prm.declare_entry("Amplitude",
-                      number_to_string(defaults.excitation_amplitude),
-                      Patterns::Double(),
-                      "Shaker displacement amplitude A (m), >= 0: x_b = A "
-                      "sin(2 pi f t), applied as the tank-frame body force "
-                      "-rho x_b'' (the body force of Eq. 2.22, whose cos "
-                      "form is the same motion shifted by a quarter "
-                      "period).");
+    prm.declare_entry(
+      "Amplitude",
+      number_to_string(defaults.excitation_amplitude),
+      Patterns::Double(0, 10),
+      "Shaker displacement amplitude A (m), in [0, 10]: x_b = A "
+      "sin(2 pi f t), applied as the tank-frame body force "
+      "-rho x_b'' (the body force of Eq. 2.22, whose cos "
+      "form is the same motion shifted by a quarter "
+      "period).");
     prm.declare_entry("Frequency",
                       number_to_string(defaults.excitation_frequency),
-                      Patterns::Double(),
-                      "Shaker frequency f (Hz), > 0.");
+                      Patterns::Double(1e-3, 1e4),
+                      "Shaker frequency f (Hz), in [1e-3, 1e4].");
     prm.declare_entry("Acceleration amplitude",
                       number_to_string(defaults.acceleration_amplitude),
-                      Patterns::Double(),
-                      "Shaker acceleration amplitude a0 (m/s^2), >= 0; "
+                      Patterns::Double(0, 1e3),
+                      "Shaker acceleration amplitude a0 (m/s^2), in [0, 1e3]; "
                       "when > 0 it replaces <Amplitude> (which must then be "
                       "0) by a0 / (2 pi f)^2 at every frequency, as the "
                       "experiments of Sec. 2.3.2 keep a0 fixed.");
@@ -267,18 +374,19 @@ namespace ferroslosh
                       Patterns::Anything(),
                       "A frequency sweep (Hz), each frequency a run from "
                       "rest: a comma-separated list, or a range "
-                      "'start:step:end' (end included); empty runs the one "
+                      "'start:step:end' (end included), increasing, each "
+                      "frequency in [1e-3, 1e4]; empty runs the one "
                       "<Frequency>.");
     prm.declare_entry("RMS cycles",
                       defaults.rms_cycles,
-                      Patterns::Anything(),
+                      Patterns::List(Patterns::Integer(0), 2, 2, ","),
                       "The excitation cycles N1, N2 between which the EMF "
                       "RMS is taken, t in [N1/f, N2/f] (Eqs. 2.18-2.19), "
                       "integers 0 <= N1 < N2; a harvester run ends at "
                       "N2/f (plus the settling time).");
     prm.declare_entry("Settling time",
                       number_to_string(defaults.settling_time),
-                      Patterns::Double(),
+                      Patterns::Double(0),
                       "The shaker starts at t = T_s (s), >= 0: x_b = A sin(2 "
                       "pi f (t - T_s)) after, 0 before, so that the fluid "
                       "first settles at rest under gravity and the "
@@ -288,7 +396,7 @@ namespace ferroslosh
     prm.declare_entry(
       "EMF samples per cycle",
       std::to_string(defaults.emf_samples_per_cycle),
-      Patterns::Integer(),
+      Patterns::Integer(0, 100000),
       "Harvester scenes: besides the EMF RMS of Eqs. 2.18-2.19 (the central "
       "difference over each step), the RMS with the flux linkage resampled "
       "at this many equally spaced times per excitation cycle over the RMS "
@@ -306,7 +414,9 @@ namespace ferroslosh
   SloshingParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Flow");
-    time_integration      = prm.get("Time integration");
+    const std::string flow = "Flow";
+    time_integration =
+      get_option<TimeIntegration>(prm, flow, "Time integration");
     integration_parameter = prm.get_double("Integration parameter");
     spectral_radius       = prm.get_double("Spectral radius at infinity");
     nonlinear_iterations  = prm.get_integer("Nonlinear iterations");
@@ -316,31 +426,37 @@ namespace ferroslosh
       // Checked only where it is used: an input with more fixed
       // iterations than the default maximum and no tolerance stays valid.
       if (nonlinear_tolerance > 0 &&
-          (maximum < static_cast<long>(nonlinear_iterations) || maximum > 100))
+          maximum < static_cast<long>(nonlinear_iterations))
         throw_out_of_range("Flow/Maximum nonlinear iterations",
                            std::to_string(maximum),
                            "[<Flow/Nonlinear iterations> = " +
                              std::to_string(nonlinear_iterations) + ", 100]");
       maximum_nonlinear_iterations = maximum;
     }
-    linear_solver          = prm.get("Linear solver");
-    direct_solver          = prm.get("Direct solver");
-    linear_tolerance       = prm.get_double("Linear tolerance");
-    preconditioner_refresh = prm.get("Preconditioner refresh") == "every step" ?
-                               PreconditionerRefresh::every_step :
-                               PreconditionerRefresh::every_correction;
-    ilu_fill_level         = prm.get_integer("ILU fill level");
-    boundary_conditions    = prm.get("Boundary conditions");
-    body_acceleration      = prm.get("Body acceleration");
-    gravity                = prm.get_double("Gravity");
-    body_force_form        = prm.get("Body force form");
-    kelvin_force_form      = prm.get("Kelvin force form");
-    momentum_form          = prm.get("Momentum form");
+    linear_solver    = get_option<LinearSolver>(prm, flow, "Linear solver");
+    direct_solver    = get_option<DirectSolver>(prm, flow, "Direct solver");
+    linear_tolerance = prm.get_double("Linear tolerance");
+    preconditioner_refresh =
+      get_option<PreconditionerRefresh>(prm, flow, "Preconditioner refresh");
+    ilu_fill_level = prm.get_integer("ILU fill level");
+    boundary_conditions =
+      get_option<BoundaryConditions>(prm, flow, "Boundary conditions");
+    body_acceleration = prm.get("Body acceleration");
+    gravity           = prm.get_double("Gravity");
+    body_force_form   = get_option<BodyForceForm>(prm, flow, "Body force form");
+    kelvin_force_form =
+      get_option<KelvinForceForm>(prm, flow, "Kelvin force form");
+    momentum_form = get_option<MomentumForm>(prm, flow, "Momentum form");
     energy_stable_gas_weighting = prm.get_double("Energy-stable gas weighting");
-    interface_velocity          = prm.get("Interface velocity");
-    surface_tension_integration = prm.get("Surface tension integration");
-    probes                      = prm.get("Probe positions");
-    reference_solution          = prm.get("Reference solution");
+    interface_velocity =
+      get_option<InterfaceVelocity>(prm, flow, "Interface velocity");
+    surface_tension_integration =
+      get_option<SurfaceTensionIntegration>(prm,
+                                            flow,
+                                            "Surface tension integration");
+    probes = prm.get("Probe positions");
+    reference_solution =
+      get_option<ReferenceSolution>(prm, flow, "Reference solution");
     prm.leave_subsection();
     prm.enter_subsection("Excitation");
     excitation_amplitude   = prm.get_double("Amplitude");
@@ -353,7 +469,7 @@ namespace ferroslosh
       const long samples = prm.get_integer("EMF samples per cycle");
       // Fewer than 3 samples per cycle do not resolve the excitation: with
       // 2 the RMS of a sinusoid depends on its phase, with 1 it is 0.
-      if (samples < 0 || (samples > 0 && samples < 3) || samples > 100000)
+      if (samples == 1 || samples == 2)
         throw_out_of_range("Excitation/EMF samples per cycle",
                            std::to_string(samples),
                            "0 or [3, 100000]");
@@ -361,41 +477,11 @@ namespace ferroslosh
     }
     prm.leave_subsection();
 
-    if (!(integration_parameter >= 0.5 && integration_parameter <= 1))
-      throw_out_of_range("Flow/Integration parameter",
-                         number_to_string(integration_parameter),
-                         "[0.5, 1]");
-    if (!(spectral_radius >= 0 && spectral_radius <= 1))
-      throw_out_of_range("Flow/Spectral radius at infinity",
-                         number_to_string(spectral_radius),
-                         "[0, 1]");
-    if (!(energy_stable_gas_weighting >= 0))
-      throw_out_of_range("Flow/Energy-stable gas weighting",
-                         number_to_string(energy_stable_gas_weighting),
-                         "[0, inf)");
-    if (nonlinear_iterations < 2)
-      throw_out_of_range("Flow/Nonlinear iterations",
-                         std::to_string(nonlinear_iterations),
-                         "[2, inf)");
-    require_above("Flow/Nonlinear tolerance",
-                  nonlinear_tolerance,
-                  0,
-                  false,
-                  "");
-    require_above("Flow/Gravity", gravity, 0, false, "m/s^2");
-    require_above("Excitation/Amplitude", excitation_amplitude, 0, false, "m");
-    require_above("Excitation/Frequency", excitation_frequency, 0, true, "Hz");
-    require_above("Excitation/Acceleration amplitude",
-                  acceleration_amplitude,
-                  0,
-                  false,
-                  "m/s^2");
-    require_above("Excitation/Settling time", settling_time, 0, false, "s");
-    if (settling_time > 0 && reference_solution != "none")
+    if (settling_time > 0 && reference_solution != ReferenceSolution::none)
       throw InputError("The entry <Excitation/Settling time> = " +
                        number_to_string(settling_time) +
                        " s must be 0 with <Flow/Reference solution> = <" +
-                       reference_solution +
+                       option_name(reference_solution) +
                        ">: the reference solutions start at t = 0.");
     if (acceleration_amplitude > 0 && excitation_amplitude > 0)
       throw InputError("The entries <Excitation/Amplitude> = " +
@@ -444,8 +530,10 @@ namespace ferroslosh
       throw InputError("The entry <" + entry + "> = <" + frequencies +
                        "> is neither a comma-separated list nor a range "
                        "'start:step:end'.");
+    // The bounds of <Excitation/Frequency>: the list is no Pattern.
     for (const double f : result)
-      require_above(entry, f, 0, true, "Hz");
+      if (!(f >= 1e-3 && f <= 1e4))
+        throw_out_of_range(entry, number_to_string(f), "[1e-3, 1e4] Hz");
     for (unsigned int i = 1; i < result.size(); ++i)
       if (!(result[i] > result[i - 1]))
         throw InputError("The entry <" + entry + "> = <" + frequencies +
@@ -505,7 +593,8 @@ namespace ferroslosh
   bool
   SloshingParameters::periodic_x() const
   {
-    return boundary_conditions.rfind("periodic x", 0) == 0;
+    return boundary_conditions == BoundaryConditions::periodic_x_slip_y ||
+           boundary_conditions == BoundaryConditions::periodic_x_no_slip_y;
   }
 
 

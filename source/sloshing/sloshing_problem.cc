@@ -97,7 +97,8 @@ namespace ferroslosh
                                                constraints);
         const FEValuesExtractors::Scalar normal_velocity(1);
         const ComponentMask              mask =
-          parameters.boundary_conditions == "periodic x, slip y" ?
+          parameters.boundary_conditions ==
+              SloshingParameters::BoundaryConditions::periodic_x_slip_y ?
                          fe.component_mask(normal_velocity) :
                          fe.component_mask(velocities);
         for (const types::boundary_id id : {2, 3})
@@ -119,7 +120,8 @@ namespace ferroslosh
             id,
             Functions::ZeroFunction<dim>(dim + 1),
             constraints,
-            parameters.boundary_conditions == "slip" ?
+            parameters.boundary_conditions ==
+                SloshingParameters::BoundaryConditions::slip ?
               fe.component_mask(normal_velocity) :
               fe.component_mask(velocities));
         }
@@ -184,7 +186,8 @@ namespace ferroslosh
   SloshingProblem<dim>::set_tension_velocity(
     const std::vector<Tensor<1, dim>> &vertex_velocity)
   {
-    AssertThrow(parameters.surface_tension_integration == "semi-implicit",
+    AssertThrow(parameters.surface_tension_integration ==
+                  SloshingParameters::SurfaceTensionIntegration::semi_implicit,
                 ExcMessage("set_tension_velocity() needs <Flow/Surface "
                            "tension integration> = semi-implicit."));
     tension_velocity = vertex_velocity;
@@ -279,7 +282,8 @@ namespace ferroslosh
     double beta = 1, alpha_m = 1;
     if (has_rate)
       {
-        if (parameters.time_integration == "generalized alpha")
+        if (parameters.time_integration ==
+            SloshingParameters::TimeIntegration::generalized_alpha)
           {
             beta    = 1. / (1. + parameters.spectral_radius);
             alpha_m = beta + 0.5;
@@ -381,14 +385,16 @@ namespace ferroslosh
   template <int dim>
   struct SloshingProblem<dim>::Factorization
   {
-    /** @p package: "klu" or "mumps" (<Flow/Direct solver>). UMFPACK on a
+    /** @p package: <Flow/Direct solver>. UMFPACK on a
      * serial copy was tried too: with Debian's reference BLAS it factorises
      * 7x slower than KLU at 24 000 DoFs. deal.II's SolverDirect is not
      * used: it analyses the pattern anew at every factorisation, and with
      * Amesos_Mumps (Debian's Trilinos 13.2) it crashes in its first
      * initialize(). */
-    explicit Factorization(const std::string &package)
-      : package(package == "mumps" ? "Amesos_Mumps" : "Amesos_Klu")
+    explicit Factorization(const SloshingParameters::DirectSolver package)
+      : package(package == SloshingParameters::DirectSolver::mumps ?
+                  "Amesos_Mumps" :
+                  "Amesos_Klu")
     {
     }
 
@@ -536,14 +542,14 @@ namespace ferroslosh
 
     if (!factorization)
       factorization = std::make_unique<Factorization>(parameters.direct_solver);
-    if (parameters.linear_solver == "direct")
+    if (parameters.linear_solver == SloshingParameters::LinearSolver::direct)
       {
         factorization->factorize(system_matrix);
         ++statistics.factorizations;
         factorization->vmult(increment, system_rhs);
         return;
       }
-    if (parameters.linear_solver == "gmres")
+    if (parameters.linear_solver == SloshingParameters::LinearSolver::gmres)
       {
         // GMRES with ILU(k) on the Cuthill-McKee ordering: about 30
         // iterations at 80^2 cells for ILU(2) and a tolerance of 1e-10,

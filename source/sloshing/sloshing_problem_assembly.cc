@@ -213,7 +213,8 @@ namespace ferroslosh
     std::array<double, n_nodes>         P, H_vertex, H_previous, s;
     // Flow/Momentum form = energy-stable: the inertia gets (1/2) max(c, 0)
     // v, c = d rho/dt + div(rho v) (below).
-    const bool   energy_stable = parameters.momentum_form == "energy-stable";
+    const bool energy_stable = parameters.momentum_form ==
+                               SloshingParameters::MomentumForm::energy_stable;
     const double gas_weighting = parameters.energy_stable_gas_weighting;
 
     if (!assembly_cache.valid)

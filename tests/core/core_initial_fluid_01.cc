@@ -26,19 +26,27 @@ main(int argc, char *argv[])
                           {80, 80});
   struct Case
   {
-    std::string name, fluid, level_set;
-    double      exact_area;
+    std::string                      name;
+    GeometryParameters::InitialFluid fluid;
+    std::string                      level_set;
+    double                           exact_area;
   };
   const double            D = 0.025, R = 0.03, slope = 0.2, a = 0.004;
   const std::vector<Case> cases = {
-    {"flat layer D = 2.5 cm", "flat", "", L * D},
-    {"disk R = 3 cm", "level set", "sqrt(x^2+y^2) - 0.03", numbers::PI * R * R},
+    {"flat layer D = 2.5 cm",
+     GeometryParameters::InitialFluid::flat,
+     "",
+     L * D},
+    {"disk R = 3 cm",
+     GeometryParameters::InitialFluid::level_set,
+     "sqrt(x^2+y^2) - 0.03",
+     numbers::PI * R * R},
     {"inclined layer, slope 0.2",
-     "level set",
+     GeometryParameters::InitialFluid::level_set,
      "y - (-0.0635 + 0.025 + 0.2*x)",
      L * D},
     {"cosine surface, amplitude 4 mm",
-     "level set",
+     GeometryParameters::InitialFluid::level_set,
      "y - (-0.0635 + 0.025 + 0.004*cos(pi*x/0.127 + pi/2))",
      L * D + a * 0.127 / numbers::PI * (std::sin(numbers::PI) - std::sin(0.))}};
   (void)slope;

@@ -72,9 +72,9 @@ main()
   // Rotation of an off-centre disk at Courant 1.
   const TankBlock<2> block(Point<2>(-0.5, -0.5), Point<2>(0.5, 0.5), {24, 24});
   GeometryParameters geometry;
-  geometry.initial_fluid = "level set";
+  geometry.initial_fluid = GeometryParameters::InitialFluid::level_set;
   geometry.level_set     = "sqrt((x - 0.1)^2 + (y - 0.15)^2) - 0.2";
-  InterfaceTracker<2> tracker(block, "youngs");
+  InterfaceTracker<2> tracker(block, InterfaceParameters::Normal::youngs);
   tracker.set_volume_fractions(initial_volume_fractions(block, geometry));
   const double      initial_volume = tracker.volume();
   FunctionParser<2> psi(1);

@@ -23,7 +23,7 @@ namespace
   disk(const TankBlock<2> &tank, const double x, const double y, const double r)
   {
     GeometryParameters geometry;
-    geometry.initial_fluid = "level set";
+    geometry.initial_fluid = GeometryParameters::InitialFluid::level_set;
     geometry.level_set = "sqrt((x - " + number_to_string(x) + ")^2 + (y - " +
                          number_to_string(y) + ")^2) - " + number_to_string(r);
     return initial_volume_fractions(tank, geometry);
@@ -37,17 +37,20 @@ main()
 {
   initlog();
   const double radius = 0.16;
-  for (const std::string method :
-       {"height function", "corrected height function"})
+  for (const auto method :
+       {InterfaceParameters::Curvature::height_function,
+        InterfaceParameters::Curvature::corrected_height_function})
     {
-      deallog << method << ':' << std::endl;
+      deallog << option_name(method) << ':' << std::endl;
       double previous_l2 = 0, previous_linf = 0;
       for (const unsigned int n : {40u, 80u, 160u})
         {
           const TankBlock<2>  tank(Point<2>(-0.5, -0.5),
                                   Point<2>(0.5, 0.5),
                                   {n, n});
-          InterfaceTracker<2> tracker(tank, "youngs", method);
+          InterfaceTracker<2> tracker(tank,
+                                      InterfaceParameters::Normal::youngs,
+                                      method);
           tracker.set_volume_fractions(disk(tank, 0.0123, -0.0217, radius));
           const auto   statistics = tracker.compute_curvature();
           const auto  &f          = tracker.get_volume_fractions();

@@ -30,7 +30,7 @@ main()
   const double       pi = numbers::PI;
   const TankBlock<2> tank(Point<2>(-pi, -pi), Point<2>(pi, pi), {32, 32});
   GeometryParameters geometry;
-  geometry.initial_fluid = "level set";
+  geometry.initial_fluid = GeometryParameters::InitialFluid::level_set;
   // A disk cut by the seam.
   geometry.level_set =
     "min(sqrt((x - 2.9)^2 + y^2), sqrt((x + 3.383185307179586)^2 + y^2)) - 0.9";

@@ -27,7 +27,7 @@ namespace ferroslosh
     tilted(const TankBlock<2> &tank, const std::string &tilt)
     {
       GeometryParameters geometry;
-      geometry.initial_fluid = "level set";
+      geometry.initial_fluid = GeometryParameters::InitialFluid::level_set;
       geometry.level_set = "y - (-0.0635 + 0.025 + " + tilt + " * x / 0.0635)";
       return initial_volume_fractions(tank, geometry);
     }

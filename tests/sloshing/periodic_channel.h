@@ -37,9 +37,10 @@ inline ferroslosh::SloshingParameters
 channel_flow_parameters()
 {
   ferroslosh::SloshingParameters parameters;
-  parameters.boundary_conditions = "periodic x, no-slip y";
-  parameters.body_acceleration   = "0.01, 0";
-  parameters.gravity             = 0;
+  parameters.boundary_conditions =
+    ferroslosh::SloshingParameters::BoundaryConditions::periodic_x_no_slip_y;
+  parameters.body_acceleration = "0.01, 0";
+  parameters.gravity           = 0;
   return parameters;
 }
 

@@ -36,16 +36,16 @@ namespace
 
   // The x velocity at the middle vertex column, bottom to top.
   std::vector<double>
-  run(const std::string &scheme,
-      const double       value,
-      const unsigned int steps,
-      const double       end_time)
+  run(const SloshingParameters::TimeIntegration scheme,
+      const double                              value,
+      const unsigned int                        steps,
+      const double                              end_time)
   {
     const double       a = 0.01;
     MaterialParameters materials; // EFH3: 1420 kg/m^3, 0.012 Pa s
     SloshingParameters parameters = channel_flow_parameters();
     parameters.time_integration   = scheme;
-    if (scheme == "theta")
+    if (scheme == SloshingParameters::TimeIntegration::theta)
       parameters.integration_parameter = value;
     else
       parameters.spectral_radius = value;
@@ -119,17 +119,19 @@ main(int argc, char *argv[])
   deallog << "T = " << end_time << " s, " << n_across
           << " cells across, |u_exact(T)| = " << norm << std::endl;
 
-  const std::pair<std::string, double> schemes[] = {{"theta", 1.},
-                                                    {"theta", 0.5},
-                                                    {"generalized alpha", 0.5},
-                                                    {"generalized alpha", 0.}};
+  using TimeIntegration = SloshingParameters::TimeIntegration;
+  const std::pair<TimeIntegration, double> schemes[] = {
+    {TimeIntegration::theta, 1.},
+    {TimeIntegration::theta, 0.5},
+    {TimeIntegration::generalized_alpha, 0.5},
+    {TimeIntegration::generalized_alpha, 0.}};
   for (const auto &[scheme, value] : schemes)
     {
       std::vector<std::vector<double>> solutions;
       for (const unsigned int steps : {8u, 16u, 32u, 64u})
         solutions.push_back(run(scheme, value, steps, end_time));
       std::ostringstream label;
-      label << scheme << " " << value;
+      label << option_name(scheme) << " " << value;
       double previous = 0;
       for (unsigned int i = 0; i + 1 < solutions.size(); ++i)
         {

@@ -1,6 +1,8 @@
 #ifndef ferroslosh_core_output_writer_h
 #define ferroslosh_core_output_writer_h
 
+#include <ferroslosh/core/parameters.h>
+
 #include <deal.II/base/mpi.h>
 
 #include <deal.II/numerics/data_out.h>
@@ -72,10 +74,11 @@ namespace ferroslosh
   class OutputWriter
   {
   public:
-    /** `format` is vtu or hdf5 (Output/Output format). */
-    OutputWriter(const MPI_Comm     mpi_communicator,
-                 const std::string &directory,
-                 const std::string &format = "vtu");
+    /** `format`: Output/Output format. */
+    OutputWriter(
+      const MPI_Comm                 mpi_communicator,
+      const std::string             &directory,
+      const OutputParameters::Format format = OutputParameters::Format::vtu);
 
     /** Create the directory (rank 0) and wait for it on all ranks. */
     void
@@ -106,9 +109,9 @@ namespace ferroslosh
     restore_series_records(const std::string &text);
 
   private:
-    const MPI_Comm    mpi_communicator;
-    const std::string output_directory;
-    const std::string format;
+    const MPI_Comm                 mpi_communicator;
+    const std::string              output_directory;
+    const OutputParameters::Format format;
     /**
      * Each series' records by name: (time, file name) for .pvd, (time,
      * XDMF grid element) for .xdmf.

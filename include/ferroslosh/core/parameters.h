@@ -34,14 +34,71 @@ namespace ferroslosh
                      const std::string &value,
                      const std::string &range);
 
+  /** The strings joined by `separator`. */
+  std::string
+  join(const std::vector<std::string> &strings, const std::string &separator);
+
+  /**
+   * The options of a Patterns::Selection entry are `enum class` values
+   * 0, 1, 2, ..., parsed once by get_option(). Each such enum has an
+   * overload `option_names(Enum)` beside it (found by argument-dependent
+   * lookup) that returns its spellings in the parameter file, in the order
+   * of its values.
+   */
+  template <typename Enum>
+  const std::string &
+  option_name(const Enum value)
+  {
+    return option_names(value).at(static_cast<unsigned int>(value));
+  }
+
+  /** The Patterns::Selection of the options of `Enum`. */
+  template <typename Enum>
+  Patterns::Selection
+  option_pattern()
+  {
+    return Patterns::Selection(join(option_names(Enum()), "|"));
+  }
+
+  /**
+   * The value of the Selection entry `entry` of the current subsection of
+   * `prm`, whose Pattern is option_pattern<Enum>(). The name of the
+   * subsection is only for the message of a spelling the enum lacks.
+   */
+  template <typename Enum>
+  Enum
+  get_option(const ParameterHandler &prm,
+             const std::string      &section,
+             const std::string      &entry)
+  {
+    const std::string               text  = prm.get(entry);
+    const std::vector<std::string> &names = option_names(Enum());
+    for (unsigned int i = 0; i < names.size(); ++i)
+      if (names[i] == text)
+        return static_cast<Enum>(i);
+    throw InputError("The entry <" + section + "/" + entry + "> = <" + text +
+                     "> is none of " + join(names, " | ") + ".");
+  }
+
   /** Section `Scene`: which physics a run builds (DESIGN.md). */
   struct SceneParameters
   {
     std::string name = "harvester";
     /** Any of magnetics, flow, interface, surface tension. */
     std::vector<std::string> physics = {"magnetics"};
-    /** two-way | one-way | none (Sec. 2.3.2.5). */
-    std::string  coupling  = "two-way";
+    /**
+     * How the field and the fluid interact (Sec. 2.3.2.5): two-way (the
+     * field re-solved every step with the moving fluid, its Kelvin force on
+     * the fluid), one-way (the magnets' field H0, computed once, M = chi
+     * H0), none (no magnetic force on the fluid).
+     */
+    enum class Coupling
+    {
+      two_way,
+      one_way,
+      none
+    };
+    Coupling     coupling  = Coupling::two_way;
     unsigned int dimension = 2;
 
     bool
@@ -64,9 +121,16 @@ namespace ferroslosh
     double tank_length = 0.127;
     double tank_height = 0.127;
     double tank_width  = 0.127;
-    /** flat | level set | none. */
-    std::string initial_fluid = "flat";
-    double      fill_depth    = 0.025;
+    /** The fluid at t = 0: a flat layer of depth `fill_depth`, where the
+     * `level_set` is negative, or none. */
+    enum class InitialFluid
+    {
+      flat,
+      level_set,
+      none
+    };
+    InitialFluid initial_fluid = InitialFluid::flat;
+    double       fill_depth    = 0.025;
     /** muParser expression of x, y (, z); the fluid is where it is < 0. */
     std::string level_set     = "sqrt(x^2+y^2) - 0.02";
     double      domain_factor = 10.0;
@@ -90,8 +154,16 @@ namespace ferroslosh
    */
   struct MagnetParameters
   {
-    /** none | explicit | beside tank | above and below tank. */
-    std::string arrangement = "beside tank";
+    /** none, explicit (the lists `centres`, `sizes`, `remanences`), beside
+     * tank (Configs. 1-2) or above and below tank (Configs. 3-4). */
+    enum class Arrangement
+    {
+      none,
+      explicit_,
+      beside_tank,
+      above_and_below_tank
+    };
+    Arrangement arrangement = Arrangement::beside_tank;
     /** Gap between the tank's inner wall and the nearest magnet face. */
     double distance_to_tank = 0.04;
     /** Beside tank: height of the magnet centres above the initial surface. */
@@ -101,10 +173,22 @@ namespace ferroslosh
      * sloshing plane), length along z.
      */
     std::array<double, 3> size = {{0.0127, 0.0245, 0.3048}};
-    /** normal to face | along face. */
-    std::string magnetization = "normal to face";
-    /** aligned | facing | away. */
-    std::string poles      = "aligned";
+    /** The direction of B0: normal to the tank-facing face or along it. */
+    enum class Magnetization
+    {
+      normal_to_face,
+      along_face
+    };
+    Magnetization magnetization = Magnetization::normal_to_face;
+    /** aligned (both magnetized the same way), facing (north poles towards
+     * each other) or away (south poles towards each other). */
+    enum class Poles
+    {
+      aligned,
+      facing,
+      away
+    };
+    Poles       poles      = Poles::aligned;
     double      remanence  = 0.38;
     std::string centres    = "";
     std::string sizes      = "";
@@ -175,8 +259,13 @@ namespace ferroslosh
     /** Empty means results/<scene name>. */
     std::string directory      = "";
     bool        write_graphics = true;
-    /** vtu | hdf5 (XDMF + HDF5). */
-    std::string format = "vtu";
+    /** vtu (VTU + PVD) or hdf5 (XDMF + HDF5). */
+    enum class Format
+    {
+      vtu,
+      hdf5
+    };
+    Format format = Format::vtu;
     /** Patches per cell and direction in the graphics (2 shows Q2). */
     unsigned int subdivisions = 1;
     /** Print wall times on the screen (tests switch this off). */
@@ -190,6 +279,15 @@ namespace ferroslosh
     void
     parse_parameters(ParameterHandler &prm, const SceneParameters &scene);
   };
+
+  /** The spellings of the options above in the parameter file. */
+  const std::vector<std::string> &option_names(SceneParameters::Coupling);
+  const std::vector<std::string> &
+    option_names(GeometryParameters::InitialFluid);
+  const std::vector<std::string> &option_names(MagnetParameters::Arrangement);
+  const std::vector<std::string> &option_names(MagnetParameters::Magnetization);
+  const std::vector<std::string> &option_names(MagnetParameters::Poles);
+  const std::vector<std::string> &option_names(OutputParameters::Format);
 
   /**
    * Read a parameter file into `prm`. `include FILE` lines at the top level
@@ -232,10 +330,6 @@ namespace ferroslosh
    * 1e-8 to "0.000000"). */
   std::string
   number_to_string(const double value);
-
-  /** The strings joined by `separator`. */
-  std::string
-  join(const std::vector<std::string> &strings, const std::string &separator);
 
   /**
    * Parse a list of points "x, y; x, y; ..." (each with 2 or 3 numbers) given

@@ -1,9 +1,12 @@
 #ifndef ferroslosh_core_time_parameters_h
 #define ferroslosh_core_time_parameters_h
 
+#include <ferroslosh/core/parameters.h>
+
 #include <deal.II/base/parameter_handler.h>
 
 #include <string>
+#include <vector>
 
 namespace ferroslosh
 {
@@ -16,9 +19,15 @@ namespace ferroslosh
     double end_time = 1.0;
     /** Largest Courant number |u| dt / dx of a step, in (0, 1]. */
     double courant_number = 0.25;
-    /** all: the Courant number bounds the largest speed anywhere; near
-     * fluid: only within one cell of cells holding liquid (f > 0). */
-    std::string courant_velocity = "all";
+    /** Which speeds the Courant number bounds: all (the largest speed
+     * anywhere) or near fluid (only within one cell of cells holding
+     * liquid, f > 0). */
+    enum class CourantVelocity
+    {
+      all,
+      near_fluid
+    };
+    CourantVelocity courant_velocity = CourantVelocity::all;
     /** Largest time step (s). */
     double maximum_time_step = 1.0e-2;
     /** VOF substeps per flow step: the flow (and field) step is this many
@@ -49,6 +58,9 @@ namespace ferroslosh
     void
     parse_parameters(ParameterHandler &prm);
   };
+
+  /** The spellings of <Time/Courant velocity>. */
+  const std::vector<std::string> &option_names(TimeParameters::CourantVelocity);
 } // namespace ferroslosh
 
 #endif

@@ -1,9 +1,12 @@
 #ifndef ferroslosh_interface_interface_parameters_h
 #define ferroslosh_interface_interface_parameters_h
 
+#include <ferroslosh/core/parameters.h>
+
 #include <deal.II/base/parameter_handler.h>
 
 #include <string>
+#include <vector>
 
 namespace ferroslosh
 {
@@ -16,14 +19,29 @@ namespace ferroslosh
    */
   struct InterfaceParameters
   {
-    /** youngs (Eqs. 2.51-2.54, the default the dissertation validates) or
-     * elvira. */
-    std::string normal = "youngs";
+    /** The PLIC normal: youngs (Eqs. 2.51-2.54, the default the
+     * dissertation validates) or elvira. */
+    enum class Normal
+    {
+      youngs,
+      elvira
+    };
+    Normal normal = Normal::youngs;
     /** height function (Eqs. 2.81-2.82) or corrected height function. */
-    std::string curvature = "height function";
+    enum class Curvature
+    {
+      height_function,
+      corrected_height_function
+    };
+    Curvature curvature = Curvature::height_function;
     /** The nodal H(f) of the interfacial forces and the mixture
      * density: cell average or plic distance. */
-    std::string heaviside = "cell average";
+    enum class Heaviside
+    {
+      cell_average,
+      plic_distance
+    };
+    Heaviside heaviside = Heaviside::cell_average;
     /** Prescribed velocity "u; v" (m/s), muParser of x, y, t. */
     std::string velocity = "0; 0";
     /** Prescribed stream function (m^2/s), muParser of x, y, t; when not
@@ -42,6 +60,11 @@ namespace ferroslosh
     void
     parse_parameters(ParameterHandler &prm, const unsigned int dimension);
   };
+
+  /** The spellings of the options of the `Interface` section. */
+  const std::vector<std::string> &option_names(InterfaceParameters::Normal);
+  const std::vector<std::string> &option_names(InterfaceParameters::Curvature);
+  const std::vector<std::string> &option_names(InterfaceParameters::Heaviside);
 } // namespace ferroslosh
 
 #endif

@@ -2,6 +2,7 @@
 #define ferroslosh_interface_interface_tracker_h
 
 #include <ferroslosh/core/harvester_mesh.h>
+#include <ferroslosh/interface/interface_parameters.h>
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/tensor.h>
@@ -100,9 +101,11 @@ namespace ferroslosh
      * central differences, closing the third and fourth derivatives of the
      * height with those of the osculating circle (doc/interface.md).
      */
-    InterfaceTracker(const TankBlock<dim> &tank,
-                     const std::string    &normal_method = "youngs",
-                     const std::string &curvature_method = "height function");
+    InterfaceTracker(const TankBlock<dim>             &tank,
+                     const InterfaceParameters::Normal normal_method =
+                       InterfaceParameters::Normal::youngs,
+                     const InterfaceParameters::Curvature curvature_method =
+                       InterfaceParameters::Curvature::height_function);
     ~InterfaceTracker();
 
     /** Periodic in x (the capillary wave): the columns i = 0 and n_x - 1
@@ -192,7 +195,7 @@ namespace ferroslosh
     /** How nodal_heaviside() is computed: cell average (the default) or
      * plic distance. */
     void
-    set_heaviside_method(const std::string &method);
+    set_heaviside_method(const InterfaceParameters::Heaviside method);
 
     /** H(f) at the (n_x + 1)(n_y + 1) vertices of the tank block. cell
      * average: the mean volume fraction of the cells sharing the vertex,

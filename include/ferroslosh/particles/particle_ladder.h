@@ -80,8 +80,8 @@ namespace ferroslosh
     const OutputParameters   output;
     std::ostream            &screen;
     /** The entry varied and its values (a single run: alpha, one value). */
-    std::string         entry;
-    std::vector<double> values;
+    ParticleParameters::LadderEntry entry;
+    std::vector<double>             values;
   };
 } // namespace ferroslosh
 

@@ -1,6 +1,8 @@
 #ifndef ferroslosh_particles_particle_parameters_h
 #define ferroslosh_particles_particle_parameters_h
 
+#include <ferroslosh/core/parameters.h>
+
 #include <deal.II/base/parameter_handler.h>
 
 #include <string>
@@ -56,8 +58,15 @@ namespace ferroslosh
     /** Particle snapshots every this many steps; 0: first and last only. */
     unsigned int snapshot_interval = 0;
     unsigned int random_seed       = 12345;
-    /** pppm/dipole | ewald/disp | none (no dipole-dipole interaction). */
-    std::string dipolar_solver = "pppm/dipole";
+    /** The long-range dipolar sums: pppm/dipole, ewald/disp, or none (no
+     * dipole-dipole interaction). */
+    enum class DipolarSolver
+    {
+      pppm_dipole,
+      ewald_disp,
+      none
+    };
+    DipolarSolver dipolar_solver = DipolarSolver::pppm_dipole;
     /** Absolute rms force accuracy of the long-range sums (reduced). */
     double solver_accuracy = 1e-4;
     /** Real-space cutoff of the dipolar sums, in sigma_s. */
@@ -69,12 +78,24 @@ namespace ferroslosh
      */
     bool vorticity_torque = true;
 
+    /** The entries a ladder may vary; none: a single run. */
+    enum class LadderEntry
+    {
+      none,
+      langevin_parameter,
+      shear_rate,
+      field_angle,
+      volume_fraction,
+      large_particle_volume_fraction,
+      dipolar_coupling
+    };
+
     /**
-     * A ladder of independent runs (ParticleLadder): the entry varied (one
-     * of ladder_entries(); empty: a single run), its values, and the number
-     * of independent replicas (different random seeds) of each value.
+     * A ladder of independent runs (ParticleLadder): the entry varied, its
+     * values, and the number of independent replicas (different random
+     * seeds) of each value.
      */
-    std::string         ladder_entry;
+    LadderEntry         ladder_entry = LadderEntry::none;
     std::vector<double> ladder_values;
     unsigned int        replicas = 1;
 
@@ -103,16 +124,12 @@ namespace ferroslosh
     void
     check_and_derive();
 
-    /** The entries a ladder may vary, '|'-separated. */
-    static const char *
-    ladder_entries();
-
     /**
-     * These parameters with `entry` (one of ladder_entries()) set to `value`
-     * and the random seed of replica `replica`, checked and derived.
+     * These parameters with `entry` set to `value` and the random seed of
+     * replica `replica`, checked and derived.
      */
     ParticleParameters
-    ladder_point(const std::string &entry,
+    ladder_point(const LadderEntry  entry,
                  const double       value,
                  const unsigned int replica) const;
 
@@ -130,6 +147,12 @@ namespace ferroslosh
     double
     rotational(const unsigned int species) const;
   };
+
+  /** The spellings of the options of the `Particles` section; those of
+   * LadderEntry are the names of the entries (none: empty). */
+  const std::vector<std::string> &
+    option_names(ParticleParameters::DipolarSolver);
+  const std::vector<std::string> &option_names(ParticleParameters::LadderEntry);
 } // namespace ferroslosh
 
 #endif

@@ -1,6 +1,8 @@
 #ifndef ferroslosh_sloshing_sloshing_parameters_h
 #define ferroslosh_sloshing_sloshing_parameters_h
 
+#include <ferroslosh/core/parameters.h>
+
 #include <deal.II/base/parameter_handler.h>
 
 #include <string>
@@ -19,7 +21,12 @@ namespace ferroslosh
      * `integration_parameter`; generalized alpha: the same corrector with
      * the inertia at t_{n + alpha_m} (second order for every
      * `spectral_radius`, doc/sloshing.md). */
-    std::string time_integration = "theta";
+    enum class TimeIntegration
+    {
+      theta,
+      generalized_alpha
+    };
+    TimeIntegration time_integration = TimeIntegration::theta;
     /** beta of the predictor-corrector (Eqs. 87-94), in [0.5, 1]. */
     double integration_parameter = 0.5;
     /** rho_infinity of `generalized alpha`, in [0, 1]: the amplification
@@ -36,7 +43,13 @@ namespace ferroslosh
     /** lagged direct (GMRES with an earlier step's factorisation), direct
      * (a factorisation every correction) or gmres (ILU(k) preconditioned,
      * k = `ilu_fill_level`). */
-    std::string linear_solver = "gmres";
+    enum class LinearSolver
+    {
+      lagged_direct,
+      direct,
+      gmres
+    };
+    LinearSolver linear_solver = LinearSolver::gmres;
     /** The forcing term eta of the inexact Newton method: each correction's
      * Krylov solve stops once its residual is eta times that correction's
      * right-hand side (the nonlinear residual), in [0, 0.5]; 0: every
@@ -58,10 +71,22 @@ namespace ferroslosh
     /** The sparse direct solver of direct, lagged direct and gmres's
      * fallback: klu (Amesos KLU, on one rank) or mumps (Amesos MUMPS,
      * distributed). */
-    std::string direct_solver = "klu";
+    enum class DirectSolver
+    {
+      klu,
+      mumps
+    };
+    DirectSolver direct_solver = DirectSolver::klu;
     /** no-slip, slip (no penetration) at every wall, or periodic x with
      * slip or no-slip walls in y. */
-    std::string boundary_conditions = "no-slip";
+    enum class BoundaryConditions
+    {
+      no_slip,
+      slip,
+      periodic_x_slip_y,
+      periodic_x_no_slip_y
+    };
+    BoundaryConditions boundary_conditions = BoundaryConditions::no_slip;
     /** A constant body acceleration (m/s^2) added to gravity. */
     std::string body_acceleration = "0, 0";
     /** Gravitational acceleration (m/s^2), along -y. */
@@ -71,34 +96,66 @@ namespace ferroslosh
      * (rho_2 a plus the interfacial force -(rho_1 - rho_2)(a . x_Gamma)
      * grad H, balanced by the pressure like the surface tension, and
      * the inertia with the density of the bilinear H(f)). */
-    std::string body_force_form = "interface";
+    enum class BodyForceForm
+    {
+      interface,
+      volume
+    };
+    BodyForceForm body_force_form = BodyForceForm::interface;
     /** How the Kelvin force of the harvester enters: cell (the force
      * density of each tank cell, Eq. 2.37) or interface (-phi_K grad H,
      * phi_K = mu0 chi_1 |H_1|^2 / 2 of the cell: the same force up to a
      * gradient, balanced by the pressure like the surface tension). */
-    std::string kelvin_force_form = "cell";
+    enum class KelvinForceForm
+    {
+      cell,
+      interface
+    };
+    KelvinForceForm kelvin_force_form = KelvinForceForm::cell;
     /** advective: the inertia rho (a + (grad v) v) of Eq. (2.35);
      * energy-stable: plus (1/2) max(c, 0) v, c = d rho/dt + div(rho v),
      * which removes the kinetic energy that a density moving otherwise
      * than the velocity would create. */
-    std::string momentum_form = "advective";
+    enum class MomentumForm
+    {
+      advective,
+      energy_stable
+    };
+    MomentumForm momentum_form = MomentumForm::advective;
     /** k of the energy-stable term's weight (1 - H)^k: 0 everywhere, k > 0
      * mostly on the gas side of the interface band. */
     double energy_stable_gas_weighting = 0;
     /** The velocity the interface is advected with over a step: last
      * (u_n, Fig. 2.10) or extrapolated (to the step's midpoint from u_n
      * and u_{n-1}). */
-    std::string interface_velocity = "extrapolated";
+    enum class InterfaceVelocity
+    {
+      extrapolated,
+      last
+    };
+    InterfaceVelocity interface_velocity = InterfaceVelocity::extrapolated;
     /** explicit (the force of the advected interface, within the
      * capillary time-step limit) or semi-implicit (plus dt sigma int |grad
      * H| grad_s(v - v*) : grad_s w, v* the velocity the interface moved
      * with: the position's response to the new velocity, which lifts the
      * capillary limit). */
-    std::string surface_tension_integration = "explicit";
+    enum class SurfaceTensionIntegration
+    {
+      explicit_,
+      semi_implicit
+    };
+    SurfaceTensionIntegration surface_tension_integration =
+      SurfaceTensionIntegration::explicit_;
     /** none, linear sloshing (LinearSloshing, elevation_error_rms_rel)
      * or capillary wave (CapillaryWave, amplitude_error_rms_rel): the
      * first probe against the analytical solution. */
-    std::string reference_solution = "none";
+    enum class ReferenceSolution
+    {
+      none,
+      linear_sloshing,
+      capillary_wave
+    };
+    ReferenceSolution reference_solution = ReferenceSolution::none;
     /** x positions (m) of the free-surface probes of probes.csv. */
     std::string probes = "";
     /** Shaker amplitude A (m) and frequency f (Hz). */
@@ -155,6 +212,30 @@ namespace ferroslosh
     std::vector<double>
     probe_positions() const;
   };
+
+  /** The spellings of the options of the `Flow` section. */
+  const std::vector<std::string> &
+    option_names(SloshingParameters::TimeIntegration);
+  const std::vector<std::string> &
+    option_names(SloshingParameters::LinearSolver);
+  const std::vector<std::string> &
+    option_names(SloshingParameters::PreconditionerRefresh);
+  const std::vector<std::string> &
+    option_names(SloshingParameters::DirectSolver);
+  const std::vector<std::string> &
+    option_names(SloshingParameters::BoundaryConditions);
+  const std::vector<std::string> &
+    option_names(SloshingParameters::BodyForceForm);
+  const std::vector<std::string> &
+    option_names(SloshingParameters::KelvinForceForm);
+  const std::vector<std::string> &
+    option_names(SloshingParameters::MomentumForm);
+  const std::vector<std::string> &
+    option_names(SloshingParameters::InterfaceVelocity);
+  const std::vector<std::string> &
+    option_names(SloshingParameters::SurfaceTensionIntegration);
+  const std::vector<std::string> &
+    option_names(SloshingParameters::ReferenceSolution);
 } // namespace ferroslosh
 
 #endif

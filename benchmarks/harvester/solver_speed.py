@@ -89,6 +89,10 @@ VARIANTS = {
         ("Magnetics", "Correction tolerance", "1e-2"),
         ("Magnetics", "Adjoint refresh interval", "50"),
         ("Time", "Courant number", "0.5")],
+    "shipped_gmg": [("Magnetics", "Preconditioner", "geometric multigrid")],
+    "shipped_gmg_degree_2": [
+        ("Magnetics", "Preconditioner", "geometric multigrid"),
+        ("Magnetics", "Multigrid smoother degree", "2")],
     "shipped_20": [("Mesh", "Tank cells", "20, 20")],
     "shipped_40": [("Mesh", "Tank cells", "40, 40")],
 }

@@ -168,18 +168,21 @@ namespace ferroslosh
     setup_magnetics();
     typename MagneticProblem<dim>::SolverReport report;
     JsonObject                                  picard_json;
-    if (parameters.magnetics.magnetization_law != "linear")
+    if (parameters.magnetics.magnetization_law !=
+        MagneticParameters::MagnetizationLaw::linear)
       {
         TimerOutput::Scope scope(timer, "magnetics: nonlinear solve");
         const auto         picard = magnetics->solve_nonlinear(volume_fraction);
         report = {picard.cg_iterations, 0., picard.final_residual, true};
-        pcout << "Magnetic solve (" << parameters.magnetics.magnetization_law
+        pcout << "Magnetic solve ("
+              << option_name(parameters.magnetics.magnetization_law)
               << " law): " << picard.iterations
               << " Picard iterations, last relative change of chi "
               << std::scientific << std::setprecision(1) << picard.change
               << std::defaultfloat << ", " << picard.cg_iterations
               << " CG iterations" << std::endl;
-        picard_json.set("law", parameters.magnetics.magnetization_law)
+        picard_json
+          .set("law", option_name(parameters.magnetics.magnetization_law))
           .set("picard_iterations", picard.iterations)
           .set("picard_last_change", picard.change);
       }
@@ -237,7 +240,8 @@ namespace ferroslosh
       .set("flux_linkage_horizontal_Wb", linkage_horizontal)
       .set("flux_linkage_vertical_Wb", linkage_vertical)
       .set("kelvin_force_N_per_m", to_vector(kelvin));
-    if (parameters.magnetics.magnetization_law != "linear")
+    if (parameters.magnetics.magnetization_law !=
+        MagneticParameters::MagnetizationLaw::linear)
       magnetic.set("magnetization_law", picard_json);
     results.set("magnetics", magnetic);
   }

@@ -23,10 +23,12 @@ namespace ferroslosh
   {
     make_mesh();
     setup_magnetics();
-    using Coupling               = SceneParameters::Coupling;
-    const Coupling     coupling  = parameters.scene.coupling;
-    const std::string &law       = parameters.magnetics.magnetization_law;
-    const bool         nonlinear = law != "linear";
+    using Coupling              = SceneParameters::Coupling;
+    const Coupling     coupling = parameters.scene.coupling;
+    const std::string &law =
+      option_name(parameters.magnetics.magnetization_law);
+    const bool nonlinear = parameters.magnetics.magnetization_law !=
+                           MagneticParameters::MagnetizationLaw::linear;
     typename MagneticProblem<dim>::PicardReport report{1, 0., 0, 0.};
     {
       // One-way coupling keeps the field of the magnets alone (no fluid).
@@ -89,7 +91,8 @@ namespace ferroslosh
   {
     if (parameters.scene.coupling == SceneParameters::Coupling::one_way)
       return;
-    if (parameters.magnetics.magnetization_law != "linear")
+    if (parameters.magnetics.magnetization_law !=
+        MagneticParameters::MagnetizationLaw::linear)
       {
         // Picard iterations on chi_1 from the last step's, each an update
         // and a warm solve, timed phase by phase.
@@ -284,18 +287,21 @@ namespace ferroslosh
     if (parameters.magnetics.adjoint_refresh_interval > 0 &&
         parameters.scene.coupling != SceneParameters::Coupling::one_way)
       emf.set("field_adjoint_cg_iterations", magnetics->n_adjoint_iterations());
-    if (parameters.magnetics.magnetization_law != "linear" &&
+    if (parameters.magnetics.magnetization_law !=
+          MagneticParameters::MagnetizationLaw::linear &&
         parameters.scene.coupling != SceneParameters::Coupling::one_way)
       {
         const double mean_picard =
           field_resolves > 0 ? double(field_solves) / field_resolves : 0.;
         pcout << "Nonlinear field re-solves (" << std::defaultfloat
-              << parameters.magnetics.magnetization_law
+              << option_name(parameters.magnetics.magnetization_law)
               << " law): " << field_resolves << ", " << std::fixed
               << std::setprecision(2) << mean_picard
               << " Picard iterations on average, " << max_picard_iterations
               << " at most" << std::defaultfloat << std::endl;
-        emf.set("magnetization_law", parameters.magnetics.magnetization_law)
+        emf
+          .set("magnetization_law",
+               option_name(parameters.magnetics.magnetization_law))
           .set("field_resolves", field_resolves)
           .set("picard_iterations_per_resolve", mean_picard)
           .set("picard_iterations_max", max_picard_iterations);

@@ -111,9 +111,11 @@ namespace ferroslosh
       }
 
     particles.parse_parameters(prm);
-    if (magnetics.magnetization_law != "linear" && !scene.has("magnetics"))
+    if (magnetics.magnetization_law !=
+          MagneticParameters::MagnetizationLaw::linear &&
+        !scene.has("magnetics"))
       throw InputError("The entry <Magnetics/Magnetization law> = " +
-                       magnetics.magnetization_law +
+                       option_name(magnetics.magnetization_law) +
                        " (a nonlinear magnetic solve) needs a scene that "
                        "solves the field: <Scene/Physics> with magnetics.");
     interface.parse_parameters(prm, scene.dimension);

@@ -385,10 +385,12 @@ namespace ferroslosh
         print << ", settling time " << parameters.flow.settling_time;
       // A nonlinear law's checkpoint holds its chi_1 as well.
       nonlinear_field = magnetic && !one_way &&
-                        parameters.magnetics.magnetization_law != "linear";
-      if (magnetic && parameters.magnetics.magnetization_law != "linear")
+                        parameters.magnetics.magnetization_law !=
+                          MagneticParameters::MagnetizationLaw::linear;
+      if (magnetic && parameters.magnetics.magnetization_law !=
+                        MagneticParameters::MagnetizationLaw::linear)
         print << ", magnetization law "
-              << parameters.magnetics.magnetization_law;
+              << option_name(parameters.magnetics.magnetization_law);
       // With adjoint-corrected fluxes the checkpoint holds the adjoints too.
       flux_adjoints = magnetic && !one_way &&
                       parameters.magnetics.adjoint_refresh_interval > 0;

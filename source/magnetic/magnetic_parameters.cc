@@ -22,8 +22,8 @@ namespace ferroslosh
                       "pair: imposed as the normal flux d(psi)/dn = -H_a.n on "
                       "the outer boundary, Eq. (2.10) with a source.");
     prm.declare_entry("Susceptibility averaging",
-                      defaults.susceptibility_averaging,
-                      Patterns::Selection("harmonic|arithmetic"),
+                      option_name(defaults.susceptibility_averaging),
+                      option_pattern<SusceptibilityAveraging>(),
                       "Susceptibility of partly filled cells: harmonic, the "
                       "weighted harmonic mean of the permeabilities, Eq. "
                       "(2.29), as the dissertation uses; arithmetic, Eq. "
@@ -72,8 +72,8 @@ namespace ferroslosh
                       "iterations.");
     prm.declare_entry(
       "Preconditioner",
-      "algebraic multigrid",
-      Patterns::Selection("algebraic multigrid|geometric multigrid"),
+      option_name(defaults.preconditioner),
+      option_pattern<Preconditioner>(),
       "The preconditioner of CG on the field equation. algebraic multigrid: "
       "Trilinos ML built from the assembled matrix (<AMG smoother sweeps>); "
       "a rebuild copies and coarsens the matrix. geometric multigrid: a "
@@ -94,8 +94,8 @@ namespace ferroslosh
                       "Most CG iterations before the solve is declared "
                       "failed, >= 1.");
     prm.declare_entry("Magnetization law",
-                      defaults.magnetization_law,
-                      Patterns::Selection("linear|langevin|table"),
+                      option_name(defaults.magnetization_law),
+                      option_pattern<MagnetizationLaw>(),
                       "linear: M = chi H with chi = <Ferrofluid/"
                       "Susceptibility>; langevin: M = M_sat L(alpha), "
                       "appendix A.1 Eqs. (2)-(4), alpha = 3 chi |H| / M_sat "
@@ -142,22 +142,25 @@ namespace ferroslosh
     applied_field = {{0., 0., 0.}};
     for (unsigned int d = 0; d < field.size(); ++d)
       applied_field[d] = field[d];
-    susceptibility_averaging = prm.get("Susceptibility averaging");
+    susceptibility_averaging =
+      get_option<SusceptibilityAveraging>(prm,
+                                          "Magnetics",
+                                          "Susceptibility averaging");
     solver_tolerance         = prm.get_double("Solver tolerance");
     correction_tolerance     = prm.get_double("Correction tolerance");
     max_iterations           = prm.get_integer("Maximum iterations");
     adjoint_refresh_interval = prm.get_integer("Adjoint refresh interval");
     extrapolated_start       = prm.get_bool("Extrapolated start");
     smoother_sweeps          = prm.get_integer("AMG smoother sweeps");
-    preconditioner = prm.get("Preconditioner") == "geometric multigrid" ?
-                       Preconditioner::geometric_multigrid :
-                       Preconditioner::algebraic_multigrid;
+    preconditioner =
+      get_option<Preconditioner>(prm, "Magnetics", "Preconditioner");
     multigrid_smoother_degree = prm.get_integer("Multigrid smoother degree");
-    magnetization_law         = prm.get("Magnetization law");
-    saturation_magnetization  = prm.get_double("Saturation magnetization");
-    magnetization_table       = prm.get("Magnetization table");
-    picard_tolerance          = prm.get_double("Picard tolerance");
-    picard_iterations         = prm.get_integer("Picard iterations");
+    magnetization_law =
+      get_option<MagnetizationLaw>(prm, "Magnetics", "Magnetization law");
+    saturation_magnetization = prm.get_double("Saturation magnetization");
+    magnetization_table      = prm.get("Magnetization table");
+    picard_tolerance         = prm.get_double("Picard tolerance");
+    picard_iterations        = prm.get_integer("Picard iterations");
     prm.leave_subsection();
     require_above("Magnetics/Saturation magnetization",
                   saturation_magnetization,
@@ -170,7 +173,7 @@ namespace ferroslosh
                          "(0, 1)");
     table_alpha.clear();
     table_magnetization.clear();
-    if (magnetization_law == "table")
+    if (magnetization_law == MagnetizationLaw::table)
       {
         const std::string entry = "Magnetics/Magnetization table";
         std::ifstream     in(magnetization_table);
@@ -220,11 +223,11 @@ namespace ferroslosh
   double
   MagneticParameters::susceptibility(const double H, const double chi_L) const
   {
-    if (magnetization_law == "linear" || chi_L == 0.)
+    if (magnetization_law == MagnetizationLaw::linear || chi_L == 0.)
       return chi_L;
     // alpha = 3 chi_L H / M_sat; chi = M_sat m(alpha) / H = 3 chi_L m / alpha.
     const double alpha = 3. * chi_L * H / saturation_magnetization;
-    if (magnetization_law == "langevin")
+    if (magnetization_law == MagnetizationLaw::langevin)
       {
         if (alpha < 1e-3)
           return chi_L * (1. - alpha * alpha / 15.);
@@ -242,5 +245,34 @@ namespace ferroslosh
     const auto   k     = static_cast<unsigned int>(upper - a.begin());
     const double w     = (alpha - a[k - 1]) / (a[k] - a[k - 1]);
     return 3. * chi_L * ((1. - w) * m[k - 1] + w * m[k]) / alpha;
+  }
+
+
+  const std::vector<std::string> &
+  option_names(MagneticParameters::SusceptibilityAveraging)
+  {
+    static const std::vector<std::string> names = {"harmonic", "arithmetic"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(MagneticParameters::Preconditioner)
+  {
+    static const std::vector<std::string> names = {"algebraic multigrid",
+                                                   "geometric multigrid"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
+  option_names(MagneticParameters::MagnetizationLaw)
+  {
+    static const std::vector<std::string> names = {"linear",
+                                                   "langevin",
+                                                   "table"};
+    return names;
   }
 } // namespace ferroslosh

@@ -82,7 +82,8 @@ namespace ferroslosh
                                                 const double fluid_chi) const
   {
     const double f = volume_fraction, chi = fluid_chi;
-    if (parameters.susceptibility_averaging == "arithmetic")
+    if (parameters.susceptibility_averaging ==
+        MagneticParameters::SusceptibilityAveraging::arithmetic)
       return f * chi;
     return f * chi / (1. + (1. - f) * chi);
   }
@@ -937,7 +938,8 @@ namespace ferroslosh
         report.iterations = k;
         report.cg_iterations += cg.iterations;
         report.final_residual = cg.final_residual;
-        if (parameters.magnetization_law == "linear")
+        if (parameters.magnetization_law ==
+            MagneticParameters::MagnetizationLaw::linear)
           return report;
 
         auto [updated, change] = timed("magnetics: chi update", [&]() {
@@ -952,8 +954,8 @@ namespace ferroslosh
                     ExcMessage(
                       "The nonlinear magnetic solve (<Magnetics/Magnetization "
                       "law> = " +
-                      parameters.magnetization_law + ") did not converge in " +
-                      std::to_string(k) +
+                      option_name(parameters.magnetization_law) +
+                      ") did not converge in " + std::to_string(k) +
                       " Picard iterations: the largest relative change of a "
                       "cell's susceptibility is still " +
                       std::to_string(report.change) + " (tolerance " +

@@ -1,6 +1,8 @@
 #ifndef ferroslosh_magnetic_magnetic_parameters_h
 #define ferroslosh_magnetic_magnetic_parameters_h
 
+#include <ferroslosh/core/parameters.h>
+
 #include <deal.II/base/parameter_handler.h>
 
 #include <array>
@@ -17,9 +19,17 @@ namespace ferroslosh
     /** Uniform applied field H_a (A/m), imposed as the flux -H_a.n through
      * the outer boundary (a Helmholtz pair far away). */
     std::array<double, 3> applied_field = {{0., 0., 0.}};
-    /** harmonic (Eq. 2.29) | arithmetic (Eq. 2.27). */
-    std::string susceptibility_averaging = "harmonic";
-    double      solver_tolerance         = 1e-10;
+    /** The susceptibility of a partly filled cell. */
+    enum class SusceptibilityAveraging
+    {
+      /** The weighted harmonic mean of the permeabilities, Eq. (2.29). */
+      harmonic,
+      /** f chi, Eq. (2.27). */
+      arithmetic
+    };
+    SusceptibilityAveraging susceptibility_averaging =
+      SusceptibilityAveraging::harmonic;
+    double solver_tolerance = 1e-10;
     /** A re-solve stops when its residual has fallen by this factor. */
     double       correction_tolerance = 1e-3;
     unsigned int max_iterations       = 2000;
@@ -54,7 +64,13 @@ namespace ferroslosh
      * function of alpha read from <Magnetization table> (e.g. written by an
      * equilibrium particle scene, doc/particles.md).
      */
-    std::string magnetization_law = "linear";
+    enum class MagnetizationLaw
+    {
+      linear,
+      langevin,
+      table
+    };
+    MagnetizationLaw magnetization_law = MagnetizationLaw::linear;
     /** M_sat = phi M_d (A/m), appendix A.1 Eq. (3). */
     double      saturation_magnetization = 3.5e4;
     std::string magnetization_table      = "";
@@ -77,6 +93,14 @@ namespace ferroslosh
     void
     parse_parameters(ParameterHandler &prm);
   };
+
+  /** The prm spellings of the magnetic options (core/parameters.h). */
+  const std::vector<std::string> &
+    option_names(MagneticParameters::SusceptibilityAveraging);
+  const std::vector<std::string> &
+    option_names(MagneticParameters::Preconditioner);
+  const std::vector<std::string> &
+    option_names(MagneticParameters::MagnetizationLaw);
 } // namespace ferroslosh
 
 #endif

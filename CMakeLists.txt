@@ -27,18 +27,36 @@ list(REMOVE_ITEM FERROSLOSH_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc)
 # The particle scenes (chapter 4) run Debian's LAMMPS in-process through its
 # C library interface (library.h; LAMMPS::lammps brings its include directory
 # and LAMMPS_SMALLBIG; LAMMPS_LIB_MPI declares lammps_open on a communicator).
-find_package(LAMMPS QUIET)
-if(NOT TARGET LAMMPS::lammps)
-  message(FATAL_ERROR
-    "ferroslosh needs LAMMPS' C library (Debian: lammps liblammps-dev; "
-    "contrib/setup installs them).")
+# Without it (-DFERROSLOSH_WITH_LAMMPS=OFF) the field, flow and harvester
+# scenes build alone and a particle scene stops with a message.
+option(FERROSLOSH_WITH_LAMMPS
+  "Build the particle scenes (chapter 4) with LAMMPS' C library" ON)
+if(FERROSLOSH_WITH_LAMMPS)
+  find_package(LAMMPS QUIET)
+  if(NOT TARGET LAMMPS::lammps)
+    message(FATAL_ERROR
+      "FERROSLOSH_WITH_LAMMPS=ON needs LAMMPS' C library (Debian: lammps "
+      "liblammps-dev; contrib/setup installs them). Configure with "
+      "-DFERROSLOSH_WITH_LAMMPS=OFF to build without the particle scenes.")
+  endif()
+else()
+  foreach(_file particle_study particle_study_checkpoint particle_study_report
+      particle_ladder)
+    list(REMOVE_ITEM FERROSLOSH_SOURCES
+      ${CMAKE_SOURCE_DIR}/source/particles/${_file}.cc)
+  endforeach()
+  message(STATUS "ferroslosh: built without LAMMPS, no particle scenes")
 endif()
 
 add_library(ferroslosh-lib STATIC ${FERROSLOSH_SOURCES})
 target_include_directories(ferroslosh-lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_compile_definitions(ferroslosh-lib PRIVATE LAMMPS_LIB_MPI
+target_compile_definitions(ferroslosh-lib PRIVATE
   FERROSLOSH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(ferroslosh-lib LAMMPS::lammps)
+if(FERROSLOSH_WITH_LAMMPS)
+  target_compile_definitions(ferroslosh-lib PUBLIC FERROSLOSH_WITH_LAMMPS
+    PRIVATE LAMMPS_LIB_MPI)
+  target_link_libraries(ferroslosh-lib LAMMPS::lammps)
+endif()
 deal_ii_setup_target(ferroslosh-lib)
 
 add_executable(harvester ${CMAKE_SOURCE_DIR}/source/main.cc)

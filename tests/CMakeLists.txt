@@ -44,6 +44,25 @@ function(ferroslosh_lock_variants)
   endforeach()
 endfunction()
 
+# A build without LAMMPS has no particle scenes: their tests are disabled
+# (ctest lists them as not run), not failed.
+function(ferroslosh_disable_lammps_tests _pattern)
+  if(NOT FERROSLOSH_WITH_LAMMPS)
+    get_filename_component(_area ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+    file(GLOB _outputs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+      ${CMAKE_CURRENT_SOURCE_DIR}/${_pattern}.output)
+    foreach(_output ${_outputs})
+      string(REGEX REPLACE "\\.output$" "" _name ${_output})
+      foreach(_variant release debug)
+        if(TEST "${_area}/${_name}.${_variant}")
+          set_tests_properties("${_area}/${_name}.${_variant}" PROPERTIES
+            DISABLED TRUE)
+        endif()
+      endforeach()
+    endforeach()
+  endif()
+endfunction()
+
 foreach(_area harvester core magnetic interface sloshing coupling particles)
   add_subdirectory(${_area})
 endforeach()
@@ -86,6 +105,9 @@ add_test(NAME scripts/particles_restart
   COMMAND bash ${_scripts}/particles_restart.sh $<TARGET_FILE:harvester>
           ${CMAKE_CURRENT_SOURCE_DIR}/harvester/particles_shear_ideal_01.prm
           ${DEAL_II_MPIEXEC})
+if(NOT FERROSLOSH_WITH_LAMMPS)
+  set_tests_properties(scripts/particles_restart PROPERTIES DISABLED TRUE)
+endif()
 set_tests_properties(scripts/bad_input_exit_status scripts/vtu_readback
   scripts/sweep_resume scripts/checkpoint_resume scripts/hdf5_readback
   scripts/particles_restart scripts/free_oscillation

@@ -2,8 +2,10 @@
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>
 #include <ferroslosh/magnetic/magnetic_problem.h>
-#include <ferroslosh/particles/particle_ladder.h>
-#include <ferroslosh/particles/particle_study.h>
+#ifdef FERROSLOSH_WITH_LAMMPS
+#  include <ferroslosh/particles/particle_ladder.h>
+#  include <ferroslosh/particles/particle_study.h>
+#endif
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
 #include <deal.II/base/utilities.h>
@@ -337,6 +339,7 @@ namespace ferroslosh
     wall_clock.restart();
     if (parameters.scene.has("particles"))
       {
+#ifdef FERROSLOSH_WITH_LAMMPS
         if (!parameters.particles.ladder_values.empty() ||
             parameters.particles.replicas > 1)
           ParticleLadder(mpi_communicator,
@@ -350,6 +353,10 @@ namespace ferroslosh
                         parameters.scene.name,
                         parameters.output)
             .run();
+#else
+        // HarvesterParameters refuses such a scene on this build.
+        Assert(false, ExcInternalError());
+#endif
         return;
       }
     pcout << "ferroslosh: scene <" << parameters.scene.name << ">, " << dim

@@ -111,6 +111,13 @@ namespace ferroslosh
       }
 
     particles.parse_parameters(prm);
+#ifndef FERROSLOSH_WITH_LAMMPS
+    if (scene.has("particles"))
+      throw InputError(
+        "The entry <Scene/Physics> = particles needs LAMMPS, and this build "
+        "has none: install LAMMPS' C library (Debian: lammps liblammps-dev, "
+        "contrib/setup) and configure with -DFERROSLOSH_WITH_LAMMPS=ON.");
+#endif
     if (magnetics.magnetization_law !=
           MagneticParameters::MagnetizationLaw::linear &&
         !scene.has("magnetics"))

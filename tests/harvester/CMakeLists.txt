@@ -4,3 +4,4 @@
 # hang.
 set(TEST_TIME_LIMIT 2400)
 deal_ii_pickup_tests()
+ferroslosh_disable_lammps_tests("particles_*")

@@ -78,9 +78,9 @@ namespace ferroslosh
       "Trilinos ML built from the assembled matrix (<AMG smoother sweeps>); "
       "a rebuild copies and coarsens the matrix. geometric multigrid: a "
       "V-cycle over the refinement levels of the mesh with matrix-free "
-      "level operators (<Multigrid smoother degree>), whose iteration count "
-      "does not grow with the mesh; a rebuild only refreshes the cell "
-      "coefficients.");
+      "level operators (<Multigrid smoother degree>): fewer CG iterations, "
+      "growing less with the mesh, each costing more; a rebuild only "
+      "refreshes the cell coefficients.");
     prm.declare_entry("Multigrid smoother degree",
                       std::to_string(defaults.multigrid_smoother_degree),
                       Patterns::Integer(1, 10),

@@ -1,6 +1,10 @@
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/coupling/frequency_sweep.h>
 #include <ferroslosh/coupling/harvester_parameters.h>
+#ifdef FERROSLOSH_WITH_LAMMPS
+#  include <ferroslosh/particles/particle_ladder.h>
+#  include <ferroslosh/particles/particle_study.h>
+#endif
 
 #include <deal.II/base/mpi.h>
 
@@ -57,6 +61,32 @@ namespace
     if (error)
       std::rethrow_exception(error);
   }
+
+
+
+  // The particle studies of chapter 4 (Scene/Physics = particles): a
+  // ladder or replicas (ParticleLadder), or one LAMMPS run (ParticleStudy).
+  // HarvesterParameters refuses such a scene on a build without LAMMPS.
+  void
+  run_particle_scene(const ferroslosh::HarvesterParameters &parameters)
+  {
+#ifdef FERROSLOSH_WITH_LAMMPS
+    using namespace ferroslosh;
+    const auto &p = parameters.particles;
+    if (!p.ladder_values.empty() || p.replicas > 1)
+      ParticleLadder(MPI_COMM_WORLD,
+                     p,
+                     parameters.scene.name,
+                     parameters.output)
+        .run();
+    else
+      ParticleStudy(MPI_COMM_WORLD, p, parameters.scene.name, parameters.output)
+        .run();
+#else
+    (void)parameters;
+    Assert(false, dealii::ExcInternalError());
+#endif
+  }
 } // namespace
 
 
@@ -105,8 +135,10 @@ main(int argc, char *argv[])
       // in flight.
       try
         {
-          if (!Utilities::trim(parameters.flow.frequencies).empty() &&
-              parameters.scene.has("flow"))
+          if (parameters.scene.has("particles"))
+            run_particle_scene(parameters);
+          else if (!Utilities::trim(parameters.flow.frequencies).empty() &&
+                   parameters.scene.has("flow"))
             {
               if (FrequencySweep(MPI_COMM_WORLD, parameters).run() > 0)
                 return 1;

@@ -2,10 +2,6 @@
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>
 #include <ferroslosh/magnetic/magnetic_problem.h>
-#ifdef FERROSLOSH_WITH_LAMMPS
-#  include <ferroslosh/particles/particle_ladder.h>
-#  include <ferroslosh/particles/particle_study.h>
-#endif
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
 #include <deal.II/base/utilities.h>
@@ -337,28 +333,6 @@ namespace ferroslosh
   CoupledHarvester<dim>::run()
   {
     wall_clock.restart();
-    if (parameters.scene.has("particles"))
-      {
-#ifdef FERROSLOSH_WITH_LAMMPS
-        if (!parameters.particles.ladder_values.empty() ||
-            parameters.particles.replicas > 1)
-          ParticleLadder(mpi_communicator,
-                         parameters.particles,
-                         parameters.scene.name,
-                         parameters.output)
-            .run();
-        else
-          ParticleStudy(mpi_communicator,
-                        parameters.particles,
-                        parameters.scene.name,
-                        parameters.output)
-            .run();
-#else
-        // HarvesterParameters refuses such a scene on this build.
-        Assert(false, ExcInternalError());
-#endif
-        return;
-      }
     pcout << "ferroslosh: scene <" << parameters.scene.name << ">, " << dim
           << "-D, physics: " << join(parameters.scene.physics, ", ") << ", on "
           << Utilities::MPI::n_mpi_processes(mpi_communicator) << " MPI rank(s)"

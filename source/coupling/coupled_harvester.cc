@@ -340,7 +340,7 @@ namespace ferroslosh
     writer.create_directory();
     if (parameters.scene.has("flow"))
       {
-        run_sloshing_scene();
+        run_time_loop();
         return;
       }
     if (parameters.scene.has("interface"))

@@ -1,7 +1,7 @@
 // The magnetic part of the harvester scene of CoupledHarvester (Scene/Physics
 // = magnetics, flow, interface[, surface tension]): the field on the whole
 // domain, the Kelvin force it hands the flow and the coil EMF, in the step
-// order of Fig. 2.10 (the time loop is in sloshing_run.cc).
+// order of Fig. 2.10 (the time loop is in time_loop.cc).
 
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>
@@ -54,28 +54,30 @@ namespace ferroslosh
     pcout << std::endl;
     if (coupling == Coupling::one_way)
       {
-        const auto moments    = magnetics->cell_field_moments();
-        magnet_field_integral = moments.field_integral;
-        magnet_field_gradient = moments.field_gradient_mean;
-        magnet_flux_integral =
+        const auto moments          = magnetics->cell_field_moments();
+        magnet_field.field_integral = moments.field_integral;
+        magnet_field.field_gradient = moments.field_gradient_mean;
+        magnet_field.flux_integral =
           magnetics->flux_integrals(layout.coil_region).flux_density;
-        run_summary.magnet_flux_linkage = coil_linkages(magnet_flux_integral);
+        run_summary.magnet_flux_linkage =
+          coil_linkages(magnet_field.flux_integral);
         // M = chi(|H0|) H0: the law at each cell's mean field of the
         // magnets, fixed for the run (chi itself for the linear law).
-        magnet_susceptibility.resize(tank.n_cells());
+        magnet_field.susceptibility.resize(tank.n_cells());
         for (unsigned int c = 0; c < tank.n_cells(); ++c)
-          magnet_susceptibility[c] = parameters.magnetics.susceptibility(
-            magnet_field_integral[c].norm() / tank.cell_volume(),
+          magnet_field.susceptibility[c] = parameters.magnetics.susceptibility(
+            magnet_field.field_integral[c].norm() / tank.cell_volume(),
             parameters.materials.susceptibility);
         if (parameters.flow.kelvin_force_form ==
             SloshingParameters::KelvinForceForm::interface)
           {
             // The cell mean of H0.
-            magnet_kelvin_potential.resize(tank.n_cells());
+            magnet_field.kelvin_potential.resize(tank.n_cells());
             for (unsigned int c = 0; c < tank.n_cells(); ++c)
-              magnet_kelvin_potential[c] =
-                0.5 * vacuum_permeability * magnet_susceptibility[c] *
-                (magnet_field_integral[c] * magnet_field_integral[c]) /
+              magnet_field.kelvin_potential[c] =
+                0.5 * vacuum_permeability * magnet_field.susceptibility[c] *
+                (magnet_field.field_integral[c] *
+                 magnet_field.field_integral[c]) /
                 (tank.cell_volume() * tank.cell_volume());
           }
       }
@@ -97,11 +99,11 @@ namespace ferroslosh
         // Picard iterations on chi_1 from the last step's, each an update
         // and a warm solve, timed phase by phase.
         const auto report = magnetics->resolve(volume_fraction, &timer);
-        field_solves += report.iterations;
-        field_solve_iterations += report.cg_iterations;
-        ++field_resolves;
-        max_picard_iterations =
-          std::max(max_picard_iterations, report.iterations);
+        field_counters.solves += report.iterations;
+        field_counters.iterations += report.cg_iterations;
+        ++field_counters.resolves;
+        field_counters.max_picard =
+          std::max(field_counters.max_picard, report.iterations);
         return;
       }
     {
@@ -115,9 +117,9 @@ namespace ferroslosh
     TimerOutput::Scope scope(timer, "magnetics: solve");
     const auto         report =
       magnetics->solve(parameters.magnetics.extrapolated_start);
-    ++field_solves;
-    ++field_resolves;
-    field_solve_iterations += report.iterations;
+    ++field_counters.solves;
+    ++field_counters.resolves;
+    field_counters.iterations += report.iterations;
   }
 
 
@@ -145,7 +147,7 @@ namespace ferroslosh
         potential =
           coupling == Coupling::two_way ?
             magnetics->cell_kelvin_potentials(interface->get_normals()) :
-            magnet_kelvin_potential;
+            magnet_field.kelvin_potential;
         return;
       }
     if (coupling == Coupling::two_way)
@@ -155,8 +157,8 @@ namespace ferroslosh
         // M = chi H0 where the fluid is: mu0 chi f (H0 . grad) H0.
         force.resize(tank.n_cells());
         for (unsigned int c = 0; c < tank.n_cells(); ++c)
-          force[c] = vacuum_permeability * magnet_susceptibility[c] *
-                     volume_fraction[c] * magnet_field_gradient[c];
+          force[c] = vacuum_permeability * magnet_field.susceptibility[c] *
+                     volume_fraction[c] * magnet_field.field_gradient[c];
       }
   }
 
@@ -186,9 +188,10 @@ namespace ferroslosh
         // The magnets' own flux plus mu0 chi int f H0 of the fluid's
         // magnetization; tank cells lie inside the coil region.
         for (unsigned int c = 0; c < tank.n_cells(); ++c)
-          magnetization += vacuum_permeability * magnet_susceptibility[c] *
-                           volume_fraction[c] * magnet_field_integral[c];
-        flux = magnet_flux_integral + magnetization;
+          magnetization += vacuum_permeability *
+                           magnet_field.susceptibility[c] * volume_fraction[c] *
+                           magnet_field.field_integral[c];
+        flux = magnet_field.flux_integral + magnetization;
       }
     else
       {
@@ -238,7 +241,9 @@ namespace ferroslosh
     const auto   window    = parameters.flow.rms_cycle_window();
     const double frequency = parameters.flow.excitation_frequency;
     const double mean_solve_its =
-      field_solves > 0 ? double(field_solve_iterations) / field_solves : 0.;
+      field_counters.solves > 0 ?
+        double(field_counters.iterations) / field_counters.solves :
+        0.;
     pcout << std::scientific << std::setprecision(6)
           << "emf_rms_horizontal = " << rms[CoilEmf::horizontal]
           << " V, emf_rms_vertical = " << rms[CoilEmf::vertical]
@@ -277,7 +282,7 @@ namespace ferroslosh
       .set("emf_rms_vertical_V", rms[CoilEmf::vertical])
       .set("emf_peak_horizontal_V", peak[CoilEmf::horizontal])
       .set("emf_peak_vertical_V", peak[CoilEmf::vertical])
-      .set("field_solves", field_solves)
+      .set("field_solves", field_counters.solves)
       .set("field_cg_iterations_per_solve", mean_solve_its)
       .set("field_amg_builds", magnetics->n_preconditioner_builds());
     if (samples > 0)
@@ -292,19 +297,21 @@ namespace ferroslosh
         parameters.scene.coupling != SceneParameters::Coupling::one_way)
       {
         const double mean_picard =
-          field_resolves > 0 ? double(field_solves) / field_resolves : 0.;
+          field_counters.resolves > 0 ?
+            double(field_counters.solves) / field_counters.resolves :
+            0.;
         pcout << "Nonlinear field re-solves (" << std::defaultfloat
               << option_name(parameters.magnetics.magnetization_law)
-              << " law): " << field_resolves << ", " << std::fixed
+              << " law): " << field_counters.resolves << ", " << std::fixed
               << std::setprecision(2) << mean_picard
-              << " Picard iterations on average, " << max_picard_iterations
+              << " Picard iterations on average, " << field_counters.max_picard
               << " at most" << std::defaultfloat << std::endl;
         emf
           .set("magnetization_law",
                option_name(parameters.magnetics.magnetization_law))
-          .set("field_resolves", field_resolves)
+          .set("field_resolves", field_counters.resolves)
           .set("picard_iterations_per_resolve", mean_picard)
-          .set("picard_iterations_max", max_picard_iterations);
+          .set("picard_iterations_max", field_counters.max_picard);
       }
     results.set("emf", emf);
   }

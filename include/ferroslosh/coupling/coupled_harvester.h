@@ -5,6 +5,9 @@
 #include <ferroslosh/core/output_writer.h>
 #include <ferroslosh/coupling/coil_emf.h>
 #include <ferroslosh/coupling/harvester_parameters.h>
+#include <ferroslosh/coupling/run_recorder.h>
+#include <ferroslosh/coupling/time_step_controller.h>
+#include <ferroslosh/interface/interface_tracker.h>
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/mpi.h>
@@ -22,15 +25,9 @@ namespace ferroslosh
 {
   template <int dim>
   class MagneticProblem;
-  template <int dim>
-  class InterfaceTracker;
+  class Archive;
   template <int dim>
   class SloshingProblem;
-  namespace internal
-  {
-    template <int dim>
-    class SloshingRun;
-  }
 
   /**
    * The driver (DESIGN.md): reads a scene, builds the one Triangulation and
@@ -98,9 +95,64 @@ namespace ferroslosh
     get_run_summary() const;
 
   private:
-    /** The time loop of the sloshing and harvester scenes works on the
-     * harvester's problems and outputs (source/coupling/sloshing_run.h). */
-    friend class internal::SloshingRun<dim>;
+    /** What a time-dependent scene models: set once from <Scene/Physics>
+     * and the options that change the step (setup_time_loop()). */
+    struct Model
+    {
+      /** The VOF interface; without it the tank is full of ferrofluid. */
+      bool interface   = false;
+      bool capillarity = false;
+      /** The field and the coil EMF (the harvester). */
+      bool magnetic = false;
+      /** One-way coupling: the field of the magnets alone. */
+      bool one_way = false;
+      /** <Flow/Surface tension integration> = semi-implicit. */
+      bool implicit_tension = false;
+      /** <Flow/Body force form> = interface. */
+      bool interfacial_body_force = false;
+      /** <Flow/Momentum form> = energy-stable (with the interface). */
+      bool energy_stable = false;
+      /** <Flow/Interface velocity> = extrapolated. */
+      bool extrapolate = false;
+    };
+
+    /** The time loop's state: the step, the velocities the interface moves
+     * with, the forces the flow takes. */
+    struct StepState
+    {
+      double       time = 0;
+      unsigned int step = 0;
+      /** The initial volume fractions, the fluid's volume, the mean
+       * initial interface position (the interfacial body force's origin). */
+      std::vector<double> initial;
+      double              initial_volume = 0;
+      Tensor<1, dim>      reference_position;
+      /** The vertex velocities at the step's start and at the last one's,
+       * and the last step (for the extrapolated advection velocity). */
+      std::vector<Tensor<1, dim>> vertex_velocity, previous_velocity;
+      double                      previous_step = 0;
+      /** SloshingProblem::face_velocity_excess() at the step's start. */
+      std::array<std::vector<double>, 2> face_excess;
+      /** Time/Courant velocity = near fluid: the cells near the liquid and
+       * the vertices the Courant number counts. */
+      std::vector<bool>                              near_fluid, counted_vertex;
+      typename InterfaceTracker<dim>::FaceVelocities face_velocities;
+      /** The Kelvin force per tank cell, or its interface form phi_K. */
+      std::vector<Tensor<1, dim>> force;
+      std::vector<double>         kelvin_potential;
+      /** The nodal H of the interface the last step left (the
+       * energy-stable form's H before the next advection); empty at the
+       * start and after a resume, when it is computed from f. */
+      std::vector<double> last_heaviside;
+    };
+
+    /** The last Newton correction of a step attempt and its largest VOF
+     * Courant number (an infinite correction: a substep above 1). */
+    struct AttemptResult
+    {
+      double newton_correction = 0;
+      double courant           = 0;
+    };
 
     void
     make_mesh();
@@ -109,13 +161,73 @@ namespace ferroslosh
     void
     run_interface_scene();
     void
-    run_sloshing_scene();
-    void
     write_interface_graphics(const unsigned int step, const double time);
     void
     solve_magnetics();
     void
     setup_magnetics();
+
+    // The time loop of Fig. 2.10 (time_loop.cc): the sloshing and harvester
+    // scenes.
+    /** Run the loop to the end time, or to <Checkpoint/Stop after step>. */
+    void
+    run_time_loop();
+    /** The interface, the field and the flow of the scene, the step
+     * controller and the recorder. */
+    void
+    setup_time_loop();
+    /** The velocities at the step's start, and the step the controller
+     * chooses for them. */
+    double
+    choose_time_step();
+    /** The step with its rejections (Time/Step rejection); returns the
+     * step taken. */
+    double
+    take_step(double dt, AttemptResult &result);
+    /** One attempt at the step from `time` to `time + dt`. */
+    AttemptResult
+    attempt(const double dt);
+    /** The interface's substeps of one attempt; false: a substep above
+     * Courant number 1 with rejection on. */
+    bool
+    advect_interface(const double dt, double &courant);
+    /** The forces of the new interface for the flow (Fig. 2.10): the
+     * field's Kelvin force, the interfacial body force, surface tension. */
+    void
+    update_interface_forces(const double dt);
+    /** The step is taken: the state moves on, the recorder records it. */
+    void
+    record_step(const double dt, const AttemptResult &result);
+    /** u_n + s (u_n - u_{n-1}) / dt_{n-1}: the velocity extrapolated to
+     * t_n + s. */
+    std::vector<Tensor<1, dim>>
+    extrapolated_velocity(const double s) const;
+    /** The largest |u_n + w (u_n - u_{n-1})| over the counted vertices. */
+    double
+    fastest(const double w) const;
+
+    // Checkpoints of the time loop (time_loop_checkpoint.cc).
+    /** What a checkpoint must have been written by: the scene's settings
+     * but the end time. */
+    std::string
+    checkpoint_fingerprint() const;
+    void
+    save_checkpoint();
+    /** Resume from the checkpoint in the output directory if there is one
+     * (and Checkpoint/Resume is on). */
+    void
+    resume();
+    /** The coupled field's share of a checkpoint. */
+    void
+    save_field(Archive &shared, Archive &local) const;
+    void
+    load_field(Archive &shared, Archive &local);
+
+    // The end of the time loop (time_loop_report.cc).
+    void
+    finish_time_loop();
+    void
+    report_pressure_jump();
 
     // The magnetic part of the harvester's step (harvester_coupling.cc).
     /** Build the field of the coupled scene and its EMF record. */
@@ -172,22 +284,34 @@ namespace ferroslosh
     std::unique_ptr<SloshingProblem<dim>>     sloshing;
     std::unique_ptr<CoilEmf>                  coil_emf;
     /** One-way coupling: the field of the magnets alone, per tank cell
-     * (its integral and the mean of (H . grad) H), and its coil flux. */
-    std::vector<Tensor<1, dim>> magnet_field_integral;
-    std::vector<Tensor<1, dim>> magnet_field_gradient;
-    Tensor<1, dim>              magnet_flux_integral;
-    /** ... and the fluid's chi per tank cell in that field. */
-    std::vector<double> magnet_susceptibility;
-    /** One-way coupling with the interface form of the Kelvin force: the
-     * potential mu0 chi |H0|^2 / 2 of each tank cell, fixed for the run. */
-    std::vector<double> magnet_kelvin_potential;
+     * (its integral and the mean of (H . grad) H), its coil flux, the
+     * fluid's chi per tank cell in it and, with the interface form of the
+     * Kelvin force, the potential mu0 chi |H0|^2 / 2, fixed for the run. */
+    struct MagnetField
+    {
+      std::vector<Tensor<1, dim>> field_integral;
+      std::vector<Tensor<1, dim>> field_gradient;
+      Tensor<1, dim>              flux_integral;
+      std::vector<double>         susceptibility;
+      std::vector<double>         kelvin_potential;
+    };
+    MagnetField magnet_field;
     /** The field re-solves of the run (one per step attempt), their CG
      * solves (more than one each with a nonlinear law: Picard iterations)
      * and CG iterations, and the most Picard iterations of one re-solve. */
-    unsigned int                                field_resolves         = 0;
-    unsigned int                                field_solves           = 0;
-    unsigned long long                          field_solve_iterations = 0;
-    unsigned int                                max_picard_iterations  = 0;
+    struct FieldCounters
+    {
+      unsigned int       resolves   = 0;
+      unsigned int       solves     = 0;
+      unsigned long long iterations = 0;
+      unsigned int       max_picard = 0;
+    };
+    FieldCounters field_counters;
+
+    Model                                       model;
+    StepState                                   state;
+    std::unique_ptr<TimeStepController>         step_control;
+    std::unique_ptr<RunRecorder<dim>>           recorder;
     std::vector<std::pair<double, std::string>> interface_records;
     OutputWriter                                writer;
     JsonObject                                  results;

@@ -338,14 +338,9 @@ namespace ferroslosh
           << Utilities::MPI::n_mpi_processes(mpi_communicator) << " MPI rank(s)"
           << std::endl;
     writer.create_directory();
-    if (parameters.scene.has("flow"))
+    if (parameters.scene.has("flow") || parameters.scene.has("interface"))
       {
         run_time_loop();
-        return;
-      }
-    if (parameters.scene.has("interface"))
-      {
-        run_interface_scene();
         return;
       }
     make_mesh();

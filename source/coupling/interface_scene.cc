@@ -1,8 +1,11 @@
 // The interface-only scene of CoupledHarvester (Scene/Physics = interface):
 // the VOF field on a mesh of the tank alone, advected by a prescribed
-// velocity, measured against its exact final state and, for static
-// interfaces, the exact curvature (doc/interface.md).
+// velocity through the time loop of time_loop.cc, measured against its exact
+// final state and, for static interfaces, the exact curvature
+// (doc/interface.md). The tank mesh and the graphics of the interface, which
+// the sloshing scenes share.
 
+#include <ferroslosh/core/checkpoint.h>
 #include <ferroslosh/core/initial_fluid.h>
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>
@@ -206,138 +209,59 @@ namespace ferroslosh
 
   template <int dim>
   void
-  CoupledHarvester<dim>::run_interface_scene()
+  CoupledHarvester<dim>::setup_prescribed_velocity()
   {
-    make_tank_mesh();
     const auto &ip = parameters.interface;
-    const auto &tp = parameters.time;
-
-    std::vector<double> initial;
-    {
-      TimerOutput::Scope scope(timer, "initial fluid");
-      initial = initial_volume_fractions(tank, parameters.geometry);
-    }
-    interface =
-      std::make_unique<InterfaceTracker<dim>>(tank, ip.normal, ip.curvature);
-    interface->set_volume_fractions(initial);
-    const double initial_volume = interface->volume();
     pcout << "Interface: VOF/PLIC with " << option_name(ip.normal)
           << " normals, " << option_name(ip.curvature) << " curvature, on "
           << tank.n_cells(0) << " x " << tank.n_cells(1) << " tank cells"
           << std::endl
           << "Initial fluid: " << option_name(parameters.geometry.initial_fluid)
           << ", volume " << std::scientific << std::setprecision(8)
-          << initial_volume << " m^2" << std::defaultfloat << std::endl;
+          << state.initial_volume << " m^2" << std::defaultfloat << std::endl;
 
     // The prescribed velocity, or the stream function whose differences
     // give discretely divergence-free face fluxes.
     const bool        use_stream_function = !ip.stream_function.empty();
     const std::string variables =
       std::string(dim == 2 ? "x,y" : "x,y,z") + ",t";
-    FunctionParser<dim> velocity(use_stream_function ? 1 : dim);
-    velocity.initialize(variables,
-                        use_stream_function ? ip.stream_function : ip.velocity,
-                        constants,
-                        true);
-    auto       faces    = interface->make_face_velocities();
-    const auto evaluate = [&](const double t) {
-      velocity.set_time(t);
-      if (use_stream_function)
-        interface->interpolate_stream_function(velocity, faces);
-      else
-        interface->interpolate_velocity(velocity, faces);
-    };
+    auto velocity =
+      std::make_shared<FunctionParser<dim>>(use_stream_function ? 1 : dim);
+    velocity->initialize(variables,
+                         use_stream_function ? ip.stream_function : ip.velocity,
+                         constants,
+                         true);
+    state.prescribed_velocity =
+      [this, velocity, use_stream_function](const double t) {
+        velocity->set_time(t);
+        if (use_stream_function)
+          interface->interpolate_stream_function(*velocity,
+                                                 state.face_velocities);
+        else
+          interface->interpolate_velocity(*velocity, state.face_velocities);
+      };
+  }
 
-    const bool   graphics         = parameters.output.write_graphics;
-    double       time             = 0;
-    unsigned int step             = 0;
-    double       max_volume_error = 0;
-    double       f_min = 1, f_max = 0;
-    unsigned int max_active = 0, redistributed = 0;
-    double       redistributed_volume = 0;
-    const auto   track_bounds         = [&]() {
-      for (const double f : interface->get_volume_fractions())
-        {
-          f_min = std::min(f_min, f);
-          f_max = std::max(f_max, f);
-        }
-    };
-    track_bounds();
-    interface->compute_curvature();
-    if (graphics)
-      write_interface_graphics(0, 0.);
 
-    const double end_time    = tp.end_time;
-    double       next_report = 0.1 * end_time;
-    {
-      TimerOutput::Scope scope(timer, "interface: advection");
-      while (time < end_time * (1 - 1e-12))
-        {
-          // The step: at most the maximum, landing on the end time, and
-          // shortened until the velocity at its start and at mid-step (the
-          // one used) keep the Courant number; the start guards against a
-          // long step centred on a reversal of the flow.
-          double dt = std::min(tp.maximum_time_step, end_time - time);
-          evaluate(time);
-          const double courant_start = interface->courant_number(faces, dt);
-          if (courant_start > tp.courant_number)
-            dt *= 0.99 * tp.courant_number / courant_start;
-          evaluate(time + 0.5 * dt);
-          for (unsigned int attempt = 0; attempt < 10; ++attempt)
-            {
-              const double courant = interface->courant_number(faces, dt);
-              if (courant <= tp.courant_number)
-                break;
-              dt *= 0.99 * tp.courant_number / courant;
-              evaluate(time + 0.5 * dt);
-            }
-          AssertThrow(interface->courant_number(faces, dt) <= 1.,
-                      ExcMessage(
-                        "The VOF step at t = " + number_to_string(time) +
-                        " s cannot keep the Courant number <= 1."));
-          if (end_time - (time + dt) < 1e-12 * end_time)
-            dt = end_time - time;
 
-          const auto report = interface->advance(faces, dt);
-          time += dt;
-          ++step;
-          max_active = std::max(max_active, report.active_cells);
-          redistributed += report.redistributed;
-          redistributed_volume += report.redistributed_volume;
-          max_volume_error =
-            std::max(max_volume_error,
-                     std::abs(interface->volume() - initial_volume) /
-                       initial_volume);
-          track_bounds();
-
-          if (time >= next_report * (1 - 1e-12) || time >= end_time)
-            {
-              pcout << "  t = " << std::fixed << std::setprecision(4) << time
-                    << " s, step " << step << ", volume error "
-                    << std::scientific << std::setprecision(1)
-                    << max_volume_error << std::defaultfloat << std::endl;
-              next_report += 0.1 * end_time;
-            }
-          if (graphics && tp.output_interval > 0 &&
-              step % tp.output_interval == 0 && time < end_time)
-            {
-              interface->compute_curvature();
-              write_interface_graphics(step, time);
-            }
-        }
-    }
-
-    typename InterfaceTracker<dim>::CurvatureStatistics statistics;
+  template <int dim>
+  void
+  CoupledHarvester<dim>::finish_interface_run()
+  {
+    const auto        &ip   = parameters.interface;
+    const unsigned int step = state.step;
+    const double       time = state.time;
+    typename InterfaceTracker<dim>::CurvatureStatistics curvature;
     {
       TimerOutput::Scope scope(timer, "interface: curvature");
-      statistics = interface->compute_curvature();
+      curvature = interface->compute_curvature();
     }
-    if (graphics)
+    if (parameters.output.write_graphics)
       write_interface_graphics(step, time);
 
     // The shape error against the exact final fluid: the initial one unless
     // the scene gives another level set.
-    std::vector<double> exact = initial;
+    std::vector<double> exact = state.initial;
     if (!ip.exact_final_level_set.empty())
       {
         GeometryParameters exact_geometry = parameters.geometry;
@@ -351,86 +275,63 @@ namespace ferroslosh
       shape_error += std::abs(interface->get_volume_fractions()[c] - exact[c]) *
                      tank.cell_volume();
 
-    const bool conserved = max_volume_error <= 1e-12;
+    const auto  &statistics       = recorder->statistics();
+    const double max_volume_error = statistics.max_volume_error;
+    const bool   conserved        = max_volume_error <= 1e-12;
     pcout << "Steps: " << step << ", end time " << std::setprecision(8) << time
           << " s" << std::endl
           << "volume_error_rel = " << std::scientific << std::setprecision(2)
           << max_volume_error
           << " (conserved to 1e-12: " << (conserved ? "yes" : "no") << ")"
           << std::endl
-          << "f_min = " << f_min << ", f_max = " << f_max << std::endl
+          << "f_min = " << statistics.f_min << ", f_max = " << statistics.f_max
+          << std::endl
           << "shape_error_L1 = " << std::setprecision(6) << shape_error
           << " m^2" << std::defaultfloat << std::endl
-          << "Curvature: " << statistics.interface_cells
-          << " interface cells: height functions " << statistics.height_function
-          << ", neighbours' mean " << statistics.averaged
-          << ", parabola through heights " << statistics.parabola_heights
-          << ", through segment centres " << statistics.parabola_centres
-          << ", none " << statistics.failed << std::endl;
+          << "Curvature: " << curvature.interface_cells
+          << " interface cells: height functions " << curvature.height_function
+          << ", neighbours' mean " << curvature.averaged
+          << ", parabola through heights " << curvature.parabola_heights
+          << ", through segment centres " << curvature.parabola_centres
+          << ", none " << curvature.failed << std::endl;
 
     JsonObject json;
     json.set("normal", option_name(ip.normal))
       .set("curvature", option_name(ip.curvature))
       .set("steps", step)
       .set("end_time_s", time)
-      .set("initial_volume", initial_volume)
+      .set("initial_volume", state.initial_volume)
       .set("volume_error_rel", max_volume_error)
       .set("shape_error_L1", shape_error)
-      .set("f_min", f_min)
-      .set("f_max", f_max)
-      .set("max_active_cells", max_active)
-      .set("redistributed_cells", redistributed)
-      .set("redistributed_volume", redistributed_volume);
+      .set("f_min", statistics.f_min)
+      .set("f_max", statistics.f_max)
+      .set("max_active_cells", statistics.max_active_cells)
+      .set("redistributed_cells", statistics.redistributed_cells)
+      .set("redistributed_volume", statistics.redistributed_volume);
     JsonObject curvature_counts;
-    curvature_counts.set("interface_cells", statistics.interface_cells)
-      .set("height_function", statistics.height_function)
-      .set("averaged", statistics.averaged)
-      .set("parabola_heights", statistics.parabola_heights)
-      .set("parabola_centres", statistics.parabola_centres)
-      .set("failed", statistics.failed);
+    curvature_counts.set("interface_cells", curvature.interface_cells)
+      .set("height_function", curvature.height_function)
+      .set("averaged", curvature.averaged)
+      .set("parabola_heights", curvature.parabola_heights)
+      .set("parabola_centres", curvature.parabola_centres)
+      .set("failed", curvature.failed);
     json.set("curvature_methods", curvature_counts);
-
     if (!ip.exact_curvature.empty())
-      {
-        FunctionParser<dim> exact_curvature(1);
-        exact_curvature.initialize(dim == 2 ? "x,y" : "x,y,z",
-                                   ip.exact_curvature,
-                                   constants);
-        const auto &f     = interface->get_volume_fractions();
-        const auto &kappa = interface->get_curvature();
-        double sum_error2 = 0, sum_exact2 = 0, max_error = 0, max_exact = 0;
-        unsigned int n = 0;
-        for (unsigned int c = 0; c < f.size(); ++c)
-          if (f[c] > 0 && f[c] < 1)
-            {
-              const Tensor<1, 2> x = interface->get_curvature_locations()[c];
-              Point<dim>         p;
-              p[0]                     = x[0];
-              p[1]                     = x[1];
-              const double exact_value = exact_curvature.value(p);
-              const double error       = kappa[c] - exact_value;
-              sum_error2 += error * error;
-              sum_exact2 += exact_value * exact_value;
-              max_error = std::max(max_error, std::abs(error));
-              max_exact = std::max(max_exact, std::abs(exact_value));
-              ++n;
-            }
-        const double l2   = n > 0 ? std::sqrt(sum_error2 / sum_exact2) : 0.;
-        const double linf = n > 0 ? max_error / max_exact : 0.;
-        pcout << "curvature_error_L2 = " << std::scientific
-              << std::setprecision(6) << l2
-              << ", curvature_error_Linf = " << linf << std::defaultfloat
-              << " (relative, " << n << " interface cells)" << std::endl;
-        json.set("curvature_error_L2", l2).set("curvature_error_Linf", linf);
-      }
+      report_curvature_error(json);
     results.set("interface", json);
     results.set("volume_error_rel", max_volume_error)
       .set("shape_error_L1", shape_error)
-      .set("f_min", f_min)
-      .set("f_max", f_max);
+      .set("f_min", statistics.f_min)
+      .set("f_max", statistics.f_max);
+    if (run_summary.resumed_from_step > 0)
+      results.set("resumed_from_step", run_summary.resumed_from_step);
 
     write_summary();
     pcout << "Wrote " << writer.directory() << "/summary.json" << std::endl;
+    // The run is complete: its checkpoint would only resume a finished run.
+    if (parameters.time.checkpoint_interval > 0 ||
+        run_summary.resumed_from_step > 0)
+      Checkpoint::remove(mpi_communicator, writer.directory());
     if (parameters.output.print_timing)
       pcout << "Wall time: " << std::fixed << std::setprecision(2)
             << wall_clock.wall_time() << " s" << std::defaultfloat << std::endl;
@@ -438,13 +339,53 @@ namespace ferroslosh
 
 
 
+  template <int dim>
+  void
+  CoupledHarvester<dim>::report_curvature_error(JsonObject &json) const
+  {
+    FunctionParser<dim> exact_curvature(1);
+    exact_curvature.initialize(dim == 2 ? "x,y" : "x,y,z",
+                               parameters.interface.exact_curvature,
+                               constants);
+    const auto  &f          = interface->get_volume_fractions();
+    const auto  &kappa      = interface->get_curvature();
+    double       sum_error2 = 0, sum_exact2 = 0, max_error = 0, max_exact = 0;
+    unsigned int n = 0;
+    for (unsigned int c = 0; c < f.size(); ++c)
+      if (f[c] > 0 && f[c] < 1)
+        {
+          const Tensor<1, 2> x = interface->get_curvature_locations()[c];
+          Point<dim>         p;
+          p[0]                     = x[0];
+          p[1]                     = x[1];
+          const double exact_value = exact_curvature.value(p);
+          const double error       = kappa[c] - exact_value;
+          sum_error2 += error * error;
+          sum_exact2 += exact_value * exact_value;
+          max_error = std::max(max_error, std::abs(error));
+          max_exact = std::max(max_exact, std::abs(exact_value));
+          ++n;
+        }
+    const double l2   = n > 0 ? std::sqrt(sum_error2 / sum_exact2) : 0.;
+    const double linf = n > 0 ? max_error / max_exact : 0.;
+    pcout << "curvature_error_L2 = " << std::scientific << std::setprecision(6)
+          << l2 << ", curvature_error_Linf = " << linf << std::defaultfloat
+          << " (relative, " << n << " interface cells)" << std::endl;
+    json.set("curvature_error_L2", l2).set("curvature_error_Linf", linf);
+  }
+
+
+
   // The members defined in this file (the class itself is instantiated in
   // coupled_harvester.cc).
-#define FERROSLOSH_INSTANTIATE(dim)                              \
-  template void CoupledHarvester<dim>::make_tank_mesh();         \
-  template void CoupledHarvester<dim>::run_interface_scene();    \
-  template void CoupledHarvester<dim>::write_interface_graphics( \
-    const unsigned int,                                          \
+#define FERROSLOSH_INSTANTIATE(dim)                                         \
+  template void CoupledHarvester<dim>::make_tank_mesh();                    \
+  template void CoupledHarvester<dim>::setup_prescribed_velocity();         \
+  template void CoupledHarvester<dim>::finish_interface_run();              \
+  template void CoupledHarvester<dim>::report_curvature_error(JsonObject &) \
+    const;                                                                  \
+  template void CoupledHarvester<dim>::write_interface_graphics(            \
+    const unsigned int,                                                     \
     const double);
   FERROSLOSH_INSTANTIATE(2)
   FERROSLOSH_INSTANTIATE(3)

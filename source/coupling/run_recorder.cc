@@ -64,8 +64,10 @@ namespace ferroslosh
   RunRecorder<dim>::setup_probes(const std::vector<double> &initial)
   {
     const auto &materials = parameters.materials;
-    // Probes: the free-surface elevation from the column sums of f.
-    probes          = parameters.flow.probe_positions();
+    // Probes: the free-surface elevation from the column sums of f (a
+    // scene without the flow has none).
+    if (parameters.scene.has("flow"))
+      probes = parameters.flow.probe_positions();
     const double x0 = tank.box().lower_bound(0);
     for (const double x : probes)
       columns.push_back(std::min<unsigned int>(static_cast<unsigned int>(
@@ -77,7 +79,9 @@ namespace ferroslosh
       probe_csv << ",x=" << x;
     // The reference solution at the first probe's column, as the elevation
     // above the mean level averaged over the column.
-    const auto reference = parameters.flow.reference_solution;
+    const auto reference = probes.empty() ?
+                             SloshingParameters::ReferenceSolution::none :
+                             parameters.flow.reference_solution;
     if (reference == SloshingParameters::ReferenceSolution::linear_sloshing)
       {
         linear_reference =
@@ -141,16 +145,16 @@ namespace ferroslosh
   {
     if (!interface)
       {
-        f_min = f_max = 1;
+        stats.f_min = stats.f_max = 1;
         return;
       }
     for (const double f : interface->get_volume_fractions())
       {
-        f_min = std::min(f_min, f);
-        f_max = std::max(f_max, f);
+        stats.f_min = std::min(stats.f_min, f);
+        stats.f_max = std::max(stats.f_max, f);
       }
-    max_volume_error =
-      std::max(max_volume_error,
+    stats.max_volume_error =
+      std::max(stats.max_volume_error,
                std::abs(interface->volume() - initial_volume) / initial_volume);
   }
 
@@ -168,8 +172,8 @@ namespace ferroslosh
         double height = 0;
         for (unsigned int j = 0; j < tank.n_cells(1); ++j)
           height += f[i + tank.n_cells(0) * j] * tank.cell_size(1);
-        peak_elevation =
-          std::max(peak_elevation, std::abs(height - mean_height));
+        stats.peak_elevation =
+          std::max(stats.peak_elevation, std::abs(height - mean_height));
       }
     probe_csv << time;
     double first = 0;
@@ -199,7 +203,21 @@ namespace ferroslosh
   void
   RunRecorder<dim>::add_interface_courant(const double courant)
   {
-    max_interface_courant = std::max(max_interface_courant, courant);
+    stats.max_interface_courant =
+      std::max(stats.max_interface_courant, courant);
+  }
+
+
+
+  template <int dim>
+  void
+  RunRecorder<dim>::add_advection(
+    const typename InterfaceTracker<dim>::StepReport &advection)
+  {
+    stats.max_active_cells =
+      std::max(stats.max_active_cells, advection.active_cells);
+    stats.redistributed_cells += advection.redistributed;
+    stats.redistributed_volume += advection.redistributed_volume;
   }
 
 
@@ -209,12 +227,25 @@ namespace ferroslosh
   RunRecorder<dim>::record_step(const unsigned int          step,
                                 const double                time,
                                 const double                dt,
-                                const SloshingProblem<dim> &flow,
+                                const SloshingProblem<dim> *flow,
                                 const double                newton_correction,
                                 const double                step_courant,
                                 const unsigned long long    rejected_steps)
   {
     track();
+    if (!flow)
+      {
+        // The interface in a prescribed velocity: the report line alone.
+        if (time >= next_report * (1 - 1e-12) || time >= end_time)
+          {
+            pcout << "  t = " << std::fixed << std::setprecision(4) << time
+                  << " s, step " << step << ", volume error " << std::scientific
+                  << std::setprecision(1) << stats.max_volume_error
+                  << std::defaultfloat << std::endl;
+            next_report += 0.1 * end_time;
+          }
+        return false;
+      }
     record_probes(time);
     double fragments = 0, detached = 0;
     if (interface)
@@ -222,16 +253,16 @@ namespace ferroslosh
         const auto bodies = interface->liquid_bodies();
         fragments         = bodies.n_bodies > 0 ? bodies.n_bodies - 1. : 0.;
         detached          = bodies.detached_volume / initial_volume;
-        fragments_integral += dt * fragments;
-        detached_integral += dt * detached;
-        max_fragments = std::max(max_fragments, fragments);
-        max_detached  = std::max(max_detached, detached);
+        stats.fragments_integral += dt * fragments;
+        stats.detached_integral += dt * detached;
+        stats.max_fragments = std::max(stats.max_fragments, fragments);
+        stats.max_detached  = std::max(stats.max_detached, detached);
       }
-    const double current = flow.max_velocity();
+    const double current = flow->max_velocity();
     if (parameters.time.step_log)
       {
         // The fastest vertex (lexicographic numbering, x fastest).
-        const auto   velocity       = flow.vertex_velocities();
+        const auto   velocity       = flow->vertex_velocities();
         unsigned int fastest_vertex = 0;
         for (unsigned int v = 1; v < velocity.size(); ++v)
           if (velocity[v].norm() > velocity[fastest_vertex].norm())
@@ -251,13 +282,13 @@ namespace ferroslosh
         step_csv << ',' << newton_correction << ',' << step_courant << ','
                  << fragments << ',' << detached << '\n';
       }
-    if (!std::isfinite(current) || flow.has_non_finite())
+    if (!std::isfinite(current) || flow->has_non_finite())
       write_step_log();
-    AssertThrow(std::isfinite(current) && !flow.has_non_finite(),
+    AssertThrow(std::isfinite(current) && !flow->has_non_finite(),
                 ExcMessage(
                   "The flow solver diverged at t = " + number_to_string(time) +
                   " s (non-finite velocity)."));
-    max_velocity = std::max(max_velocity, current);
+    stats.max_velocity = std::max(stats.max_velocity, current);
     show_progress(step, time, dt);
 
     if (time >= next_report * (1 - 1e-12) || time >= end_time)
@@ -265,7 +296,8 @@ namespace ferroslosh
         pcout << "  t = " << std::fixed << std::setprecision(4) << time
               << " s, step " << step << ", max |V| " << std::scientific
               << std::setprecision(3) << current << " m/s, volume error "
-              << std::setprecision(1) << max_volume_error << std::defaultfloat;
+              << std::setprecision(1) << stats.max_volume_error
+              << std::defaultfloat;
         if (rejected_steps > 0)
           pcout << ", " << rejected_steps << " steps rejected";
         pcout << std::endl;
@@ -346,20 +378,21 @@ namespace ferroslosh
                            JsonObject  &results) const
   {
     pcout << "max_velocity = " << std::scientific << std::setprecision(3)
-          << final_velocity << " m/s at the end, " << max_velocity
+          << final_velocity << " m/s at the end, " << stats.max_velocity
           << " m/s over the run" << std::endl
-          << "volume_error_rel = " << std::setprecision(2) << max_volume_error
-          << " (conserved to 1e-12: "
-          << (max_volume_error <= 1e-12 ? "yes" : "no") << ")" << std::endl
-          << "f_min = " << f_min << ", f_max = " << f_max << std::defaultfloat
-          << std::endl;
+          << "volume_error_rel = " << std::setprecision(2)
+          << stats.max_volume_error << " (conserved to 1e-12: "
+          << (stats.max_volume_error <= 1e-12 ? "yes" : "no") << ")"
+          << std::endl
+          << "f_min = " << stats.f_min << ", f_max = " << stats.f_max
+          << std::defaultfloat << std::endl;
     if (interface && time > 0)
       pcout << "liquid_fragments = " << std::fixed << std::setprecision(2)
-            << fragments_integral / time << " on average, "
-            << static_cast<unsigned int>(max_fragments)
+            << stats.fragments_integral / time << " on average, "
+            << static_cast<unsigned int>(stats.max_fragments)
             << " at most; detached_volume_rel = " << std::scientific
-            << std::setprecision(2) << detached_integral / time
-            << " on average, " << max_detached << " at most"
+            << std::setprecision(2) << stats.detached_integral / time
+            << " on average, " << stats.max_detached << " at most"
             << std::defaultfloat << std::endl;
     if (linear_reference || capillary_reference)
       {
@@ -378,71 +411,26 @@ namespace ferroslosh
         results.set(key, error).set("reference_max_m", reference_peak);
       }
     results.set("max_velocity", final_velocity)
-      .set("max_velocity_over_run", max_velocity)
-      .set("volume_error_rel", max_volume_error)
-      .set("f_min", f_min)
-      .set("f_max", f_max);
+      .set("max_velocity_over_run", stats.max_velocity)
+      .set("volume_error_rel", stats.max_volume_error)
+      .set("f_min", stats.f_min)
+      .set("f_max", stats.f_max);
     if (interface && time > 0)
-      results.set("liquid_fragments_mean", fragments_integral / time)
-        .set("liquid_fragments_max", max_fragments)
-        .set("detached_volume_rel_mean", detached_integral / time)
-        .set("detached_volume_rel_max", max_detached);
+      results.set("liquid_fragments_mean", stats.fragments_integral / time)
+        .set("liquid_fragments_max", stats.max_fragments)
+        .set("detached_volume_rel_mean", stats.detached_integral / time)
+        .set("detached_volume_rel_max", stats.max_detached);
     if (interface && !probes.empty())
-      results.set("peak_elevation_m", peak_elevation);
+      results.set("peak_elevation_m", stats.peak_elevation);
   }
 
 
 
   template <int dim>
-  double
-  RunRecorder<dim>::get_peak_elevation() const
+  const typename RunRecorder<dim>::Statistics &
+  RunRecorder<dim>::statistics() const
   {
-    return peak_elevation;
-  }
-
-
-
-  template <int dim>
-  double
-  RunRecorder<dim>::get_max_velocity() const
-  {
-    return max_velocity;
-  }
-
-
-
-  template <int dim>
-  double
-  RunRecorder<dim>::get_max_volume_error() const
-  {
-    return max_volume_error;
-  }
-
-
-
-  template <int dim>
-  double
-  RunRecorder<dim>::get_f_min() const
-  {
-    return f_min;
-  }
-
-
-
-  template <int dim>
-  double
-  RunRecorder<dim>::get_f_max() const
-  {
-    return f_max;
-  }
-
-
-
-  template <int dim>
-  double
-  RunRecorder<dim>::get_max_interface_courant() const
-  {
-    return max_interface_courant;
+    return stats;
   }
 
 
@@ -452,19 +440,19 @@ namespace ferroslosh
   RunRecorder<dim>::save(Archive &archive) const
   {
     archive.put(next_report)
-      .put(max_volume_error)
-      .put(f_min)
-      .put(f_max)
-      .put(max_velocity)
-      .put(peak_elevation)
+      .put(stats.max_volume_error)
+      .put(stats.f_min)
+      .put(stats.f_max)
+      .put(stats.max_velocity)
+      .put(stats.peak_elevation)
       .put(reference_error2)
       .put(reference_peak)
       .put(std::uint64_t(reference_samples))
-      .put(fragments_integral)
-      .put(detached_integral)
-      .put(max_fragments)
-      .put(max_detached)
-      .put(max_interface_courant)
+      .put(stats.fragments_integral)
+      .put(stats.detached_integral)
+      .put(stats.max_fragments)
+      .put(stats.max_detached)
+      .put(stats.max_interface_courant)
       .put(probe_csv.str())
       .put(step_csv.str());
   }
@@ -485,19 +473,19 @@ namespace ferroslosh
         const double every = 0.1 * end_time;
         next_report = every * (std::floor(time / every * (1 + 1e-12)) + 1);
       }
-    max_volume_error      = archive.get_double();
-    f_min                 = archive.get_double();
-    f_max                 = archive.get_double();
-    max_velocity          = archive.get_double();
-    peak_elevation        = archive.get_double();
-    reference_error2      = archive.get_double();
-    reference_peak        = archive.get_double();
-    reference_samples     = archive.get_integer();
-    fragments_integral    = archive.get_double();
-    detached_integral     = archive.get_double();
-    max_fragments         = archive.get_double();
-    max_detached          = archive.get_double();
-    max_interface_courant = archive.get_double();
+    stats.max_volume_error      = archive.get_double();
+    stats.f_min                 = archive.get_double();
+    stats.f_max                 = archive.get_double();
+    stats.max_velocity          = archive.get_double();
+    stats.peak_elevation        = archive.get_double();
+    reference_error2            = archive.get_double();
+    reference_peak              = archive.get_double();
+    reference_samples           = archive.get_integer();
+    stats.fragments_integral    = archive.get_double();
+    stats.detached_integral     = archive.get_double();
+    stats.max_fragments         = archive.get_double();
+    stats.max_detached          = archive.get_double();
+    stats.max_interface_courant = archive.get_double();
     probe_csv.str(std::string());
     probe_csv << archive.get_string();
     step_csv.str(std::string());

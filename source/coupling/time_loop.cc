@@ -64,6 +64,8 @@ namespace ferroslosh
     recorder->track();
     recorder->record_probes(0.);
     const bool graphics = parameters.output.write_graphics;
+    if (!model.flow)
+      interface->compute_curvature();
     if (graphics)
       write_interface_graphics(0, 0.);
     if (model.interface)
@@ -87,7 +89,11 @@ namespace ferroslosh
         const unsigned int step = state.step;
         if (graphics && tp.output_interval > 0 &&
             step % tp.output_interval == 0 && state.time < end_time)
-          write_interface_graphics(step, state.time);
+          {
+            if (!model.flow)
+              interface->compute_curvature();
+            write_interface_graphics(step, state.time);
+          }
         if (tp.checkpoint_interval > 0 && step % tp.checkpoint_interval == 0 &&
             state.time < end_time * (1 - 1e-12))
           {
@@ -120,7 +126,10 @@ namespace ferroslosh
     const auto &tp = parameters.time;
     const auto &fp = parameters.flow;
     // Without the interface (Scene/Physics = flow) the tank is full of the
-    // ferrofluid: one fluid, f = 1 everywhere.
+    // ferrofluid: one fluid, f = 1 everywhere; without the flow
+    // (Scene/Physics = interface) the interface moves in a prescribed
+    // velocity.
+    model.flow        = parameters.scene.has("flow");
     model.interface   = parameters.scene.has("interface");
     model.capillarity = parameters.scene.has("surface tension");
     model.interfacial_body_force =
@@ -148,8 +157,11 @@ namespace ferroslosh
         interface     = std::make_unique<InterfaceTracker<dim>>(tank,
                                                             ip.normal,
                                                             ip.curvature);
-        interface->set_periodic_x(fp.periodic_x());
-        interface->set_heaviside_method(ip.heaviside);
+        if (model.flow)
+          {
+            interface->set_periodic_x(fp.periodic_x());
+            interface->set_heaviside_method(ip.heaviside);
+          }
         interface->set_volume_fractions(state.initial);
       }
     if (model.interfacial_body_force)
@@ -171,6 +183,26 @@ namespace ferroslosh
       }
     state.initial_volume =
       model.interface ? interface->volume() : tank.box().volume();
+    if (!model.flow)
+      {
+        setup_prescribed_velocity();
+        step_control =
+          std::make_unique<TimeStepController>(tp,
+                                               0.,
+                                               0.,
+                                               1,
+                                               std::vector<double>{tp.end_time},
+                                               "");
+        recorder = std::make_unique<RunRecorder<dim>>(parameters,
+                                                      tank,
+                                                      interface.get(),
+                                                      state.initial,
+                                                      state.initial_volume,
+                                                      tp.end_time,
+                                                      writer,
+                                                      pcout);
+        return;
+      }
 
     // A harvester run lasts the settling time plus N2 excitation cycles;
     // its EMF RMS is taken over cycles N1 to N2 (2.19), and the steps land
@@ -291,6 +323,13 @@ namespace ferroslosh
   double
   CoupledHarvester<dim>::choose_time_step()
   {
+    if (!model.flow)
+      return step_control->next_prescribed_step(
+        state.time,
+        state.prescribed_velocity,
+        [this](const double dt) {
+          return interface->courant_number(state.face_velocities, dt);
+        });
     state.vertex_velocity = sloshing->vertex_velocities();
     if (model.interface)
       state.face_excess = sloshing->face_velocity_excess(state.vertex_velocity);
@@ -455,6 +494,12 @@ namespace ferroslosh
     // u_n + dt/2 (u_n - u_{n-1}) / dt_{n-1}, it is second order and the
     // growth drops to dt^3 terms.
     AttemptResult result;
+    if (!model.flow)
+      {
+        TimerOutput::Scope scope(timer, "interface: advection");
+        recorder->add_advection(interface->advance(state.face_velocities, dt));
+        return result;
+      }
     if (model.interface)
       {
         if (!advect_interface(dt, result.courant))
@@ -485,7 +530,7 @@ namespace ferroslosh
     // is undone and retried with half its size. It is what a breaking
     // crest's gas jet does to a step near the Courant limit
     // (doc/harvester.md, "Rejected steps").
-    const bool rejecting = step_control->rejecting();
+    const bool rejecting = model.flow && step_control->rejecting();
     typename SloshingProblem<dim>::StepSnapshot flow_before;
     std::vector<double>                         fraction_before;
     std::vector<double>                         heaviside_before;
@@ -554,7 +599,7 @@ namespace ferroslosh
     if (recorder->record_step(state.step,
                               state.time,
                               dt,
-                              *sloshing,
+                              sloshing.get(),
                               result.newton_correction,
                               result.courant,
                               step_control->n_rejected_steps()) &&

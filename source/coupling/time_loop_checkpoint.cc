@@ -75,8 +75,8 @@ namespace ferroslosh
       ml.magnetization_law == MagneticParameters::MagnetizationLaw::linear;
     std::ostringstream print;
     print << std::setprecision(17) << checkpoint_format << ", cells "
-          << tank.n_cells() << ", flow DoFs " << sloshing->n_dofs()
-          << ", field DoFs "
+          << tank.n_cells() << ", flow DoFs "
+          << (sloshing ? sloshing->n_dofs() : 0) << ", field DoFs "
           << (model.magnetic ? magnetics->get_dof_handler().n_dofs() : 0)
           << ", physics " << join(parameters.scene.physics, "+")
           << ", coupling " << option_name(parameters.scene.coupling)
@@ -228,17 +228,18 @@ namespace ferroslosh
     if (model.interface)
       shared.put(interface->get_volume_fractions())
         .put(std::uint64_t(interface->n_advances()));
-    {
-      // The flow solver's counters, so that a resumed run's totals (and
-      // its Newton corrections per step) are those of the whole run.
-      const auto &counters = sloshing->solver_statistics();
-      shared.put(std::vector<double>{double(counters.solves),
-                                     double(counters.factorizations),
-                                     double(counters.iterations),
-                                     double(counters.fallbacks),
-                                     double(counters.preconditioner_builds)});
-    }
-    local.put(sloshing->get_state());
+    if (sloshing)
+      {
+        // The flow solver's counters, so that a resumed run's totals (and
+        // its Newton corrections per step) are those of the whole run.
+        const auto &counters = sloshing->solver_statistics();
+        shared.put(std::vector<double>{double(counters.solves),
+                                       double(counters.factorizations),
+                                       double(counters.iterations),
+                                       double(counters.fallbacks),
+                                       double(counters.preconditioner_builds)});
+        local.put(sloshing->get_state());
+      }
     if (model.magnetic)
       save_field(shared, local);
     Checkpoint::write(mpi_communicator, writer.directory(), shared, local);
@@ -304,17 +305,18 @@ namespace ferroslosh
         interface->set_volume_fractions(shared.get_vector());
         interface->set_n_advances(shared.get_integer());
       }
-    {
-      const auto counts = shared.get_vector();
-      typename SloshingProblem<dim>::SolverStatistics counters;
-      counters.solves                = counts[0];
-      counters.factorizations        = counts[1];
-      counters.iterations            = counts[2];
-      counters.fallbacks             = counts[3];
-      counters.preconditioner_builds = counts[4];
-      sloshing->continue_solver_counters(counters);
-    }
-    sloshing->set_state(local.get_vector());
+    if (sloshing)
+      {
+        const auto counts = shared.get_vector();
+        typename SloshingProblem<dim>::SolverStatistics counters;
+        counters.solves                = counts[0];
+        counters.factorizations        = counts[1];
+        counters.iterations            = counts[2];
+        counters.fallbacks             = counts[3];
+        counters.preconditioner_builds = counts[4];
+        sloshing->continue_solver_counters(counters);
+        sloshing->set_state(local.get_vector());
+      }
     if (model.magnetic)
       load_field(shared, local);
     run_summary.resumed_from_step = state.step;

@@ -20,6 +20,11 @@ namespace ferroslosh
   void
   CoupledHarvester<dim>::finish_time_loop()
   {
+    if (!model.flow)
+      {
+        finish_interface_run();
+        return;
+      }
     const auto        &tp   = parameters.time;
     const unsigned int step = state.step;
     const double       time = state.time;
@@ -37,7 +42,7 @@ namespace ferroslosh
             << step_control->n_steps_cut_by_extrapolation()
             << " shortened for the extrapolated velocity of the last; "
             << "largest VOF Courant number " << std::setprecision(4)
-            << recorder->get_max_interface_courant() << ")";
+            << recorder->statistics().max_interface_courant << ")";
     pcout << ", end time " << std::setprecision(8) << time << " s" << std::endl;
     const auto rejected_steps = step_control->n_rejected_steps();
     if (rejected_steps > 0)
@@ -82,7 +87,8 @@ namespace ferroslosh
     json.set("dofs", static_cast<unsigned long long>(sloshing->n_dofs()))
       .set("steps", step)
       .set("interface_subcycles", model.interface ? tp.interface_subcycles : 0u)
-      .set("max_interface_courant", recorder->get_max_interface_courant())
+      .set("max_interface_courant",
+           recorder->statistics().max_interface_courant)
       .set("steps_shortened_for_substep_velocity",
            static_cast<unsigned long long>(
              step_control->n_steps_cut_by_extrapolation()))
@@ -94,13 +100,13 @@ namespace ferroslosh
       .set("nonlinear_iterations", parameters.flow.nonlinear_iterations)
       .set("nonlinear_tolerance", parameters.flow.nonlinear_tolerance);
     results.set("flow", json);
-    run_summary.peak_elevation = recorder->get_peak_elevation();
+    run_summary.peak_elevation = recorder->statistics().peak_elevation;
     run_summary.steps          = step;
     run_summary.end_time       = time;
-    run_summary.max_velocity   = recorder->get_max_velocity();
-    run_summary.volume_error   = recorder->get_max_volume_error();
-    run_summary.f_min          = recorder->get_f_min();
-    run_summary.f_max          = recorder->get_f_max();
+    run_summary.max_velocity   = recorder->statistics().max_velocity;
+    run_summary.volume_error   = recorder->statistics().max_volume_error;
+    run_summary.f_min          = recorder->statistics().f_min;
+    run_summary.f_max          = recorder->statistics().f_max;
     if (run_summary.resumed_from_step > 0)
       results.set("resumed_from_step", run_summary.resumed_from_step)
         .set("wall_time_before_resume_s", run_summary.wall_time_before_resume);

@@ -83,6 +83,39 @@ namespace ferroslosh
 
 
 
+  double
+  TimeStepController::next_prescribed_step(
+    const double                         time,
+    const std::function<void(double)>   &evaluate,
+    const std::function<double(double)> &courant) const
+  {
+    const double limit = parameters.courant_number;
+    const double end   = end_time();
+    double       dt    = std::min(parameters.maximum_time_step, end - time);
+    evaluate(time);
+    const double courant_start = courant(dt);
+    if (courant_start > limit)
+      dt *= 0.99 * limit / courant_start;
+    evaluate(time + 0.5 * dt);
+    for (unsigned int attempt = 0; attempt < 10; ++attempt)
+      {
+        const double c = courant(dt);
+        if (c <= limit)
+          break;
+        dt *= 0.99 * limit / c;
+        evaluate(time + 0.5 * dt);
+      }
+    AssertThrow(courant(dt) <= 1.,
+                dealii::ExcMessage(
+                  "The VOF step at t = " + number_to_string(time) +
+                  " s cannot keep the Courant number <= 1."));
+    if (end - (time + dt) < 1e-12 * end)
+      dt = end - time;
+    return dt;
+  }
+
+
+
   bool
   TimeStepController::rejecting() const
   {

@@ -16,6 +16,7 @@
 #include <deal.II/distributed/tria.h>
 
 #include <array>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -99,6 +100,9 @@ namespace ferroslosh
      * and the options that change the step (setup_time_loop()). */
     struct Model
     {
+      /** The flow; without it the interface moves in the prescribed
+       * velocity of <Interface/Velocity> or <Interface/Stream function>. */
+      bool flow = false;
       /** The VOF interface; without it the tank is full of ferrofluid. */
       bool interface   = false;
       bool capillarity = false;
@@ -144,6 +148,9 @@ namespace ferroslosh
        * energy-stable form's H before the next advection); empty at the
        * start and after a resume, when it is computed from f. */
       std::vector<double> last_heaviside;
+      /** Without the flow: sets the face velocities to the prescribed
+       * velocity at a time. */
+      std::function<void(double)> prescribed_velocity;
     };
 
     /** The last Newton correction of a step attempt and its largest VOF
@@ -159,16 +166,15 @@ namespace ferroslosh
     void
     make_tank_mesh();
     void
-    run_interface_scene();
-    void
     write_interface_graphics(const unsigned int step, const double time);
     void
     solve_magnetics();
     void
     setup_magnetics();
 
-    // The time loop of Fig. 2.10 (time_loop.cc): the sloshing and harvester
-    // scenes.
+    // The time loop of Fig. 2.10 (time_loop.cc): every time-dependent
+    // scene (interface, sloshing, harvester), with the physics it does not
+    // model switched off.
     /** Run the loop to the end time, or to <Checkpoint/Stop after step>. */
     void
     run_time_loop();
@@ -222,6 +228,18 @@ namespace ferroslosh
     save_field(Archive &shared, Archive &local) const;
     void
     load_field(Archive &shared, Archive &local);
+
+    // The interface in a prescribed velocity (interface_scene.cc).
+    /** The prescribed velocity of a scene without the flow. */
+    void
+    setup_prescribed_velocity();
+    /** The end of such a run: the shape error against the exact final
+     * fluid, the curvature against the exact one. */
+    void
+    finish_interface_run();
+    /** The curvature against <Interface/Exact curvature>. */
+    void
+    report_curvature_error(JsonObject &json) const;
 
     // The end of the time loop (time_loop_report.cc).
     void

@@ -4,6 +4,7 @@
 #include <ferroslosh/core/harvester_mesh.h>
 #include <ferroslosh/core/output_writer.h>
 #include <ferroslosh/coupling/harvester_parameters.h>
+#include <ferroslosh/interface/interface_tracker.h>
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/timer.h>
@@ -18,8 +19,6 @@ namespace ferroslosh
   class CapillaryWave;
   class LinearSloshing;
   template <int dim>
-  class InterfaceTracker;
-  template <int dim>
   class SloshingProblem;
 
   /**
@@ -29,12 +28,34 @@ namespace ferroslosh
    * range of f, largest speed, droplets), steps.csv, the progress line and
    * the report every tenth of the run, and their lines of the final report
    * and summary.json. It reads the interface and the flow, never changes
-   * them.
+   * them. A scene without the flow (the interface in a prescribed velocity)
+   * records the statistics and the report line only.
    */
   template <int dim>
   class RunRecorder
   {
   public:
+    /** The run's statistics so far. */
+    struct Statistics
+    {
+      /** Largest relative change of the fluid volume, range of f. */
+      double max_volume_error = 0, f_min = 1, f_max = 0;
+      /** Largest max |V| after a step (m/s). */
+      double max_velocity = 0;
+      /** Largest |column height - mean level| over the run (m). */
+      double peak_elevation = 0;
+      /** The largest VOF Courant number of any (sub)step. */
+      double max_interface_courant = 0;
+      /** The liquid bodies but the largest (droplets, splashes) and their
+       * volume relative to the liquid's: time integrals and maxima. */
+      double fragments_integral = 0, detached_integral = 0, max_fragments = 0,
+             max_detached = 0;
+      /** The advection's reports: the most cells it updated in one step,
+       * the cells and the volume its redistribution moved in all. */
+      unsigned int max_active_cells = 0, redistributed_cells = 0;
+      double       redistributed_volume = 0;
+    };
+
     /** `interface`: the tracker of the run, nullptr for a tank full of
      * ferrofluid (Scene/Physics without interface); `initial`: the initial
      * volume fractions; `end_time`: the run's (s). */
@@ -60,18 +81,24 @@ namespace ferroslosh
     void
     add_interface_courant(const double courant);
 
+    /** What an advection step of the interface did. */
+    void
+    add_advection(const typename InterfaceTracker<dim>::StepReport &advection);
+
     /**
      * After the step `step` of length `dt` to `time`: track(), the probes,
      * the droplets, steps.csv, the divergence check (throws on a
      * non-finite flow) and the progress line; every tenth of the run the
      * report line (with `rejected_steps`) and the records so far. Returns
-     * whether the records were written (the caller adds its own).
+     * whether the records were written (the caller adds its own). `flow`:
+     * nullptr in a scene without the flow (the statistics and the report
+     * line only).
      */
     bool
     record_step(const unsigned int          step,
                 const double                time,
                 const double                dt,
-                const SloshingProblem<dim> &flow,
+                const SloshingProblem<dim> *flow,
                 const double                newton_correction,
                 const double                step_courant,
                 const unsigned long long    rejected_steps);
@@ -95,19 +122,8 @@ namespace ferroslosh
            const double time,
            JsonObject  &results) const;
 
-    /** The largest |column height - mean level| over the run (m). */
-    double
-    get_peak_elevation() const;
-    double
-    get_max_velocity() const;
-    double
-    get_max_volume_error() const;
-    double
-    get_f_min() const;
-    double
-    get_f_max() const;
-    double
-    get_max_interface_courant() const;
+    const Statistics &
+    statistics() const;
 
     /** The state a checkpoint holds. */
     void
@@ -144,20 +160,11 @@ namespace ferroslosh
     std::unique_ptr<CapillaryWave>  capillary_reference;
     double                          mean_level = 0, column_factor = 1;
     double                          mean_height       = 0;
-    double                          peak_elevation    = 0;
     double                          reference_error2  = 0;
     double                          reference_peak    = 0;
     unsigned int                    reference_samples = 0;
 
-    // The run's statistics.
-    double max_volume_error = 0, f_min = 1, f_max = 0;
-    double max_velocity = 0;
-    /** The liquid bodies but the largest (droplets, splashes) and their
-     * volume relative to the liquid's: time integrals and maxima. */
-    double fragments_integral = 0, detached_integral = 0, max_fragments = 0,
-           max_detached = 0;
-    /** The largest VOF Courant number of any (sub)step. */
-    double             max_interface_courant = 0;
+    Statistics         stats;
     std::ostringstream step_csv;
     double             next_report = 0;
 

@@ -51,6 +51,21 @@ namespace ferroslosh
               const std::function<double(double)> &late_speed,
               const double                         previous_step);
 
+    /**
+     * The step from `time` of an interface in a prescribed velocity: at
+     * most the maximum step, landing on the end time, and shortened until
+     * the Courant number of the velocity at the step's start and at its
+     * midpoint (the one the step uses) is at most <Time/Courant number>;
+     * the start guards against a long step centred on a reversal of the
+     * flow. `evaluate(t)` sets the face velocities to those at t,
+     * `courant(dt)` is their Courant number for the step dt; the face
+     * velocities are left at the chosen step's midpoint.
+     */
+    double
+    next_prescribed_step(const double                         time,
+                         const std::function<void(double)>   &evaluate,
+                         const std::function<double(double)> &courant) const;
+
     /** Steps are rejected (<Time/Step rejection> > 0). */
     bool
     rejecting() const;

@@ -1,3 +1,4 @@
+#include <ferroslosh/core/checkpoint.h>
 #include <ferroslosh/core/initial_fluid.h>
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>
@@ -330,6 +331,34 @@ namespace ferroslosh
 
   template <int dim>
   void
+  CoupledHarvester<dim>::finish_run()
+  {
+    if (run_summary.resumed_from_step > 0)
+      results.set("resumed_from_step", run_summary.resumed_from_step)
+        .set("wall_time_before_resume_s", run_summary.wall_time_before_resume);
+    write_summary();
+    pcout << "Wrote " << writer.directory() << "/summary.json" << std::endl;
+    // The run is complete: its checkpoint would only resume a finished run.
+    if (step_control && (parameters.time.checkpoint_interval > 0 ||
+                         run_summary.resumed_from_step > 0))
+      Checkpoint::remove(mpi_communicator, writer.directory());
+    if (parameters.output.print_timing)
+      {
+        pcout << "Wall time: " << std::fixed << std::setprecision(2)
+              << wall_clock.wall_time() << " s";
+        if (run_summary.wall_time_before_resume > 0)
+          pcout << " (" << run_summary.wall_time_before_resume
+                << " s before the resume, "
+                << run_summary.wall_time_before_resume + wall_clock.wall_time()
+                << " s in all)";
+        pcout << std::defaultfloat << std::endl;
+      }
+  }
+
+
+
+  template <int dim>
+  void
   CoupledHarvester<dim>::run()
   {
     wall_clock.restart();
@@ -362,11 +391,7 @@ namespace ferroslosh
       solve_magnetics();
     write_field_line();
     write_graphics();
-    write_summary();
-    pcout << "Wrote " << writer.directory() << "/summary.json" << std::endl;
-    if (parameters.output.print_timing)
-      pcout << "Wall time: " << std::fixed << std::setprecision(2)
-            << wall_clock.wall_time() << " s" << std::defaultfloat << std::endl;
+    finish_run();
   }
 
 

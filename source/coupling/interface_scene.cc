@@ -5,7 +5,6 @@
 // (doc/interface.md). The tank mesh and the graphics of the interface, which
 // the sloshing scenes share.
 
-#include <ferroslosh/core/checkpoint.h>
 #include <ferroslosh/core/initial_fluid.h>
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/interface/interface_tracker.h>
@@ -323,18 +322,7 @@ namespace ferroslosh
       .set("shape_error_L1", shape_error)
       .set("f_min", statistics.f_min)
       .set("f_max", statistics.f_max);
-    if (run_summary.resumed_from_step > 0)
-      results.set("resumed_from_step", run_summary.resumed_from_step);
-
-    write_summary();
-    pcout << "Wrote " << writer.directory() << "/summary.json" << std::endl;
-    // The run is complete: its checkpoint would only resume a finished run.
-    if (parameters.time.checkpoint_interval > 0 ||
-        run_summary.resumed_from_step > 0)
-      Checkpoint::remove(mpi_communicator, writer.directory());
-    if (parameters.output.print_timing)
-      pcout << "Wall time: " << std::fixed << std::setprecision(2)
-            << wall_clock.wall_time() << " s" << std::defaultfloat << std::endl;
+    finish_run();
   }
 
 

@@ -3,7 +3,6 @@
 // and capillary wave elevations, the Laplace pressure jump) and
 // summary.json.
 
-#include <ferroslosh/core/checkpoint.h>
 #include <ferroslosh/coupling/coupled_harvester.h>
 #include <ferroslosh/sloshing/capillary_wave.h>
 #include <ferroslosh/sloshing/linear_sloshing.h>
@@ -107,25 +106,7 @@ namespace ferroslosh
     run_summary.volume_error   = recorder->statistics().max_volume_error;
     run_summary.f_min          = recorder->statistics().f_min;
     run_summary.f_max          = recorder->statistics().f_max;
-    if (run_summary.resumed_from_step > 0)
-      results.set("resumed_from_step", run_summary.resumed_from_step)
-        .set("wall_time_before_resume_s", run_summary.wall_time_before_resume);
-    write_summary();
-    pcout << "Wrote " << writer.directory() << "/summary.json" << std::endl;
-    // The run is complete: its checkpoint would only resume a finished run.
-    if (tp.checkpoint_interval > 0 || run_summary.resumed_from_step > 0)
-      Checkpoint::remove(mpi_communicator, writer.directory());
-    if (parameters.output.print_timing)
-      {
-        pcout << "Wall time: " << std::fixed << std::setprecision(2)
-              << wall_clock.wall_time() << " s";
-        if (run_summary.wall_time_before_resume > 0)
-          pcout << " (" << run_summary.wall_time_before_resume
-                << " s before the resume, "
-                << run_summary.wall_time_before_resume + wall_clock.wall_time()
-                << " s in all)";
-        pcout << std::defaultfloat << std::endl;
-      }
+    finish_run();
   }
 
 

@@ -284,6 +284,10 @@ namespace ferroslosh
     write_graphics();
     void
     write_summary() const;
+    /** The end of every scene: summary.json, the checkpoint removed (a
+     * finished run), the wall time. */
+    void
+    finish_run();
 
     const MPI_Comm            mpi_communicator;
     const HarvesterParameters parameters;

@@ -324,12 +324,20 @@ namespace ferroslosh
       }
 
     series.emplace_back(time, record);
-    if (rank == 0)
-      {
-        std::ostringstream pvd;
-        DataOutBase::write_pvd_record(pvd, series);
-        write_text_file(name + ".pvd", pvd.str());
-      }
+    write_pvd(name + ".pvd", series);
+  }
+
+
+
+  void
+  OutputWriter::write_pvd(
+    const std::string                                 &name,
+    const std::vector<std::pair<double, std::string>> &records) const
+  {
+    std::ostringstream pvd;
+    pvd << std::setprecision(12);
+    DataOutBase::write_pvd_record(pvd, records);
+    write_text_file(name, pvd.str());
   }
 
 

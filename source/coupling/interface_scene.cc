@@ -182,15 +182,7 @@ namespace ferroslosh
       "interface-" + Utilities::int_to_string(step, 4) + ".vtu";
     writer.write_text_file(name, segments_vtu(interface->interface_segments()));
     interface_records.emplace_back(time, name);
-    std::ostringstream pvd;
-    pvd << std::setprecision(12)
-        << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" "
-           "version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n";
-    for (const auto &[t, file] : interface_records)
-      pvd << "  <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\""
-          << file << "\"/>\n";
-    pvd << "</Collection>\n</VTKFile>\n";
-    writer.write_text_file("interface.pvd", pvd.str());
+    writer.write_pvd("interface.pvd", interface_records);
 
     // The field on the whole domain, its own series.
     if (magnetics)

@@ -27,11 +27,12 @@ namespace ferroslosh
     const double       f     = tank_volume_fraction[index];
     if (f <= 0 || fluid_susceptibility == 0)
       return;
-    const double chi_bar = tank_susceptibility[index];
     // f mu0 (M1.grad)H1 with M1 = (chi_bar/f) H_bar, H1 = M1/chi1 (with a
     // nonlinear law, chi1 of the cell is held fixed over it).
-    const double factor = vacuum_permeability * chi_bar * chi_bar /
-                          (f * tank_fluid_susceptibility[index]);
+    const double factor = FluidMagnetization{f,
+                                             tank_susceptibility[index],
+                                             tank_fluid_susceptibility[index]}
+                            .kelvin_factor();
 
     const typename DoFHandler<dim>::active_cell_iterator cell(
       &triangulation,
@@ -127,8 +128,8 @@ namespace ferroslosh
           fe_values.reinit(cell);
           fe_values.get_function_gradients(locally_relevant_solution, gradient);
           // H_1 = chi_bar H_bar / (f chi_1), Eqs. (2.33)-(2.34).
-          const Tensor<1, dim> H1 =
-            -tank_susceptibility[index] / (f * chi1) * gradient[0];
+          const FluidMagnetization fluid{f, tank_susceptibility[index], chi1};
+          const Tensor<1, dim>     H1 = -fluid.field_factor() * gradient[0];
           potential[index] = 0.5 * vacuum_permeability * chi1 * (H1 * H1);
           if (f < 1)
             {

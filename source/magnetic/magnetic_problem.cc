@@ -800,11 +800,12 @@ namespace ferroslosh
         const Tensor<1, dim> M = chi * H;
         const Tensor<1, dim> B = vacuum_permeability * (H + M) + b0;
         // (2.33)-(2.34) with the cell's own chi_1 (of a nonlinear law).
-        Tensor<1, dim> M1, H1;
-        if (f > 0 && chi1 > 0)
+        const FluidMagnetization fluid{f, chi, chi1};
+        Tensor<1, dim>           M1, H1;
+        if (fluid.has_fluid())
           {
-            M1 = chi / f * H;
-            H1 = M1 / chi1;
+            M1 = fluid.magnetization(H);
+            H1 = fluid.field(H);
           }
         for (unsigned int d = 0; d < dim; ++d)
           {
@@ -985,14 +986,14 @@ namespace ferroslosh
           const unsigned int index = tank.index_of(cell->center());
           fe_values.reinit(cell);
           fe_values.get_function_gradients(locally_relevant_solution, gradient);
-          const double f        = volume_fraction[index];
-          const double chi1_old = tank_fluid_susceptibility[index];
-          const double H_bar    = gradient[0].norm();
-          const double H1 =
-            (f > 0 && chi1_old > 0) ?
-              tank_susceptibility[index] * H_bar / (f * chi1_old) :
-              H_bar;
-          updated[index] = parameters.susceptibility(H1, fluid_susceptibility);
+          const double             f        = volume_fraction[index];
+          const double             chi1_old = tank_fluid_susceptibility[index];
+          const double             H_bar    = gradient[0].norm();
+          const FluidMagnetization fluid{f,
+                                         tank_susceptibility[index],
+                                         chi1_old};
+          const double H1 = fluid.has_fluid() ? fluid.field_norm(H_bar) : H_bar;
+          updated[index]  = parameters.susceptibility(H1, fluid_susceptibility);
           if (f > 0 && chi1_old > 0)
             change =
               std::max(change, std::abs(updated[index] - chi1_old) / chi1_old);

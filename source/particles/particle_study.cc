@@ -571,13 +571,7 @@ namespace ferroslosh
          << ".vtp";
     writer.write_text_file(name.str(), f.str());
     snapshot_records.emplace_back(step * p.time_step, name.str());
-    std::ostringstream pvd;
-    pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" "
-           "version=\"0.1\">\n<Collection>\n";
-    for (const auto &[time, file] : snapshot_records)
-      pvd << "<DataSet timestep=\"" << time << "\" file=\"" << file << "\"/>\n";
-    pvd << "</Collection>\n</VTKFile>\n";
-    writer.write_text_file("particles.pvd", pvd.str());
+    writer.write_pvd("particles.pvd", snapshot_records);
   }
 
 

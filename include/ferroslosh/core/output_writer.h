@@ -95,6 +95,12 @@ namespace ferroslosh
     void
     write_text_file(const std::string &name, const std::string &contents) const;
 
+    /** Write the ParaView collection `directory/name` of the (time, file)
+     * `records`, times to 12 digits (rank 0 only). */
+    void
+    write_pvd(const std::string                                 &name,
+              const std::vector<std::pair<double, std::string>> &records) const;
+
     const std::string &
     directory() const;
 

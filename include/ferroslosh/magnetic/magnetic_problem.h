@@ -4,6 +4,7 @@
 #include <ferroslosh/core/harvester_mesh.h>
 #include <ferroslosh/core/parameters.h>
 #include <ferroslosh/magnetic/field_multigrid.h>
+#include <ferroslosh/magnetic/fluid_magnetization.h>
 #include <ferroslosh/magnetic/magnetic_parameters.h>
 
 #include <deal.II/base/bounding_box.h>
@@ -37,9 +38,6 @@ DEAL_II_NAMESPACE_CLOSE
 
 namespace ferroslosh
 {
-  /** The permeability of free space mu_0 (H/m). */
-  constexpr double vacuum_permeability = 4e-7 * numbers::PI;
-
   /**
    * The magnetostatic problem of Sec. 2.2.1.1 and 2.2.2.1: the magnetic
    * scalar potential psi, H = -grad psi (2.4), of

@@ -332,6 +332,16 @@ namespace ferroslosh
 
 
   const std::vector<std::string> &
+  option_names(MagnetParameters::HeightReference)
+  {
+    static const std::vector<std::string> names = {"initial surface",
+                                                   "tank floor"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
   option_names(OutputParameters::Format)
   {
     static const std::vector<std::string> names = {"vtu", "hdf5"};
@@ -546,7 +556,19 @@ namespace ferroslosh
                       Patterns::Double(-maximum_length, maximum_length),
                       "beside tank: height h_m of the magnet centres above the "
                       "initial free surface (m), in [-1e3, 1e3]; negative "
-                      "places them below it (Sec. 2.1: 0.025).");
+                      "places them below it (Sec. 2.1: 0.025). With "
+                      "<Height reference> = tank floor, the height above the "
+                      "tank floor.");
+    prm.declare_entry("Height reference",
+                      option_name(defaults.height_reference),
+                      option_pattern<HeightReference>(),
+                      "beside tank: what <Height above surface> is measured "
+                      "from. initial surface: the flat fluid's surface (h_m "
+                      "of Sec. 3.1.1.2; the magnets move with <Geometry/Fill "
+                      "depth>); tank floor: the magnets stay put when the "
+                      "fill depth changes (the fill-level study of Sec. "
+                      "3.1.2.2 with the magnets of Fig. 3.8 at the tank's "
+                      "top edge).");
     prm.declare_entry("Size",
                       "0.0127, 0.0245, 0.3048",
                       Patterns::List(Patterns::Double(minimum_length,
@@ -608,7 +630,9 @@ namespace ferroslosh
     arrangement      = get_option<Arrangement>(prm, "Magnets", "Arrangement");
     distance_to_tank = prm.get_double("Distance to tank");
     height_above_surface = prm.get_double("Height above surface");
-    const auto s         = Utilities::string_to_double(
+    height_reference =
+      get_option<HeightReference>(prm, "Magnets", "Height reference");
+    const auto s = Utilities::string_to_double(
       Utilities::split_string_list(prm.get("Size")));
     for (unsigned int d = 0; d < 3; ++d)
       size[d] = s[d];
@@ -692,7 +716,12 @@ namespace ferroslosh
         const double half_tank = 0.5 * (beside ? L : H);
         const double offset    = half_tank + distance_to_tank + 0.5 * size[0];
         const double along_position =
-          beside ? -0.5 * H + geometry.fill_depth + height_above_surface : 0.;
+          beside ? -0.5 * H +
+                     (height_reference == HeightReference::initial_surface ?
+                        geometry.fill_depth :
+                        0.) +
+                     height_above_surface :
+                   0.;
 
         for (const int side : {-1, +1})
           {

@@ -166,8 +166,20 @@ namespace ferroslosh
     Arrangement arrangement = Arrangement::beside_tank;
     /** Gap between the tank's inner wall and the nearest magnet face. */
     double distance_to_tank = 0.04;
-    /** Beside tank: height of the magnet centres above the initial surface. */
+    /** Beside tank: height of the magnet centres above the initial surface
+     * (h_m of Sec. 3.1.1.2), or above the tank floor with `height_reference`
+     * = tank floor. */
     double height_above_surface = 0.025;
+    /** What `height_above_surface` is measured from: the initial free
+     * surface (h_m; the magnets move with the fill depth) or the tank floor
+     * (the magnets stay where they are when the fill depth changes, as in
+     * the fill-level study of Sec. 3.1.2.2). */
+    enum class HeightReference
+    {
+      initial_surface,
+      tank_floor
+    };
+    HeightReference height_reference = HeightReference::initial_surface;
     /**
      * Extent normal to the tank-facing face, extent along that face (in the
      * sloshing plane), length along z.
@@ -287,6 +299,8 @@ namespace ferroslosh
   const std::vector<std::string> &option_names(MagnetParameters::Arrangement);
   const std::vector<std::string> &option_names(MagnetParameters::Magnetization);
   const std::vector<std::string> &option_names(MagnetParameters::Poles);
+  const std::vector<std::string> &
+    option_names(MagnetParameters::HeightReference);
   const std::vector<std::string> &option_names(OutputParameters::Format);
 
   /**

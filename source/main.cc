@@ -1,4 +1,5 @@
 #include <ferroslosh/coupling/coupled_harvester.h>
+#include <ferroslosh/coupling/design_study.h>
 #include <ferroslosh/coupling/frequency_sweep.h>
 #include <ferroslosh/coupling/harvester_parameters.h>
 #ifdef FERROSLOSH_WITH_LAMMPS
@@ -135,7 +136,12 @@ main(int argc, char *argv[])
       // in flight.
       try
         {
-          if (parameters.scene.has("particles"))
+          if (parameters.study.enabled())
+            {
+              if (DesignStudy(MPI_COMM_WORLD, argument).run() > 0)
+                return 1;
+            }
+          else if (parameters.scene.has("particles"))
             run_particle_scene(parameters);
           else if (!Utilities::trim(parameters.flow.frequencies).empty() &&
                    parameters.scene.has("flow"))

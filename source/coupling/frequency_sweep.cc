@@ -54,9 +54,11 @@ namespace ferroslosh
 
 
   bool
-  FrequencySweep::read_point(const double frequency, Point &point) const
+  FrequencySweep::read_point(const std::string &sweep_directory,
+                             const double       frequency,
+                             Point             &point)
   {
-    std::ifstream in(point_directory(parameters.output.directory, frequency) +
+    std::ifstream in(point_directory(sweep_directory, frequency) +
                      "/point.csv");
     std::string   header, line;
     if (!std::getline(in, header) || !std::getline(in, line))
@@ -85,8 +87,9 @@ namespace ferroslosh
 
 
   FrequencySweep::Point
-  FrequencySweep::run_point(const MPI_Comm communicator,
-                            const double   frequency) const
+  FrequencySweep::run_point(const MPI_Comm             communicator,
+                            const HarvesterParameters &parameters,
+                            const double               frequency)
   {
     HarvesterParameters point_parameters = parameters;
     point_parameters.flow.set_excitation_frequency(frequency);
@@ -170,7 +173,7 @@ namespace ferroslosh
     std::vector<Point>        points(frequencies.size());
     std::vector<unsigned int> pending;
     for (unsigned int i = 0; i < frequencies.size(); ++i)
-      if (!read_point(frequencies[i], points[i]))
+      if (!read_point(parameters.output.directory, frequencies[i], points[i]))
         pending.push_back(i);
     if (root)
       std::cout << "ferroslosh: sweep <" << parameters.scene.name << "> of "
@@ -214,7 +217,8 @@ namespace ferroslosh
         // its point.csv, so that a rerun tries it again; the others go on.
         try
           {
-            points[i] = run_point(group_communicator, frequencies[i]);
+            points[i] =
+              run_point(group_communicator, parameters, frequencies[i]);
           }
         catch (const std::exception &e)
           {
@@ -264,7 +268,9 @@ namespace ferroslosh
       {
         // Failed points stay in the table as NaN.
         for (const unsigned int i : pending)
-          if (!read_point(frequencies[i], points[i]))
+          if (!read_point(parameters.output.directory,
+                          frequencies[i],
+                          points[i]))
             {
               const double nan    = std::numeric_limits<double>::quiet_NaN();
               points[i]           = Point();

@@ -21,6 +21,7 @@ namespace ferroslosh
     TimeParameters::declare_parameters(prm);
     OutputParameters::declare_parameters(prm);
     ParticleParameters::declare_parameters(prm);
+    StudyParameters::declare_parameters(prm);
   }
 
 
@@ -174,6 +175,20 @@ namespace ferroslosh
                              ", " +
                              number_to_string(0.5 * geometry.tank_length) +
                              "] m (the tank is centred at x = 0)");
+
+    study.parse_parameters(prm);
+    if (study.enabled() && !(scene.has("magnetics") && scene.has("flow")))
+      throw InputError("The entry <Study/Entry> = <" + study.entry +
+                       "> makes the scene a design study of the harvester's "
+                       "EMF, which needs <Scene/Physics> with magnetics and "
+                       "flow, not <" +
+                       join(scene.physics, ", ") + ">.");
+    if (study.enabled())
+      {
+        ParameterHandler declarations;
+        declare_parameters(declarations);
+        study.check_values(declarations);
+      }
 
     magnets = magnet_parameters.make_magnets(geometry);
     if (scene.dimension == 2)

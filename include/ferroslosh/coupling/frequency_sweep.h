@@ -37,7 +37,6 @@ namespace ferroslosh
     static std::string
     point_directory(const std::string &sweep_directory, const double frequency);
 
-  private:
     /** One frequency's results, as point.csv holds them. */
     struct Point
     {
@@ -59,15 +58,24 @@ namespace ferroslosh
       bool stopped = false;
     };
 
-    /** Run one frequency on `communicator`, write its point.csv (unless it
-     * stopped after a checkpoint). */
-    Point
-    run_point(const MPI_Comm communicator, const double frequency) const;
+    /** Run the scene `parameters` at one frequency on `communicator` in
+     * point_directory(<Output directory>, frequency), its screen output in
+     * log.txt there, and write its point.csv last (unless it stopped after
+     * a checkpoint). A failed run's error is rethrown. Also the design
+     * study's points (DesignStudy). */
+    static Point
+    run_point(const MPI_Comm             communicator,
+              const HarvesterParameters &parameters,
+              const double               frequency);
 
-    /** point.csv of a frequency, if it is there. */
-    bool
-    read_point(const double frequency, Point &point) const;
+    /** The point.csv of a frequency in `sweep_directory`, if it is there
+     * and is that frequency's. */
+    static bool
+    read_point(const std::string &sweep_directory,
+               const double       frequency,
+               Point             &point);
 
+  private:
     void
     write_sweep(const std::vector<Point> &points,
                 const unsigned int        n_computed) const;

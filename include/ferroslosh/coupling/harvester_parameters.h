@@ -3,6 +3,7 @@
 
 #include <ferroslosh/core/parameters.h>
 #include <ferroslosh/core/time_parameters.h>
+#include <ferroslosh/coupling/study_parameters.h>
 #include <ferroslosh/interface/interface_parameters.h>
 #include <ferroslosh/magnetic/magnetic_parameters.h>
 #include <ferroslosh/particles/particle_parameters.h>
@@ -32,6 +33,7 @@ namespace ferroslosh
     TimeParameters                        time;
     OutputParameters                      output;
     ParticleParameters                    particles;
+    StudyParameters                       study;
     std::vector<MagnetParameters::Magnet> magnets;
 
     static void

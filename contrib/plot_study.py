@@ -48,7 +48,7 @@ for k, r in enumerate(rows):
         marker, label = styles[w]
         axes[0].plot(f, [1e3 * float(p["emf_rms_%s_V" % w]) for p in points],
                      marker, color="C%d" % (k % 10), markersize=3,
-                     label="%s = %s (%s)" % (entry, r["value"], label))
+                     label="%s = %s (%s)" % (entry, r["folder"][1:], label))
 axes[0].set_xlabel("excitation frequency (Hz)")
 axes[0].set_ylabel("EMF RMS (mV)")
 axes[0].legend(fontsize=6)

@@ -869,6 +869,15 @@ namespace ferroslosh
       "wall's boundary layer is resolved (EFH3's Stokes layer at 1.9 Hz is "
       "1.2 mm; doc/sloshing.md). The interface (VOF) and the field keep "
       "the tank cells. With a periodic x only the y walls are refined.");
+    prm.declare_entry(
+      "Tank cell length",
+      "0",
+      Patterns::Double(0, 1),
+      "0, or the length of the tank's cells along x (m), in (0, 1]: the "
+      "cells along x are then round(<Geometry/Tank length> / this), "
+      "whatever the first number of <Tank cells>, so that a study of the "
+      "tank length keeps the cell size (Sec. 3.1.2.1: 0.127/80 m gives 16 "
+      "to 128 cells for 2.54 to 20.32 cm).");
     prm.leave_subsection();
   }
 
@@ -883,6 +892,7 @@ namespace ferroslosh
       Utilities::split_string_list(prm.get("Tank cells")));
     growth_ratio          = prm.get_double("Far field growth ratio");
     const long refinement = prm.get_integer("Wall refinement");
+    tank_cell_length      = prm.get_double("Tank cell length");
     prm.leave_subsection();
 
     if (cells.size() < dimension)

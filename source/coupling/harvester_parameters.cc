@@ -63,6 +63,10 @@ namespace ferroslosh
     magnet_parameters.parse_parameters(prm);
     materials.parse_parameters(prm);
     mesh.parse_parameters(prm, scene.dimension);
+    if (mesh.tank_cell_length > 0)
+      mesh.tank_cells[0] = static_cast<unsigned int>(
+        std::max(1l,
+                 std::lround(geometry.tank_length / mesh.tank_cell_length)));
     magnetics.parse_parameters(prm);
     output.parse_parameters(prm, scene);
 

@@ -258,6 +258,11 @@ namespace ferroslosh
     /** Refinement levels of the flow mesh in the tank cells at a wall; the
      * ring r cells from the wall gets max(L - r, 0). */
     unsigned int wall_refinement = 0;
+    /** When > 0 (m): the tank's cells along x are round(L_t / this), in
+     * place of the first number of `tank_cells` (HarvesterParameters
+     * applies it, knowing L_t), so that a study of the tank length keeps
+     * the cell size (Sec. 3.1.2.1). */
+    double tank_cell_length = 0;
 
     static void
     declare_parameters(ParameterHandler &prm);

@@ -540,6 +540,40 @@ namespace ferroslosh
     OutputWriter(MPI_COMM_SELF, parameters.output.directory)
       .write_text_file("study.csv", csv.str());
 
+    // summary.json: the same columns as lists, one item per value.
+    std::vector<double>      numbers, points;
+    std::vector<double>      resonance[2], emf_max[2], elevation;
+    std::vector<std::string> status;
+    for (const auto &value : values)
+      {
+        numbers.push_back(value.number);
+        for (unsigned int w = 0; w < 2; ++w)
+          {
+            resonance[w].push_back(value.result.resonance[w]);
+            emf_max[w].push_back(value.result.emf_max[w]);
+          }
+        elevation.push_back(value.result.peak_elevation);
+        points.push_back(value.result.n_points);
+        status.push_back(value.result.status);
+      }
+    JsonObject summary;
+    summary.set("scene", parameters.scene.name)
+      .set("study_entry", study.entry)
+      .set("values", numbers)
+      .set("winding", option_name(study.winding))
+      .set("frequency_tolerance_Hz", study.tolerance);
+    for (unsigned int w = 0; w < 2; ++w)
+      summary
+        .set(std::string("resonance_frequency_") + winding_names[w] + "_Hz",
+             resonance[w])
+        .set(std::string("emf_max_") + winding_names[w] + "_V", emf_max[w]);
+    summary.set("peak_elevation_m", elevation)
+      .set("points", points)
+      .set("status", status)
+      .set("points_computed_this_run", n_points_run);
+    OutputWriter(MPI_COMM_SELF, parameters.output.directory)
+      .write_text_file("summary.json", summary.str() + "\n");
+
     std::ostringstream table;
     table << "Study <" << study.entry << ">:\n";
     for (const auto &value : values)
@@ -569,11 +603,11 @@ namespace ferroslosh
                                 ") > /dev/null 2>&1";
     if (std::filesystem::exists(script) && std::system(command.c_str()) == 0)
       std::cout << "Wrote " << parameters.output.directory
-                << "/study.csv, study.png" << std::endl;
+                << "/study.csv, study.png, summary.json" << std::endl;
     else
       std::cout << "Wrote " << parameters.output.directory
-                << "/study.csv (study.png needs python3 with matplotlib: "
-                   "contrib/setup)"
+                << "/study.csv, summary.json (study.png needs python3 with "
+                   "matplotlib: contrib/setup)"
                 << std::endl;
   }
 } // namespace ferroslosh

@@ -29,8 +29,8 @@ namespace ferroslosh
    * point.csv is not run again, and a value with its value.csv is done: a
    * study run again resumes. Each value writes its frequency curve
    * (`v<value>/curve.csv`, the columns of sweep.csv) and value.csv; rank 0
-   * then writes study.csv and study.png (f_res and eps_max against the
-   * value for both windings, and the curves, as Figs. 3.2a-d).
+   * then writes study.csv, summary.json and study.png (f_res and eps_max
+   * against the value for both windings, and the curves, as Figs. 3.2a-d).
    *
    * All values' parameters are built (the entry set, the scene parsed
    * again) in the constructor: an unknown entry, a value outside the

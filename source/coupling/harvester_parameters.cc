@@ -21,6 +21,7 @@ namespace ferroslosh
     TimeParameters::declare_parameters(prm);
     OutputParameters::declare_parameters(prm);
     ParticleParameters::declare_parameters(prm);
+    StudyParameters::declare_parameters(prm);
   }
 
 
@@ -62,6 +63,10 @@ namespace ferroslosh
     magnet_parameters.parse_parameters(prm);
     materials.parse_parameters(prm);
     mesh.parse_parameters(prm, scene.dimension);
+    if (mesh.tank_cell_length > 0)
+      mesh.tank_cells[0] = static_cast<unsigned int>(
+        std::max(1l,
+                 std::lround(geometry.tank_length / mesh.tank_cell_length)));
     magnetics.parse_parameters(prm);
     output.parse_parameters(prm, scene);
 
@@ -174,6 +179,20 @@ namespace ferroslosh
                              ", " +
                              number_to_string(0.5 * geometry.tank_length) +
                              "] m (the tank is centred at x = 0)");
+
+    study.parse_parameters(prm);
+    if (study.enabled() && !(scene.has("magnetics") && scene.has("flow")))
+      throw InputError("The entry <Study/Entry> = <" + study.entry +
+                       "> makes the scene a design study of the harvester's "
+                       "EMF, which needs <Scene/Physics> with magnetics and "
+                       "flow, not <" +
+                       join(scene.physics, ", ") + ">.");
+    if (study.enabled())
+      {
+        ParameterHandler declarations;
+        declare_parameters(declarations);
+        study.check_values(declarations);
+      }
 
     magnets = magnet_parameters.make_magnets(geometry);
     if (scene.dimension == 2)

@@ -31,14 +31,16 @@ namespace ferroslosh
   class SloshingProblem;
 
   /**
-   * The driver (DESIGN.md): reads a scene, builds the one Triangulation and
-   * only the physics the scene lists, runs it and writes the outputs: the
-   * static magnetic scene (the field of the magnets with the fluid at rest,
-   * the coil flux integrals (2.15), (2.17), the Kelvin force,
-   * field_line.csv), the interface scene (the VOF in a prescribed
-   * velocity), and the sloshing and harvester scenes (the weakly coupled
-   * step of Fig. 2.10, the EMF of both windings), each with graphics and
-   * summary.json.
+   * The driver (DESIGN.md, doc/developer.md): builds the meshes (the whole
+   * domain for the field, the tank for the flow and the interface; DESIGN.md
+   * asks for one shared Triangulation, not built yet) and only the physics
+   * the scene lists, runs it and writes the outputs. Two paths: the static
+   * magnetic scene (the field of the magnets with the fluid at rest, the
+   * coil flux integrals (2.15), (2.17), the Kelvin force, field_line.csv),
+   * and the one time loop of Fig. 2.10 (time_loop.cc) for every
+   * time-dependent scene: the interface in a prescribed velocity, the
+   * sloshing flow with or without the interface, and the harvester with
+   * the EMF of both windings; each with graphics and summary.json.
    */
   template <int dim>
   class CoupledHarvester

@@ -26,6 +26,15 @@
 
 namespace ferroslosh
 {
+  namespace SloshingAssembly
+  {
+    template <int dim>
+    struct StepCoefficients;
+    template <int dim>
+    struct ScratchData;
+    struct CopyData;
+  } // namespace SloshingAssembly
+
   /**
    * Two-phase incompressible Navier-Stokes in the tank, Sec. 2.2.2.2
    * (doc/sloshing.md): Q1-Q1 velocity-pressure with the SUPG/PSPG/LSIC
@@ -220,11 +229,39 @@ namespace ferroslosh
   private:
     unsigned int
     vertex_index(const Point<dim> &x) const;
+    /**
+     * The Newton system of (2.35) at the current iterate
+     * (sloshing_problem_assembly.cc): per cell reinit_scratch(), per
+     * quadrature point the terms of sloshing_assembly.h, then
+     * copy_local_to_global().
+     */
     void
     assemble_system(const double                       time,
                     const double                       time_step,
                     const std::vector<double>         &volume_fraction,
                     const std::vector<Tensor<1, dim>> &cell_force);
+    /**
+     * The cell's nodal (v, a, p), its mixture density and viscosity
+     * (2.38)-(2.39), its body force (2.37) and the interfacial forces'
+     * coefficient, and H(f) and v* at its vertices where the terms need
+     * them.
+     */
+    void
+    reinit_scratch(const typename DoFHandler<dim>::active_cell_iterator &cell,
+                   const std::vector<types::global_dof_index> &dof_indices,
+                   const std::vector<double>                  &volume_fraction,
+                   const std::vector<Tensor<1, dim>>          &cell_force,
+                   const SloshingAssembly::StepCoefficients<dim> &step,
+                   SloshingAssembly::ScratchData<dim> &scratch) const;
+    /** Add the cell's matrix and right-hand side into system_matrix and
+     * system_rhs: through the assembly cache if cell number
+     * @p cell_number (of the locally owned cells) is cached, its
+     * @p cached_cells-th such cell (then incremented), else through the
+     * constraints. */
+    void
+    copy_local_to_global(const SloshingAssembly::CopyData &copy,
+                         const unsigned int                cell_number,
+                         unsigned int                     &cached_cells);
 
     const MPI_Comm                                   mpi_communicator;
     const parallel::distributed::Triangulation<dim> &triangulation;

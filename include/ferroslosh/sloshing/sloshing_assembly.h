@@ -45,7 +45,11 @@ namespace ferroslosh
    * weight JxW. assemble_point() adds them up entry by entry in one loop
    * over (a, b), in the order and with the parentheses of the single
    * expression they replaced, so the sums are the same to the bit; a loop
-   * over the cell per term would change the order of the additions.
+   * over the cell per term would change the order of the additions. All
+   * of them are forced inline (DEAL_II_ALWAYS_INLINE): GCC at -O2 left
+   * assemble_point() and evaluate_point() as calls, PointValues then lived
+   * in memory and was reloaded after every store into the cell matrix, and
+   * the assembly took about 16 % longer than the single loop it replaced.
    */
   namespace SloshingAssembly
   {
@@ -208,7 +212,7 @@ namespace ferroslosh
 
     /** v, a, p, H and their gradients at quadrature point @p q. */
     template <int dim>
-    inline void
+    DEAL_II_ALWAYS_INLINE inline void
     interpolate_fields(const ScratchData<dim> &scratch,
                        const unsigned int      q,
                        PointValues<dim>       &point)
@@ -243,7 +247,7 @@ namespace ferroslosh
      * blew up with it).
      */
     template <int dim>
-    inline void
+    DEAL_II_ALWAYS_INLINE inline void
     mixture_properties(const StepCoefficients<dim> &step,
                        const ScratchData<dim>      &scratch,
                        PointValues<dim>            &point)
@@ -264,7 +268,7 @@ namespace ferroslosh
      * and the body force in their interface forms).
      */
     template <int dim>
-    inline void
+    DEAL_II_ALWAYS_INLINE inline void
     body_force(const ScratchData<dim> &scratch, PointValues<dim> &point)
     {
       point.force = scratch.cell_force;
@@ -278,7 +282,7 @@ namespace ferroslosh
      * and z(Re_e) (2.45); s_a = v . grad N_a.
      */
     template <int dim>
-    inline void
+    DEAL_II_ALWAYS_INLINE inline void
     stabilization_parameters(const StepCoefficients<dim> &step,
                              const ScratchData<dim>      &scratch,
                              PointValues<dim>            &point)
@@ -305,7 +309,7 @@ namespace ferroslosh
      * tangential projections (I - n n) grad N_a, n = grad H / |grad H|,
      * and grad (v - v*). */
     template <int dim>
-    inline void
+    DEAL_II_ALWAYS_INLINE inline void
     surface_tension_projection(const StepCoefficients<dim> &step,
                                const ScratchData<dim>      &scratch,
                                PointValues<dim>            &point)
@@ -334,7 +338,7 @@ namespace ferroslosh
      * max(c, 0) weighted by (1 - H)^k (Flow/Energy-stable gas weighting).
      */
     template <int dim>
-    inline void
+    DEAL_II_ALWAYS_INLINE inline void
     energy_stable_source(const StepCoefficients<dim> &step,
                          const ScratchData<dim>      &scratch,
                          PointValues<dim>            &point)
@@ -363,7 +367,7 @@ namespace ferroslosh
 
     /** All of PointValues at quadrature point @p q. */
     template <int dim>
-    inline PointValues<dim>
+    DEAL_II_ALWAYS_INLINE inline PointValues<dim>
     evaluate_point(const StepCoefficients<dim> &step,
                    const ScratchData<dim>      &scratch,
                    const unsigned int           q)
@@ -393,7 +397,7 @@ namespace ferroslosh
     /** Inertia and advection, the w . rho (dv/dt + v . grad v) of (2.35):
      * rho (a + grad v v), a the integrator's acceleration. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     inertia_residual(const PointValues<dim> &point, const unsigned int c)
     {
       return point.inertia[c];
@@ -401,7 +405,7 @@ namespace ferroslosh
 
     /** The body force, the -w . f of (2.35), f of (2.37); subtracted. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     body_force_residual(const PointValues<dim> &point, const unsigned int c)
     {
       return point.force[c];
@@ -409,7 +413,7 @@ namespace ferroslosh
 
     /** The energy-stable form's (1/2) max(c, 0) v. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     energy_stable_residual(const PointValues<dim> &point, const unsigned int c)
     {
       return 0.5 * point.mass_residual * point.V[c];
@@ -418,7 +422,7 @@ namespace ferroslosh
     /** The pressure part of epsilon(w) : T, T of (2.36): p div w;
      * subtracted. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     pressure_residual(const PointValues<dim> &point,
                       const unsigned int      a,
                       const unsigned int      c)
@@ -429,7 +433,7 @@ namespace ferroslosh
     /** The viscous part of epsilon(w) : T: eta grad w : (grad v + grad
      * v^T). */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     viscous_residual(const PointValues<dim> &point,
                      const unsigned int      a,
                      const unsigned int      c)
@@ -442,7 +446,7 @@ namespace ferroslosh
 
     /** SUPG: tau_SUPG (v . grad w) . r, r the strong momentum residual. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     supg_residual(const PointValues<dim> &point,
                   const unsigned int      a,
                   const unsigned int      c)
@@ -452,7 +456,7 @@ namespace ferroslosh
 
     /** LSIC: tau_LSIC div w rho div v. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     lsic_residual(const PointValues<dim> &point,
                   const unsigned int      a,
                   const unsigned int      c)
@@ -463,7 +467,7 @@ namespace ferroslosh
     /** Semi-implicit surface tension: dt sigma |grad H| grad_s (v - v*) :
      * grad_s w. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     surface_tension_residual(const PointValues<dim> &point,
                              const unsigned int      a,
                              const unsigned int      c)
@@ -473,7 +477,7 @@ namespace ferroslosh
 
     /** Continuity, the q div v of (2.35). */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     continuity_residual(const PointValues<dim> &point, const unsigned int a)
     {
       return point.N[a] * point.div_V;
@@ -481,7 +485,7 @@ namespace ferroslosh
 
     /** PSPG: tau_PSPG (1/rho) grad q . r. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     pspg_residual(const PointValues<dim> &point, const unsigned int a)
     {
       return point.tau_rho * (point.G[a] * point.strong);
@@ -500,7 +504,7 @@ namespace ferroslosh
 
     /** The SUPG test function of the momentum equation, N_a + tau s_a. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     supg_test_function(const PointValues<dim> &point, const unsigned int a)
     {
       return point.N[a] + point.tau * point.s[a];
@@ -509,7 +513,7 @@ namespace ferroslosh
     /** Inertia: the time integrator's weight alpha_m N_b of d a / d
      * a_{n+1}. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     time_derivative_weight(const StepCoefficients<dim> &step,
                            const PointValues<dim>      &point,
                            const unsigned int           b)
@@ -520,7 +524,7 @@ namespace ferroslosh
     /** Advection: the part beta dt v . grad N_b of the derivative of v .
      * grad v. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     advection_weight(const StepCoefficients<dim> &step,
                      const PointValues<dim>      &point,
                      const unsigned int           b)
@@ -532,7 +536,7 @@ namespace ferroslosh
      * + beta dt v . grad N_b) delta_cd + beta dt (grad v)_cd N_b), the
      * second part the linearisation of the advection. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     inertia_advection_jacobian(const StepCoefficients<dim> &step,
                                const PointValues<dim>      &point,
                                const double                 supg_test,
@@ -549,7 +553,7 @@ namespace ferroslosh
     /** Viscous: eta beta dt (grad N_a . grad N_b delta_cd + (grad N_a)_d
      * (grad N_b)_c); @p GaGb = grad N_a . grad N_b. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     viscous_jacobian(const StepCoefficients<dim> &step,
                      const PointValues<dim>      &point,
                      const double                 GaGb,
@@ -564,7 +568,7 @@ namespace ferroslosh
 
     /** LSIC: tau_LSIC rho beta dt (grad N_a)_c (grad N_b)_d. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     lsic_jacobian(const StepCoefficients<dim> &step,
                   const PointValues<dim>      &point,
                   const unsigned int           a,
@@ -579,7 +583,7 @@ namespace ferroslosh
      * (grad N_a)_d N_b r_c (its derivative of r is in the other terms'
      * @p supg_test). */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     supg_jacobian(const StepCoefficients<dim> &step,
                   const PointValues<dim>      &point,
                   const unsigned int           a,
@@ -594,7 +598,7 @@ namespace ferroslosh
     /** The energy-stable form: the derivative of (1/2) (1 - H)^k max(c,
      * 0) v, where c > 0. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     energy_stable_jacobian(const StepCoefficients<dim> &step,
                            const PointValues<dim>      &point,
                            const unsigned int           a,
@@ -612,7 +616,7 @@ namespace ferroslosh
     /** Semi-implicit surface tension, the diagonal c = d: dt sigma |grad
      * H| beta dt (I - n n) grad N_a . grad N_b. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     surface_tension_jacobian(const StepCoefficients<dim> &step,
                              const PointValues<dim>      &point,
                              const unsigned int           a,
@@ -623,7 +627,7 @@ namespace ferroslosh
 
     /** SUPG, pressure trial: tau s_a (grad N_b)_c. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     supg_pressure_jacobian(const PointValues<dim> &point,
                            const unsigned int      a,
                            const unsigned int      b,
@@ -634,7 +638,7 @@ namespace ferroslosh
 
     /** Pressure, -p div w: N_b (grad N_a)_c; subtracted. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     pressure_jacobian(const PointValues<dim> &point,
                       const unsigned int      a,
                       const unsigned int      b,
@@ -647,7 +651,7 @@ namespace ferroslosh
      * grad N_b) + beta dt N_b grad N_a . (grad v)_{.d}) (the 1/rho of the
      * test function cancels the rho of the inertia). */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     pspg_jacobian(const StepCoefficients<dim> &step,
                   const PointValues<dim>      &point,
                   const double                 transport,
@@ -664,7 +668,7 @@ namespace ferroslosh
 
     /** Continuity, velocity trial: N_a beta dt (grad N_b)_d. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     continuity_jacobian(const StepCoefficients<dim> &step,
                         const PointValues<dim>      &point,
                         const unsigned int           a,
@@ -676,7 +680,7 @@ namespace ferroslosh
 
     /** PSPG, pressure trial: (tau / rho) grad N_a . grad N_b. */
     template <int dim>
-    inline double
+    DEAL_II_ALWAYS_INLINE inline double
     pspg_pressure_jacobian(const PointValues<dim> &point, const double GaGb)
     {
       return point.tau_rho * GaGb;
@@ -693,14 +697,15 @@ namespace ferroslosh
      * expression this replaced (the sums are the same to the bit).
      */
     template <int dim>
-    inline void
-    assemble_point(const StepCoefficients<dim> &step,
-                   const ScratchData<dim>      &scratch,
-                   const PointValues<dim>      &point,
-                   CopyData                    &copy)
+    DEAL_II_ALWAYS_INLINE inline void
+    assemble_point(const StepCoefficients<dim> step,
+                   const ScratchData<dim>     &scratch,
+                   const PointValues<dim>     &point,
+                   CopyData                   &copy)
     {
       constexpr unsigned int n = n_nodes<dim>;
-      // Local copies: the stores into the cell matrix cannot alias them.
+      // Local copies (step too, taken by value): the stores into the cell
+      // matrix cannot alias them, so they stay in registers.
       const std::array<std::array<unsigned int, n>, dim> u_index =
         scratch.u_index;
       const std::array<unsigned int, n> p_index = scratch.p_index;

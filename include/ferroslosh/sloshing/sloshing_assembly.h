@@ -90,10 +90,9 @@ namespace ferroslosh
      * Every flow cell is the rectangle of the first one scaled by a power
      * of two (Mesh/Wall refinement), so one FEValues on the first cell
      * serves all of them: N_a at the quadrature points, the gradients and
-     * weights scaled to the cell's level by set_level(). The nodal fields
-     * and the cell's coefficients are filled by
-     * SloshingProblem::reinit_scratch() (sloshing_assembly.cc: the
-     * constructor and set_level()).
+     * weights scaled to the cell's level by set_level() (both in
+     * sloshing_assembly.cc). The nodal fields and the cell's coefficients
+     * are filled by SloshingProblem::reinit_scratch().
      */
     template <int dim>
     struct ScratchData

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Linear sloshing in a rectangular tank forced from rest in the tank frame
-(doc/sloshing.md, "Faltinsen"), and the error of a run's probes.csv.
+(doc/sloshing.md, "The linear solution the Faltinsen scene is compared
+with"), and the error of a run's probes.csv.
 
 Tank x in [-L/2, L/2], depth h, shaker x_b = A sin(w t) applied as the body
 force -x_b'' from rest (fluid at rest in the tank frame at t = 0). With

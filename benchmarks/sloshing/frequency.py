@@ -11,7 +11,8 @@ layer), with slip walls below 1 %.
 
 An earlier version took the mean period between zero crossings of the left
 probe alone; a slow drift of the mean level biased it by up to 1 % with two
-periods in the record (doc/sloshing.md).
+periods in the record (benchmarks/results/sloshing_notes_2026-12.md,
+"Scenes and what they measure", free oscillation).
 
 usage: frequency.py probes.csv [t_start]"""
 import csv

@@ -47,6 +47,10 @@ REFERENCE = [
     ("Magnetics", "Correction tolerance", "1e-2"),
     ("Magnetics", "Adjoint refresh interval", "50"),
 ]
+ONE_CORRECTION = [("Flow", "Acceleration predictor", "last"),
+                  ("Flow", "Nonlinear iterations", "1"),
+                  ("Flow", "Nonlinear tolerance", "0.5"),
+                  ("Flow", "Maximum nonlinear iterations", "4")]
 VARIANTS = {
     "reference": REFERENCE,
     "shipped": [],
@@ -93,6 +97,25 @@ VARIANTS = {
     "shipped_gmg_degree_2": [
         ("Magnetics", "Preconditioner", "geometric multigrid"),
         ("Magnetics", "Multigrid smoother degree", "2")],
+    # The field every n-th step (the flow holding the last Kelvin force).
+    "shipped_field_interval_2": [("Magnetics", "Field update interval", "2")],
+    "shipped_field_interval_4": [("Magnetics", "Field update interval", "4")],
+    "shipped_field_interval_8": [("Magnetics", "Field update interval", "8")],
+    "shipped_ilu_1": [("Flow", "ILU fill level", "1")],
+    "shipped_ilu_0": [("Flow", "ILU fill level", "0")],
+    "shipped_interval_4_nonlinear_0.25": [
+        ("Magnetics", "Field update interval", "4"),
+        ("Flow", "Nonlinear tolerance", "0.25"),
+        ("Flow", "Maximum nonlinear iterations", "4")],
+    # The Newton iterations from the last step's acceleration: two, or one
+    # (a linearly implicit step) with a second where the acceleration
+    # changed by more than half of itself.
+    "shipped_last_predictor": [("Flow", "Acceleration predictor", "last")],
+    "shipped_one_correction": ONE_CORRECTION,
+    "shipped_one_correction_interval_2": ONE_CORRECTION + [
+        ("Magnetics", "Field update interval", "2")],
+    "shipped_one_correction_interval_4": ONE_CORRECTION + [
+        ("Magnetics", "Field update interval", "4")],
     "shipped_20": [("Mesh", "Tank cells", "20, 20")],
     "shipped_40": [("Mesh", "Tank cells", "40, 40")],
 }
@@ -157,7 +180,10 @@ def run_variant(harvester, work, name, args):
     flow = w["flow: step"]
     return dict(
         variant=name, H_mV=1e3 * s["emf"]["emf_rms_horizontal_V"],
-        V_mV=1e3 * s["emf"]["emf_rms_vertical_V"], steps=s["flow"]["steps"],
+        V_mV=1e3 * s["emf"]["emf_rms_vertical_V"],
+        Hr_mV=1e3 * s["emf"].get("emf_rms_resampled_horizontal_V", 0),
+        Vr_mV=1e3 * s["emf"].get("emf_rms_resampled_vertical_V", 0),
+        field_solves=s["emf"]["field_solves"], steps=s["flow"]["steps"],
         rejected=s["flow"]["rejected_steps"],
         corrections=s["flow"]["solves"],
         krylov_per_solve=s["flow"]["krylov_iterations"] /
@@ -183,6 +209,8 @@ def main():
                         default=["reference", "shipped"])
     parser.add_argument("--work", default="")
     parser.add_argument("--results", default="solver_speed")
+    parser.add_argument("--baseline", default="reference",
+                        help="the variant the deviations are taken from")
     parser.add_argument("--list", action="store_true")
     args = parser.parse_args()
     if args.list:
@@ -206,9 +234,11 @@ def main():
         row = run_variant(harvester, work, name, args)
         if row:
             rows.append(row)
-    reference = next((r for r in rows if r["variant"] == "reference"), None)
-    head = ("variant", "H_mV", "dH_%", "V_mV", "dV_%", "steps", "rej",
-            "kry/cor", "ilu", "cg/fld", "assem", "krylov", "ilu_s", "field",
+    reference = next((r for r in rows if r["variant"] == args.baseline),
+                     None)
+    head = ("variant", "H_mV", "dH_%", "V_mV", "dV_%", "dHr_%", "dVr_%",
+            "steps", "rej", "kry/cor", "ilu", "fld", "cg/fld", "assem",
+            "krylov", "ilu_s", "field",
             "intf", "other", "total_s", "cpu_s", "speedup")
     lines = [
         f"# Config. 1 (prm/config1.prm), {args.cells or 80}^2 tank cells, "
@@ -219,24 +249,30 @@ def main():
         + subprocess.run(["git", "-C", root, "rev-parse", "--short", "HEAD"],
                          capture_output=True, text=True).stdout.strip()
         + ", one run after the other on one core",
-        "# dH, dV: EMF RMS against `reference`; kry/cor: Krylov iterations "
-        "per Newton correction; ilu: ILU factorisations; cg/fld: field CG "
+        f"# dH, dV: EMF RMS against `{args.baseline}`; dHr, dVr: the same "
+        "for the EMF RMS of the linkage resampled at 32 times per cycle; "
+        "kry/cor: Krylov iterations per Newton correction; ilu: ILU "
+        "factorisations; fld: field re-solves; cg/fld: field CG "
         "iterations per re-solve; assem, krylov, ilu_s: the flow's "
         "assembly, Krylov and ILU wall time (s); field: all magnetics "
         "phases; intf: interface advection and curvature; other: the rest "
-        "(the flow's vector work, output, the EMF); speedup: reference "
+        f"(the flow's vector work, output, the EMF); speedup: {args.baseline} "
         "total / total",
         " ".join(f"{h:>8s}" if i else f"{h:24s}" for i, h in enumerate(head))
     ]
     for r in rows:
         dH = 100 * (r["H_mV"] / reference["H_mV"] - 1) if reference else 0
         dV = 100 * (r["V_mV"] / reference["V_mV"] - 1) if reference else 0
+        dHr = 100 * (r["Hr_mV"] / reference["Hr_mV"] - 1) if reference else 0
+        dVr = 100 * (r["Vr_mV"] / reference["Vr_mV"] - 1) if reference else 0
         speedup = reference["total_s"] / r["total_s"] if reference else 1
-        r.update({"dH_%": dH, "dV_%": dV, "speedup": speedup})
+        r.update({"dH_%": dH, "dV_%": dV, "dHr_%": dHr, "dVr_%": dVr,
+                  "speedup": speedup})
         lines.append(
             f"{r['variant']:24s} {r['H_mV']:8.4f} {dH:+8.3f} {r['V_mV']:8.4f}"
-            f" {dV:+8.3f} {r['steps']:8d} {r['rejected']:8d} "
-            f"{r['krylov_per_solve']:8.1f} {r['ilu_builds']:8d} "
+            f" {dV:+8.3f} {dHr:+8.3f} {dVr:+8.3f} {r['steps']:8d} "
+            f"{r['rejected']:8d} {r['krylov_per_solve']:8.1f} "
+            f"{r['ilu_builds']:8d} {r['field_solves']:8d} "
             f"{r['field_cg_per_solve']:8.2f} {r['assembly_s']:8.1f} "
             f"{r['krylov_s']:8.1f} {r['ilu_s']:8.1f} {r['field_s']:8.1f} "
             f"{r['interface_s']:8.1f} "

@@ -89,10 +89,19 @@ namespace ferroslosh
   template <int dim>
   void
   CoupledHarvester<dim>::transfer_volume_fraction_to_field(
-    const std::vector<double> &volume_fraction)
+    const std::vector<double> &volume_fraction,
+    const bool                 solve)
   {
     if (parameters.scene.coupling == SceneParameters::Coupling::one_way)
       return;
+    if (!solve)
+      {
+        // The matrix of the new susceptibility (with a nonlinear law at
+        // the chi_1 of the last re-solve), the field left as it is.
+        TimerOutput::Scope scope(timer, "magnetics: update");
+        magnetics->update_volume_fraction(volume_fraction);
+        return;
+      }
     if (parameters.magnetics.magnetization_law !=
         MagneticParameters::MagnetizationLaw::linear)
       {
@@ -252,6 +261,11 @@ namespace ferroslosh
     if (parameters.flow.settling_time > 0)
       pcout << " from t = " << parameters.flow.settling_time << " s";
     pcout << ")" << std::endl;
+    if (parameters.magnetics.field_update_interval > 1)
+      pcout << "Field re-solves: " << field_counters.resolves << " of "
+            << state.step << " steps (<Magnetics/Field update interval> = "
+            << parameters.magnetics.field_update_interval << ")"
+            << std::endl;
     const unsigned int    samples = parameters.flow.emf_samples_per_cycle;
     std::array<double, 2> resampled{};
     if (samples > 0)
@@ -325,7 +339,8 @@ namespace ferroslosh
                                            const double);
   template void
   CoupledHarvester<2>::transfer_volume_fraction_to_field(
-    const std::vector<double> &);
+    const std::vector<double> &,
+    const bool);
   template void
   CoupledHarvester<2>::transfer_magnetic_force_to_fluid(
     const std::vector<double> &,
@@ -344,7 +359,8 @@ namespace ferroslosh
                                            const double);
   template void
   CoupledHarvester<3>::transfer_volume_fraction_to_field(
-    const std::vector<double> &);
+    const std::vector<double> &,
+    const bool);
   template void
   CoupledHarvester<3>::transfer_magnetic_force_to_fluid(
     const std::vector<double> &,

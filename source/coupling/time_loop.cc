@@ -423,12 +423,20 @@ namespace ferroslosh
   CoupledHarvester<dim>::update_interface_forces(const double dt)
   {
     // Fig. 2.10: the field of the new interface, its flux and its Kelvin
-    // force for the flow.
+    // force for the flow. With <Magnetics/Field update interval> n > 1 the
+    // field is re-solved and the coil flux sampled on every n-th step and
+    // on the steps that end on a landing time (the EMF window's ends); the
+    // steps between update the matrix and take the Kelvin force of the
+    // last field with each cell's new volume fraction.
     if (model.magnetic)
       {
+        state.field_solved = state.steps_since_field + 1 >=
+                               parameters.magnetics.field_update_interval ||
+                             step_control->lands(state.time, dt);
         const auto &f = interface->get_volume_fractions();
-        transfer_volume_fraction_to_field(f);
-        record_coil_flux(state.time + dt, f);
+        transfer_volume_fraction_to_field(f, state.field_solved);
+        if (state.field_solved)
+          record_coil_flux(state.time + dt, f);
         transfer_magnetic_force_to_fluid(f,
                                          state.force,
                                          state.kelvin_potential);
@@ -596,6 +604,8 @@ namespace ferroslosh
     ++state.step;
     state.previous_velocity = state.vertex_velocity;
     state.previous_step     = dt;
+    state.steps_since_field =
+      state.field_solved ? 0 : state.steps_since_field + 1;
     if (recorder->record_step(state.step,
                               state.time,
                               dt,

@@ -105,6 +105,8 @@ namespace ferroslosh
       print << ", adjoint refresh interval " << ml.adjoint_refresh_interval;
     if (model.magnetic && !model.one_way && linear_law && ml.extrapolated_start)
       print << ", extrapolated field start";
+    if (model.magnetic && ml.field_update_interval > 1)
+      print << ", field update interval " << ml.field_update_interval;
     return print.str();
   }
 
@@ -123,9 +125,11 @@ namespace ferroslosh
       .put(std::uint64_t(field_counters.solves))
       .put(std::uint64_t(field_counters.iterations))
       .put(std::uint64_t(field_counters.max_picard));
+    const auto &ml = parameters.magnetics;
+    if (ml.field_update_interval > 1)
+      shared.put(std::uint64_t(state.steps_since_field));
     if (model.one_way)
       return;
-    const auto &ml    = parameters.magnetics;
     const auto  field = magnetics->get_state();
     shared.put(field.preconditioner_volume_fraction)
       .put(field.convergence_rate_after_build)
@@ -177,9 +181,11 @@ namespace ferroslosh
     field_counters.solves     = shared.get_integer();
     field_counters.iterations = shared.get_integer();
     field_counters.max_picard = shared.get_integer();
+    const auto &ml            = parameters.magnetics;
+    if (ml.field_update_interval > 1)
+      state.steps_since_field = shared.get_integer();
     if (model.one_way)
       return;
-    const auto                          &ml = parameters.magnetics;
     typename MagneticProblem<dim>::State field;
     field.preconditioner_volume_fraction = shared.get_vector();
     field.convergence_rate_after_build   = shared.get_double();

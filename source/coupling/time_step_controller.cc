@@ -183,6 +183,19 @@ namespace ferroslosh
 
 
 
+  bool
+  TimeStepController::lands(const double time, const double dt) const
+  {
+    const double tolerance = 1e-12 * end_time();
+    return std::any_of(landing_times.begin(),
+                       landing_times.end(),
+                       [&](const double landing) {
+                         return std::abs(landing - (time + dt)) <= tolerance;
+                       });
+  }
+
+
+
   double
   TimeStepController::end_time() const
   {

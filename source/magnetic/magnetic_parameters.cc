@@ -54,6 +54,17 @@ namespace ferroslosh
                       "per-step flux change accurate at a looser "
                       "<Correction tolerance> (doc/harvester.md).");
     prm.declare_entry(
+      "Field update interval",
+      std::to_string(defaults.field_update_interval),
+      Patterns::Integer(1, 1000),
+      "Harvester scenes: the field is re-solved and the coil flux sampled "
+      "on every n-th time step, in [1, 1000], and on the steps that end on "
+      "the EMF window's start or end or on the end time; 1: every step. The "
+      "steps between update the matrix to the fluid's new susceptibility "
+      "and hand the flow the Kelvin force of the last field with each "
+      "cell's new volume fraction; the EMF is the difference quotient of "
+      "the flux linkage between the samples.");
+    prm.declare_entry(
       "Extrapolated start",
       defaults.extrapolated_start ? "true" : "false",
       Patterns::Bool(),
@@ -150,6 +161,7 @@ namespace ferroslosh
     correction_tolerance     = prm.get_double("Correction tolerance");
     max_iterations           = prm.get_integer("Maximum iterations");
     adjoint_refresh_interval = prm.get_integer("Adjoint refresh interval");
+    field_update_interval    = prm.get_integer("Field update interval");
     extrapolated_start       = prm.get_bool("Extrapolated start");
     smoother_sweeps          = prm.get_integer("AMG smoother sweeps");
     preconditioner =

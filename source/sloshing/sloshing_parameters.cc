@@ -52,6 +52,15 @@ namespace ferroslosh
 
 
   const std::vector<std::string> &
+  option_names(SloshingParameters::AccelerationPredictor)
+  {
+    static const std::vector<std::string> names = {"zero", "last"};
+    return names;
+  }
+
+
+
+  const std::vector<std::string> &
   option_names(SloshingParameters::PreconditionerRefresh)
   {
     static const std::vector<std::string> names = {"every correction",
@@ -173,10 +182,21 @@ namespace ferroslosh
                       "trapezoidal rule, 1 backward Euler.");
     prm.declare_entry("Nonlinear iterations",
                       std::to_string(defaults.nonlinear_iterations),
-                      Patterns::Integer(2, 100),
-                      "Newton iterations per time step (Eqs. 99-100), in [2, "
-                      "100] (the first one starts from a zero "
-                      "acceleration).");
+                      Patterns::Integer(1, 100),
+                      "Newton iterations per time step (Eqs. 99-100), in [1, "
+                      "100], from the acceleration of <Acceleration "
+                      "predictor>; the first step from rest takes at least "
+                      "2. One iteration is a linearly implicit step: the "
+                      "flow's Jacobian at the predicted state.");
+    prm.declare_entry(
+      "Acceleration predictor",
+      option_name(defaults.acceleration_predictor),
+      option_pattern<AccelerationPredictor>(),
+      "The acceleration a_(n+1) the Newton iterations of a step start "
+      "from: zero (appendix B, Eqs. 87-90: v predicted as v_n + dt (1 - "
+      "beta) a_n), or last: the last step's a_n, with v_n + dt a_n (and the "
+      "pressure alike), so that the first correction is the change of the "
+      "acceleration over the step rather than all of it."); 
     prm.declare_entry(
       "Nonlinear tolerance",
       number_to_string(defaults.nonlinear_tolerance),
@@ -420,6 +440,8 @@ namespace ferroslosh
     integration_parameter = prm.get_double("Integration parameter");
     spectral_radius       = prm.get_double("Spectral radius at infinity");
     nonlinear_iterations  = prm.get_integer("Nonlinear iterations");
+    acceleration_predictor =
+      get_option<AccelerationPredictor>(prm, flow, "Acceleration predictor");
     nonlinear_tolerance   = prm.get_double("Nonlinear tolerance");
     {
       const long maximum = prm.get_integer("Maximum nonlinear iterations");

@@ -1,14 +1,13 @@
 #include <ferroslosh/core/dof_selection.h>
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
+#include "sloshing_factorization.h"
+
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/timer.h>
 
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
-#include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/sparsity_tools.h>
-#include <deal.II/lac/trilinos_precondition.h>
-#include <deal.II/lac/trilinos_solver.h>
 
 #include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
@@ -20,10 +19,6 @@
 
 #include <deal.II/numerics/vector_tools.h>
 
-#include <Amesos.h>
-#include <Amesos_BaseSolver.h>
-#include <Epetra_LinearProblem.h>
-#include <Ifpack_Preconditioner.h>
 #include <cmath>
 #include <limits>
 
@@ -297,12 +292,21 @@ namespace ferroslosh
     TrilinosWrappers::MPI::Vector previous_rate;
     if (alpha_m != 1)
       previous_rate = rate;
-    // Predictor (87)-(90).
+    // Predictor (87)-(90): a_{n+1} = 0, or (Flow/Acceleration predictor =
+    // last) a_{n+1} = a_n, each with the solution of the Newmark relation
+    // u_{n+1} = u_n + dt ((1 - beta) a_n + beta a_{n+1}) (the pressure
+    // and its rate alike). The correctors below keep that relation.
+    const bool last_rate =
+      has_rate && parameters.acceleration_predictor ==
+                    SloshingParameters::AccelerationPredictor::last;
     for (const auto index : locally_owned_dofs)
-      {
-        solution[index] += time_step * (1 - beta) * rate[index];
-        rate[index] = 0;
-      }
+      if (last_rate)
+        solution[index] += time_step * rate[index];
+      else
+        {
+          solution[index] += time_step * (1 - beta) * rate[index];
+          rate[index] = 0;
+        }
     solution.compress(VectorOperation::insert);
     rate.compress(VectorOperation::insert);
 
@@ -311,8 +315,13 @@ namespace ferroslosh
     double                        relative_correction = 0, first_residual = 0;
     // Nonlinear tolerance > 0: more corrections while the last one is
     // large, up to the maximum.
+    // The first step from rest takes at least two: it starts from a zero
+    // acceleration with backward Euler.
+    const unsigned int iterations =
+      has_rate ? parameters.nonlinear_iterations :
+                 std::max(parameters.nonlinear_iterations, 2u);
     const auto more = [&](const unsigned int iteration) {
-      if (iteration < parameters.nonlinear_iterations)
+      if (iteration < iterations)
         return true;
       return parameters.nonlinear_tolerance > 0 &&
              iteration < parameters.maximum_nonlinear_iterations &&
@@ -383,255 +392,7 @@ namespace ferroslosh
 
 
   template <int dim>
-  struct SloshingProblem<dim>::Factorization
-  {
-    /** @p package: <Flow/Direct solver>. UMFPACK on a
-     * serial copy was tried too: with Debian's reference BLAS it factorises
-     * 7x slower than KLU at 24 000 DoFs. deal.II's SolverDirect is not
-     * used: it analyses the pattern anew at every factorisation, and with
-     * Amesos_Mumps (Debian's Trilinos 13.2) it crashes in its first
-     * initialize(). */
-    explicit Factorization(const SloshingParameters::DirectSolver package)
-      : package(package == SloshingParameters::DirectSolver::mumps ?
-                  "Amesos_Mumps" :
-                  "Amesos_Klu")
-    {
-    }
-
-    /** Krylov iterations of the last solve with it. */
-    unsigned int last_iterations = 0;
-    bool         valid           = false;
-    /** A copy of the factorised Jacobian (the system matrix is
-     * reassembled in place): the operator of the Amesos solver. */
-    TrilinosWrappers::SparseMatrix        matrix;
-    std::string                           package;
-    std::unique_ptr<Epetra_LinearProblem> problem;
-    std::unique_ptr<Amesos_BaseSolver>    direct;
-    /** The ILU(k) of the gmres solver. Its fill pattern depends only on
-     * the sparsity pattern, which never changes: it is built once and
-     * only the numerical factorisation is redone for each correction. */
-    TrilinosWrappers::PreconditionILU ilu;
-    bool                              ilu_pattern_valid = false;
-    /** Corrections solved with the current ILU factors, and the GMRES
-     * iterations of the first of them (Flow/Preconditioner refresh). */
-    unsigned int ilu_uses = 0, ilu_first_iterations = 0;
-    bool         ilu_stale = false;
-
-    /** Count a solve with the current factors; it marks them stale once
-     * it needed more than twice the iterations of the first one. */
-    void
-    record_ilu_use(const unsigned int iterations)
-    {
-      if (ilu_uses == 0)
-        ilu_first_iterations = iterations;
-      else if (iterations > 2 * ilu_first_iterations)
-        ilu_stale = true;
-      ++ilu_uses;
-    }
-
-    /** The ILU(k) of the current values of @p jacobian (the same matrix
-     * object at every call). */
-    void
-    refactorize_ilu(const TrilinosWrappers::SparseMatrix &jacobian,
-                    const unsigned int                    fill_level)
-    {
-      ilu_uses  = 0;
-      ilu_stale = false;
-      if (!ilu_pattern_valid)
-        {
-          ilu.initialize(jacobian,
-                         TrilinosWrappers::PreconditionILU::AdditionalData(
-                           fill_level));
-          ilu_pattern_valid = true;
-          return;
-        }
-      auto &ifpack =
-        dynamic_cast<Ifpack_Preconditioner &>(ilu.trilinos_operator());
-      AssertThrow(ifpack.Compute() == 0,
-                  ExcMessage("The ILU factorisation of the flow Jacobian "
-                             "failed."));
-    }
-
-    /** Factorise the values of @p jacobian; the first call also analyses
-     * its sparsity pattern, which the later ones share. */
-    void
-    factorize(const TrilinosWrappers::SparseMatrix &jacobian)
-    {
-      matrix.copy_from(jacobian);
-      if (!direct)
-        {
-          problem = std::make_unique<Epetra_LinearProblem>();
-          problem->SetOperator(
-            const_cast<Epetra_CrsMatrix *>(&matrix.trilinos_matrix()));
-          Amesos factory;
-          direct.reset(factory.Create(package.c_str(), *problem));
-          AssertThrow(direct != nullptr,
-                      ExcMessage("This Trilinos has no " + package + "."));
-          AssertThrow(direct->SymbolicFactorization() == 0,
-                      ExcMessage(package + ": the symbolic factorisation "
-                                           "of the flow Jacobian failed."));
-        }
-      // copy_from() of the same pattern copies the values in place.
-      AssertThrow(problem->GetMatrix() == &matrix.trilinos_matrix(),
-                  ExcInternalError());
-      valid     = false;
-      int error = direct->NumericFactorization();
-      // The analysis of the first Jacobian may not suit a later one (MUMPS
-      // sizes its workspace from it): analysed anew once.
-      if (error != 0 && direct->SymbolicFactorization() == 0)
-        error = direct->NumericFactorization();
-      AssertThrow(error == 0,
-                  ExcMessage(package +
-                             ": the factorisation of the flow "
-                             "Jacobian failed (error " +
-                             std::to_string(error) + ")."));
-      valid = true;
-    }
-
-    /** dst = A^-1 src with the factors (also the preconditioner of the
-     * lagged solver). */
-    void
-    vmult(TrilinosWrappers::MPI::Vector       &dst,
-          const TrilinosWrappers::MPI::Vector &src) const
-    {
-      problem->SetLHS(&dst.trilinos_vector());
-      problem->SetRHS(const_cast<Epetra_MultiVector *>(&src.trilinos_vector()));
-      AssertThrow(direct->Solve() == 0,
-                  ExcMessage(package + ": the direct solve failed."));
-    }
-  };
-
-
-
-  template <int dim>
   SloshingProblem<dim>::~SloshingProblem() = default;
-
-
-
-  template <int dim>
-  const typename SloshingProblem<dim>::SolverStatistics &
-  SloshingProblem<dim>::solver_statistics() const
-  {
-    return statistics;
-  }
-
-
-
-  template <int dim>
-  void
-  SloshingProblem<dim>::continue_solver_counters(
-    const SolverStatistics &counters)
-  {
-    statistics.solves                = counters.solves;
-    statistics.factorizations        = counters.factorizations;
-    statistics.iterations            = counters.iterations;
-    statistics.fallbacks             = counters.fallbacks;
-    statistics.preconditioner_builds = counters.preconditioner_builds;
-  }
-
-
-
-  template <int dim>
-  void
-  SloshingProblem<dim>::solve_linear_system(
-    TrilinosWrappers::MPI::Vector &increment,
-    const double                   tolerance,
-    const bool                     first_correction)
-  {
-    ++statistics.solves;
-
-    if (!factorization)
-      factorization = std::make_unique<Factorization>(parameters.direct_solver);
-    if (parameters.linear_solver == SloshingParameters::LinearSolver::direct)
-      {
-        factorization->factorize(system_matrix);
-        ++statistics.factorizations;
-        factorization->vmult(increment, system_rhs);
-        return;
-      }
-    if (parameters.linear_solver == SloshingParameters::LinearSolver::gmres)
-      {
-        // GMRES with ILU(k) on the Cuthill-McKee ordering: about 30
-        // iterations at 80^2 cells for ILU(2) and a tolerance of 1e-10,
-        // the ILU refactorised for each correction or kept over
-        // the step (Flow/Preconditioner refresh, doc/sloshing.md), on a
-        // fill pattern computed once. Where it stalls (breaking waves at a
-        // large density ratio) the correction is solved directly.
-        // Refactorised at each step's first correction in either mode, so
-        // that a run resumed from a checkpoint (taken between steps) solves
-        // with the same factors as the uninterrupted run.
-        if (!factorization->ilu_pattern_valid || first_correction ||
-            factorization->ilu_stale ||
-            parameters.preconditioner_refresh ==
-              SloshingParameters::PreconditionerRefresh::every_correction)
-          {
-            Timer build;
-            factorization->refactorize_ilu(system_matrix,
-                                           parameters.ilu_fill_level);
-            ++statistics.preconditioner_builds;
-            statistics.preconditioner_time += build.wall_time();
-          }
-        const auto                   &ilu = factorization->ilu;
-        SolverControl                 control(400, tolerance, false, false);
-        TrilinosWrappers::SolverGMRES gmres(
-          control,
-          TrilinosWrappers::SolverGMRES::AdditionalData(false, 200));
-        increment = 0;
-        try
-          {
-            gmres.solve(system_matrix, increment, system_rhs, ilu);
-            statistics.iterations += control.last_step();
-            factorization->record_ilu_use(control.last_step());
-            return;
-          }
-        catch (const std::exception &)
-          {
-            // No convergence, or AztecOO's "GMRES Hessenberg
-            // ill-conditioned" when the residual is already near
-            // round-off (its step count is then meaningless).
-            ++statistics.fallbacks;
-            factorization->ilu_stale = true;
-          }
-        factorization->factorize(system_matrix);
-        ++statistics.factorizations;
-        factorization->vmult(increment, system_rhs);
-        return;
-      }
-    // lagged direct: GMRES preconditioned by the factorisation of an
-    // earlier Jacobian. The Jacobian drifts slowly from step to step
-    // (density, convection, tau), so a few iterations suffice; it is
-    // refactorised when they exceed `refactor_after` or GMRES fails.
-    constexpr unsigned int refactor_after = 8, limit = 60;
-    for (unsigned int attempt = 0; attempt < 2; ++attempt)
-      {
-        if (!factorization->valid ||
-            factorization->last_iterations > refactor_after || attempt > 0)
-          {
-            factorization->factorize(system_matrix);
-            ++statistics.factorizations;
-          }
-        SolverControl control(limit, tolerance, false, false);
-        SolverGMRES<TrilinosWrappers::MPI::Vector> gmres(
-          control,
-          SolverGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(limit +
-                                                                     2));
-        increment = 0;
-        try
-          {
-            gmres.solve(system_matrix, increment, system_rhs, *factorization);
-            factorization->last_iterations = control.last_step();
-            statistics.iterations += control.last_step();
-            return;
-          }
-        catch (const SolverControl::NoConvergence &)
-          {
-            statistics.iterations += control.last_step();
-            AssertThrow(attempt == 0,
-                        ExcMessage("GMRES preconditioned by a fresh "
-                                   "factorisation did not converge."));
-          }
-      }
-  }
 
 
 

@@ -146,6 +146,11 @@ namespace ferroslosh
       /** The Kelvin force per tank cell, or its interface form phi_K. */
       std::vector<Tensor<1, dim>> force;
       std::vector<double>         kelvin_potential;
+      /** <Magnetics/Field update interval>: the accepted steps since the
+       * field was last re-solved, and whether the step being attempted
+       * re-solves it. */
+      unsigned int steps_since_field = 0;
+      bool         field_solved      = false;
       /** The nodal H of the interface the last step left (the
        * energy-stable form's H before the next advection); empty at the
        * start and after a resume, when it is computed from f. */
@@ -255,10 +260,13 @@ namespace ferroslosh
     setup_coupled_field(const std::vector<double> &volume_fraction,
                         const double               rms_start,
                         const double               rms_end);
-    /** The field of the fluid's new position (two-way and none). */
+    /** The field of the fluid's new position (two-way and none): the
+     * matrix of its susceptibility, and with `solve` the field re-solved
+     * (else the last field stays, <Magnetics/Field update interval>). */
     void
     transfer_volume_fraction_to_field(
-      const std::vector<double> &volume_fraction);
+      const std::vector<double> &volume_fraction,
+      const bool                 solve);
     /** The Kelvin force per tank cell that the flow applies (Eq. 2.37), or
      * with <Flow/Kelvin force form> = interface the potential phi_K per
      * tank cell of its interface form (the other one left empty). */

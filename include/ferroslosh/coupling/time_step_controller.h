@@ -92,6 +92,10 @@ namespace ferroslosh
     std::uint64_t
     n_steps_cut_by_extrapolation() const;
 
+    /** The step from `time` of length `dt` ends on a landing time. */
+    bool
+    lands(const double time, const double dt) const;
+
     /** The end time (the last landing time). */
     double
     end_time() const;

@@ -38,6 +38,11 @@ namespace ferroslosh
      * solutions (MagneticProblem::flux_correction()) recomputed
      * every n steps, so a looser <Correction tolerance> suffices. */
     unsigned int adjoint_refresh_interval = 0;
+    /** The coupled harvester's field is re-solved and its coil flux
+     * sampled every n steps (and on the EMF window's ends); the steps
+     * between take the Kelvin force of the last field with the new volume
+     * fractions. */
+    unsigned int field_update_interval = 1;
     /** The coupled harvester's re-solves start from the field extrapolated
      * from the last two steps (MagneticProblem::solve(true)). */
     bool extrapolated_start = false;

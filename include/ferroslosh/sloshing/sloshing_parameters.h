@@ -34,6 +34,15 @@ namespace ferroslosh
     double spectral_radius = 0.5;
     /** Newton iterations per step (Eqs. 99-100), >= 2. */
     unsigned int nonlinear_iterations = 2;
+    /** The acceleration a_{n+1} the Newton iterations of a step start
+     * from: zero (the predictor of appendix B, Eqs. 87-90) or the last
+     * step's a_n (v and p predicted with it, Newmark-consistent). */
+    enum class AccelerationPredictor
+    {
+      zero,
+      last
+    };
+    AccelerationPredictor acceleration_predictor = AccelerationPredictor::zero;
     /** > 0: after `nonlinear_iterations`, further Newton corrections while
      * the last one's norm relative to the acceleration exceeds this, up to
      * `maximum_nonlinear_iterations` in all; 0: exactly
@@ -216,6 +225,8 @@ namespace ferroslosh
   /** The spellings of the options of the `Flow` section. */
   const std::vector<std::string> &
     option_names(SloshingParameters::TimeIntegration);
+  const std::vector<std::string> &
+    option_names(SloshingParameters::AccelerationPredictor);
   const std::vector<std::string> &
     option_names(SloshingParameters::LinearSolver);
   const std::vector<std::string> &

@@ -116,6 +116,18 @@ VARIANTS = {
         ("Magnetics", "Field update interval", "2")],
     "shipped_one_correction_interval_4": ONE_CORRECTION + [
         ("Magnetics", "Field update interval", "4")],
+    "shipped_one_correction_interval_4_linear_1e-3": ONE_CORRECTION + [
+        ("Magnetics", "Field update interval", "4"),
+        ("Flow", "Linear tolerance", "1e-3")],
+    "shipped_one_correction_interval_4_linear_1e-2": ONE_CORRECTION + [
+        ("Magnetics", "Field update interval", "4"),
+        ("Flow", "Linear tolerance", "1e-2")],
+    "shipped_one_correction_interval_4_ilu_1": ONE_CORRECTION + [
+        ("Magnetics", "Field update interval", "4"),
+        ("Flow", "ILU fill level", "1")],
+    "shipped_one_correction_interval_4_ilu_0": ONE_CORRECTION + [
+        ("Magnetics", "Field update interval", "4"),
+        ("Flow", "ILU fill level", "0")],
     "shipped_20": [("Mesh", "Tank cells", "20, 20")],
     "shipped_40": [("Mesh", "Tank cells", "40, 40")],
 }

@@ -8,10 +8,12 @@ and the elevation error against the same linear solution (README.md).
   benchmarks/peer_openfoam/run.py HARVESTER [--end-time T] [--cells NX NY]
                                   [--only interfoam|ours] [--work DIR]
                                   [--results NAME]
+                                  [--set Section/Entry=value ...]
 
 The case (tank, fluids, excitation, probe, Courant number, maximum time
 step) is read from prm/faltinsen.prm; --cells and --end-time override the
-mesh and the end time. Writes benchmarks/results/NAME.txt (the table),
+mesh and the end time; --set adds entries to ferroslosh's run only (its
+solver settings, e.g. Flow/Nonlinear iterations=1). Writes benchmarks/results/NAME.txt (the table),
 NAME_elevation.csv (both elevations and the linear one on a common time
 grid) and NAME.png (if matplotlib is there); NAME defaults to
 peer_openfoam. Needs the Debian packages openfoam and python3-numpy.
@@ -475,7 +477,20 @@ def run_interfoam(case, folder):
 # ours
 
 
-def run_ours(case, harvester, folder):
+def settings_block(settings):
+    """prm subsections for a list of 'Section/Entry=value' strings."""
+    lines = []
+    for setting in settings:
+        path, value = setting.split("=", 1)
+        section, entry = path.rsplit("/", 1)
+        sections = section.split("/")
+        lines += [f"subsection {s}" for s in sections]
+        lines.append(f"  set {entry.strip()} = {value.strip()}")
+        lines += ["end"] * len(sections)
+    return "\n".join(lines) + ("\n" if lines else "")
+
+
+def run_ours(case, harvester, folder, settings=()):
     if os.path.exists(folder):
         shutil.rmtree(folder)
     os.makedirs(folder)
@@ -494,7 +509,7 @@ subsection Output
   set Write graphics   = false
   set Output directory = {out}
 end
-""")
+""" + settings_block(settings))
     env = dict(os.environ, DEAL_II_NUM_THREADS="1", OMP_NUM_THREADS="1")
     wall, cpu, memory = run_logged([os.path.abspath(harvester),
                                     "faltinsen.prm"], folder, "log.txt", env)
@@ -520,7 +535,7 @@ end
 # Report
 
 
-def report(case, runs, name):
+def report(case, runs, name, settings=()):
     grid = np.arange(0, case.end_time + 1e-9, SAMPLE_INTERVAL)
     linear = linear_elevation(case, grid)
     load = os.getloadavg()[0]
@@ -543,6 +558,8 @@ def report(case, runs, name):
         f"error_grid: the same over a common {SAMPLE_INTERVAL} s grid "
         "(linear interpolation between steps); both against the same linear "
         "solution (2000 odd modes, averaged over the probe column)",
+        "# ferroslosh's settings added to prm/faltinsen.prm: "
+        + ("; ".join(settings) if settings else "none"),
         f"{'code':<11} {'mesh':>9} {'Courant':>7} {'Co_max':>6} {'steps':>6} "
         f"{'wall_s':>8} {'cpu_s':>8} {'wall_s_per_sim_s':>16} {'mem_MiB':>7} "
         f"{'error_steps':>11} {'error_grid':>10}",
@@ -632,6 +649,9 @@ def main():
                         "new one under /tmp, kept)")
     parser.add_argument("--results", default="peer_openfoam",
                         help="base name of the files in benchmarks/results")
+    parser.add_argument("--set", nargs="+", default=[],
+                        metavar="SECTION/ENTRY=VALUE",
+                        help="entries added to ferroslosh's scene")
     args = parser.parse_args()
     case = Case(read_prm(SCENE_PRM), args.cells, args.end_time)
     work = args.work or tempfile.mkdtemp(prefix="peer_openfoam_")
@@ -642,9 +662,10 @@ def main():
         runs.append(run_interfoam(case, os.path.join(work, "interfoam")))
         print(f"interFoam: {runs[-1]['wall']:.1f} s", flush=True)
     if args.only != "interfoam":
-        runs.append(run_ours(case, args.harvester, os.path.join(work, "ours")))
+        runs.append(run_ours(case, args.harvester, os.path.join(work, "ours"),
+                             args.set))
         print(f"ferroslosh: {runs[-1]['wall']:.1f} s", flush=True)
-    report(case, runs, args.results)
+    report(case, runs, args.results, args.set)
 
 
 if __name__ == "__main__":

@@ -264,8 +264,7 @@ namespace ferroslosh
     if (parameters.magnetics.field_update_interval > 1)
       pcout << "Field re-solves: " << field_counters.resolves << " of "
             << state.step << " steps (<Magnetics/Field update interval> = "
-            << parameters.magnetics.field_update_interval << ")"
-            << std::endl;
+            << parameters.magnetics.field_update_interval << ")" << std::endl;
     const unsigned int    samples = parameters.flow.emf_samples_per_cycle;
     std::array<double, 2> resampled{};
     if (samples > 0)

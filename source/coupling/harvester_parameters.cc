@@ -144,6 +144,23 @@ namespace ferroslosh
                        "<Flow/Body force form> = interface (its density of "
                        "the bilinear H(f) in the inertia), not " +
                        option_name(flow.body_force_form) + ".");
+    // With one Newton iteration the last correction of a step is the change
+    // of its acceleration, not a convergence measure: the rejection may
+    // judge it only where Nonlinear tolerance has added corrections above
+    // that size.
+    if (flow.nonlinear_iterations == 1 && time.step_rejection > 0 &&
+        !(flow.nonlinear_tolerance > 0 &&
+          flow.nonlinear_tolerance <= time.step_rejection))
+      throw InputError(
+        "The entry <Flow/Nonlinear iterations> = 1 with <Time/Step "
+        "rejection> = " +
+        number_to_string(time.step_rejection) +
+        " needs <Flow/Nonlinear tolerance> in (0, " +
+        number_to_string(time.step_rejection) + "] (it is " +
+        number_to_string(flow.nonlinear_tolerance) +
+        "): a single correction is the change of the step's acceleration, "
+        "and the rejection would judge that instead of the Newton "
+        "convergence.");
     if (flow.reference_solution ==
           SloshingParameters::ReferenceSolution::linear_sloshing &&
         (flow.probe_positions().empty() ||

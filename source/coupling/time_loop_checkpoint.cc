@@ -130,7 +130,7 @@ namespace ferroslosh
       shared.put(std::uint64_t(state.steps_since_field));
     if (model.one_way)
       return;
-    const auto  field = magnetics->get_state();
+    const auto field = magnetics->get_state();
     shared.put(field.preconditioner_volume_fraction)
       .put(field.convergence_rate_after_build)
       .put(std::uint64_t(field.preconditioner_is_stale));

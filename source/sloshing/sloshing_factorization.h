@@ -17,7 +17,6 @@
 #include <Amesos_BaseSolver.h>
 #include <Epetra_LinearProblem.h>
 #include <Ifpack_Preconditioner.h>
-
 #include <memory>
 #include <string>
 

@@ -145,18 +145,17 @@ namespace ferroslosh
 
 
 
-
-
-
   // The members defined here; the class is instantiated in
   // sloshing_problem.cc.
-#define FERROSLOSH_INSTANTIATE(dim)                                       \
-  template const SloshingProblem<dim>::SolverStatistics &                 \
-  SloshingProblem<dim>::solver_statistics() const;                        \
-  template void SloshingProblem<dim>::continue_solver_counters(           \
-    const SolverStatistics &);                                            \
-  template void SloshingProblem<dim>::solve_linear_system(                \
-    TrilinosWrappers::MPI::Vector &, const double, const bool);
+#define FERROSLOSH_INSTANTIATE(dim)                              \
+  template const SloshingProblem<dim>::SolverStatistics               &        \
+  SloshingProblem<dim>::solver_statistics() const; \
+  template void SloshingProblem<dim>::continue_solver_counters(  \
+    const SolverStatistics &);                                   \
+  template void SloshingProblem<dim>::solve_linear_system(       \
+    TrilinosWrappers::MPI::Vector &,                             \
+    const double,                                                \
+    const bool);
   FERROSLOSH_INSTANTIATE(2)
   FERROSLOSH_INSTANTIATE(3)
 #undef FERROSLOSH_INSTANTIATE

@@ -1,8 +1,6 @@
 #include <ferroslosh/core/dof_selection.h>
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
-#include "sloshing_factorization.h"
-
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/timer.h>
 
@@ -21,6 +19,8 @@
 
 #include <cmath>
 #include <limits>
+
+#include "sloshing_factorization.h"
 
 namespace ferroslosh
 {

@@ -432,7 +432,8 @@ namespace ferroslosh
       {
         state.field_solved = state.steps_since_field + 1 >=
                                parameters.magnetics.field_update_interval ||
-                             step_control->lands(state.time, dt);
+                             step_control->lands(state.time, dt) ||
+                             state.field_solved_before_retry;
         const auto &f = interface->get_volume_fractions();
         transfer_volume_fraction_to_field(f, state.field_solved);
         if (state.field_solved)
@@ -583,7 +584,11 @@ namespace ferroslosh
             interface->set_n_advances(advances_before);
           }
         if (model.magnetic)
-          coil_emf->truncate(samples_before);
+          {
+            coil_emf->truncate(samples_before);
+            state.field_solved_before_retry =
+              state.field_solved_before_retry || state.field_solved;
+          }
         dt *= 0.5;
         ++retries;
         step_control->count_rejection();
@@ -606,6 +611,7 @@ namespace ferroslosh
     state.previous_step     = dt;
     state.steps_since_field =
       state.field_solved ? 0 : state.steps_since_field + 1;
+    state.field_solved_before_retry = false;
     if (recorder->record_step(state.step,
                               state.time,
                               dt,

@@ -49,7 +49,9 @@ namespace ferroslosh
                       "Harvester scenes: 0 takes the coil flux from the "
                       "plain flux integrals of each re-solve; n > 0 corrects "
                       "them with the adjoint solutions of the two flux "
-                      "functionals, recomputed every n steps (from the last "
+                      "functionals, recomputed every n flux samples (the "
+                      "steps, or the re-solves with <Field update interval> "
+                      "> 1; from the last "
                       "ones, to <Correction tolerance>), which keeps the "
                       "per-step flux change accurate at a looser "
                       "<Correction tolerance> (doc/harvester.md).");
@@ -57,9 +59,10 @@ namespace ferroslosh
       "Field update interval",
       std::to_string(defaults.field_update_interval),
       Patterns::Integer(1, 1000),
-      "Harvester scenes: the field is re-solved and the coil flux sampled "
-      "on every n-th time step, in [1, 1000], and on the steps that end on "
-      "the EMF window's start or end or on the end time; 1: every step. The "
+      "Harvester scenes: the field is re-solved (two-way coupling) and the "
+      "coil flux sampled on every n-th time step, in [1, 1000], on the "
+      "steps that end on the EMF window's start or end or on the end time, "
+      "and on the retries of a rejected step that did; 1: every step. The "
       "steps between update the matrix to the fluid's new susceptibility "
       "and hand the flow the Kelvin force of the last field with each "
       "cell's new volume fraction; the EMF is the difference quotient of "
@@ -70,7 +73,8 @@ namespace ferroslosh
       Patterns::Bool(),
       "Harvester scenes with a linear magnetization law and two-way "
       "coupling: true starts each re-solve from the field extrapolated "
-      "linearly from the last two steps, 2 psi_n - psi_(n-1), and stops it at "
+      "linearly from the last two re-solves, 2 psi_n - psi_(n-1), and stops "
+      "it at "
       "the residual the start from psi_n would stop at (<Correction "
       "tolerance> times the residual psi_n leaves in the new matrix): as "
       "accurate, in fewer CG iterations. false: start from psi_n.");

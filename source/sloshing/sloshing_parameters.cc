@@ -213,7 +213,8 @@ namespace ferroslosh
                         std::to_string(defaults.maximum_nonlinear_iterations),
                         Patterns::Integer(2, 100),
                         "Most Newton corrections of a step with <Nonlinear "
-                        "tolerance> > 0, in [<Nonlinear iterations>, 100].");
+                        "tolerance> > 0, in [max(2, <Nonlinear iterations>), "
+                        "100].");
       prm.declare_entry(
         "Linear solver",
         option_name(defaults.linear_solver),

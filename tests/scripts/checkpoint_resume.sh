@@ -22,12 +22,14 @@
 # between two refreshes: the resumed run must correct with the checkpointed
 # adjoints and refresh them from there, as the uninterrupted run does, and
 # count the adjoints' CG iterations of the whole run.
-# Variant 1f: 1 rank with <Magnetics/Field update interval> = 3, stopped
-# after step 40, one step after the field's re-solve of step 39: the resumed
-# run must keep the checkpointed field over step 41 (its Kelvin force with
-# the new volume fractions), re-solve and sample the flux on step 42 and
-# then on the steps the uninterrupted run does (a third of them, and the
-# window's start).
+# Variant 1f: 1 rank with <Magnetics/Field update interval> = 7, stopped
+# after step 40, five steps after the field's re-solve of step 35: the
+# resumed run must keep the checkpointed field over step 41 (its Kelvin
+# force with the new volume fractions), re-solve and sample the flux on
+# step 42 and then on the steps the uninterrupted run does (a seventh of
+# them, the window's start at step 132 and the end time among them).
+# Variant 1g: 1r and 1f together, stopped after step 200: the retries of a
+# rejected step that re-solved the field re-solve it too.
 # Variant 1e: another end time. The run to the end of cycle 1 (<RMS cycles>
 # = 0, 1) stopped after step 80 (t = 0.32 s) and resumed as the scene
 # (cycles 1 to 2: its window starts after the checkpoint) must continue to
@@ -79,9 +81,9 @@ adjoints="subsection Magnetics
   set Correction tolerance     = 1e-2
 end"
 interval="subsection Magnetics
-  set Field update interval = 3
+  set Field update interval = 7
 end"
-for variant in 1 2 1r 1n 1a 1f; do
+for variant in 1 2 1r 1n 1a 1f 1g; do
   ranks=${variant%%[a-z]*}
   extra=""
   stop=80
@@ -90,6 +92,8 @@ for variant in 1 2 1r 1n 1a 1f; do
     *n) extra=$langevin ;;
     *a) extra=$adjoints ;;
     *f) extra=$interval; stop=40 ;;
+    *g) extra="$rejection
+$interval"; stop=200 ;;
   esac
   run=()
   [ "$ranks" -gt 1 ] && run=($mpiexec --allow-run-as-root --oversubscribe -np $ranks)
@@ -137,13 +141,17 @@ full, part = (json.load(open(d + '/summary.json'))['emf']['field_adjoint_cg_iter
 print(full, part)
 sys.exit(full == 0 or full != part)"
   fi
-  if [ "$variant" = 1f ]; then
-    check "1f: the field is re-solved on a third of the steps, resumed or not" \
+  if [ "$variant" = 1f ] || [ "$variant" = 1g ]; then
+    check "$variant: the field is re-solved on a seventh of the steps, resumed or not" \
       /usr/bin/python3 -c "import re, sys
-counts = [re.search(r'Field re-solves: (\d+) of (\d+) steps', open(f).read()).groups() for f in ('full_1f.log', 'resume_1f.log')]
+counts = [re.search(r'Field re-solves: (\d+) of (\d+) steps', open(f).read()).groups() for f in ('full_$variant.log', 'resume_$variant.log')]
 print(counts)
 updates, steps = map(int, counts[0])
-sys.exit(counts[0] != counts[1] or not steps // 3 <= updates <= steps // 3 + 2)"
+sys.exit(counts[0] != counts[1] or not steps // 7 <= updates <= steps // 7 + 12)"
+  fi
+  if [ "$variant" = 1g ]; then
+    check "1g: the run rejects steps" /usr/bin/python3 -c "import json, sys
+sys.exit(json.load(open('full_1g/summary.json'))['flow']['rejected_steps'] == 0)"
   fi
   if [ "$variant" = 1r ]; then
     check "1r: the run rejects steps" /usr/bin/python3 -c "import json, sys

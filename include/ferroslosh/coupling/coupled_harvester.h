@@ -147,10 +147,13 @@ namespace ferroslosh
       std::vector<Tensor<1, dim>> force;
       std::vector<double>         kelvin_potential;
       /** <Magnetics/Field update interval>: the accepted steps since the
-       * field was last re-solved, and whether the step being attempted
-       * re-solves it. */
-      unsigned int steps_since_field = 0;
-      bool         field_solved      = false;
+       * field was last re-solved, whether the step being attempted
+       * re-solves it, and whether a rejected attempt of this step did
+       * (its retries then re-solve too, so that no later step keeps the
+       * field of a discarded interface). */
+      unsigned int steps_since_field         = 0;
+      bool         field_solved              = false;
+      bool         field_solved_before_retry = false;
       /** The nodal H of the interface the last step left (the
        * energy-stable form's H before the next advection); empty at the
        * start and after a resume, when it is computed from f. */

@@ -32,7 +32,8 @@ namespace ferroslosh
     /** rho_infinity of `generalized alpha`, in [0, 1]: the amplification
      * of the unresolved modes per step (1: the trapezoidal rule). */
     double spectral_radius = 0.5;
-    /** Newton iterations per step (Eqs. 99-100), >= 2. */
+    /** Newton iterations per step (Eqs. 99-100), >= 1 (the first step
+     * from rest takes at least 2). */
     unsigned int nonlinear_iterations = 2;
     /** The acceleration a_{n+1} the Newton iterations of a step start
      * from: zero (the predictor of appendix B, Eqs. 87-90) or the last

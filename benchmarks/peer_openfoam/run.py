@@ -46,13 +46,17 @@ SAMPLE_INTERVAL = 0.005
 
 
 def read_prm(path):
-    """The `set` entries of a deal.II parameter file without includes, as
-    {"Subsection/Entry": "value"}."""
+    """The `set` entries of a deal.II parameter file, its includes (at top
+    level, relative to its folder) read in place, as {"Subsection/Entry":
+    "value"}: a later entry overrides an included one, as in deal.II."""
     entries, sections = {}, []
     with open(path) as file:
         for line in file:
             line = line.split("#", 1)[0].strip()
-            if line.startswith("subsection "):
+            if line.startswith("include ") and not sections:
+                entries.update(read_prm(os.path.join(
+                    os.path.dirname(path), line.split(None, 1)[1].strip())))
+            elif line.startswith("subsection "):
                 sections.append(line.split(None, 1)[1].strip())
             elif line == "end":
                 sections.pop()
@@ -66,7 +70,9 @@ class Case:
     """The Faltinsen case: the values of prm/faltinsen.prm (SI units), with
     the mesh and the end time possibly overridden."""
 
-    def __init__(self, prm, cells=None, end_time=None):
+    def __init__(self, prm, cells=None, end_time=None,
+                 scene="prm/faltinsen.prm"):
+        self.scene = scene
         number = lambda key: float(prm[key])
         self.length = number("Geometry/Tank length")
         self.height = number("Geometry/Tank height")
@@ -490,15 +496,15 @@ def settings_block(settings):
     return "\n".join(lines) + ("\n" if lines else "")
 
 
-def run_ours(case, harvester, folder, settings=()):
+def run_ours(case, harvester, folder, settings=(), scene=SCENE_PRM):
     if os.path.exists(folder):
         shutil.rmtree(folder)
     os.makedirs(folder)
     out = os.path.join(folder, "out")
     with open(os.path.join(folder, "faltinsen.prm"), "w") as file:
-        file.write(f"""# prm/faltinsen.prm on {case.cells[0]} x {case.cells[1]} cells to
+        file.write(f"""# {os.path.relpath(scene, ROOT)} on {case.cells[0]} x {case.cells[1]} cells to
 # t = {case.end_time} s (benchmarks/peer_openfoam/run.py).
-include {SCENE_PRM}
+include {scene}
 subsection Mesh
   set Tank cells = {case.cells[0]}, {case.cells[1]}
 end
@@ -540,7 +546,7 @@ def report(case, runs, name, settings=()):
     linear = linear_elevation(case, grid)
     load = os.getloadavg()[0]
     lines = [
-        "# Faltinsen sloshing case (prm/faltinsen.prm, Sec. 2.3.1.2): "
+        f"# Faltinsen sloshing case ({case.scene}, Sec. 2.3.1.2): "
         "ferroslosh against OpenFOAM v1912 interFoam "
         "(benchmarks/peer_openfoam/run.py)",
         f"# mesh {case.cells[0]} x {case.cells[1]}, t in [0, {case.end_time}]"
@@ -558,7 +564,7 @@ def report(case, runs, name, settings=()):
         f"error_grid: the same over a common {SAMPLE_INTERVAL} s grid "
         "(linear interpolation between steps); both against the same linear "
         "solution (2000 odd modes, averaged over the probe column)",
-        "# ferroslosh's settings added to prm/faltinsen.prm: "
+        f"# ferroslosh's settings added to {case.scene}: "
         + ("; ".join(settings) if settings else "none"),
         f"{'code':<11} {'mesh':>9} {'Courant':>7} {'Co_max':>6} {'steps':>6} "
         f"{'wall_s':>8} {'cpu_s':>8} {'wall_s_per_sim_s':>16} {'mem_MiB':>7} "
@@ -645,6 +651,9 @@ def main():
     parser.add_argument("--end-time", type=float, help="s (default: the prm's)")
     parser.add_argument("--cells", type=int, nargs=2, metavar=("NX", "NY"))
     parser.add_argument("--only", choices=("interfoam", "ours"))
+    parser.add_argument("--scene", default=SCENE_PRM,
+                        help="the Faltinsen scene (default prm/faltinsen.prm"
+                        "; e.g. prm/faltinsen_light_gas.prm)")
     parser.add_argument("--work", help="folder for both runs (default: a "
                         "new one under /tmp, kept)")
     parser.add_argument("--results", default="peer_openfoam",
@@ -653,7 +662,9 @@ def main():
                         metavar="SECTION/ENTRY=VALUE",
                         help="entries added to ferroslosh's scene")
     args = parser.parse_args()
-    case = Case(read_prm(SCENE_PRM), args.cells, args.end_time)
+    scene = os.path.abspath(args.scene)
+    case = Case(read_prm(scene), args.cells, args.end_time,
+                os.path.relpath(scene, ROOT))
     work = args.work or tempfile.mkdtemp(prefix="peer_openfoam_")
     os.makedirs(work, exist_ok=True)
     print(f"work folder {work}", flush=True)
@@ -663,7 +674,7 @@ def main():
         print(f"interFoam: {runs[-1]['wall']:.1f} s", flush=True)
     if args.only != "interfoam":
         runs.append(run_ours(case, args.harvester, os.path.join(work, "ours"),
-                             args.set))
+                             args.set, scene))
         print(f"ferroslosh: {runs[-1]['wall']:.1f} s", flush=True)
     report(case, runs, args.results, args.set)
 

@@ -39,6 +39,16 @@ namespace ferroslosh
 
   template <int dim>
   void
+  SloshingProblem<dim>::renew_preconditioner()
+  {
+    if (factorization)
+      factorization->ilu_stale = true;
+  }
+
+
+
+  template <int dim>
+  void
   SloshingProblem<dim>::solve_linear_system(
     TrilinosWrappers::MPI::Vector &increment,
     const double                   tolerance,
@@ -70,14 +80,21 @@ namespace ferroslosh
         // it, the ILU went stale after about one step: at 40^2 17.0
         // instead of 11.4 iterations per correction for 16 % fewer
         // factorisations, benchmarks/results/solver_speed_40_interval.txt.)
-        if (!factorization->ilu_pattern_valid || first_correction ||
-            factorization->ilu_stale ||
+        // With <ILU reuse steps> = n > 1 only every n-th step's first
+        // correction refactorises (renew_preconditioner() marks the factors
+        // stale at a checkpoint).
+        if (first_correction)
+          ++factorization->ilu_steps;
+        if (!factorization->ilu_pattern_valid || factorization->ilu_stale ||
+            (first_correction &&
+             factorization->ilu_steps > parameters.ilu_reuse_steps) ||
             parameters.preconditioner_refresh ==
               SloshingParameters::PreconditionerRefresh::every_correction)
           {
             Timer build;
             factorization->refactorize_ilu(system_matrix,
                                            parameters.ilu_fill_level);
+            factorization->ilu_steps = 1;
             ++statistics.preconditioner_builds;
             statistics.preconditioner_time += build.wall_time();
           }
@@ -152,6 +169,7 @@ namespace ferroslosh
   SloshingProblem<dim>::solver_statistics() const; \
   template void SloshingProblem<dim>::continue_solver_counters(  \
     const SolverStatistics &);                                   \
+  template void SloshingProblem<dim>::renew_preconditioner();    \
   template void SloshingProblem<dim>::solve_linear_system(       \
     TrilinosWrappers::MPI::Vector &,                             \
     const double,                                                \

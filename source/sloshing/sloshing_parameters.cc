@@ -249,6 +249,16 @@ namespace ferroslosh
                         "gmres: the fill level k of its ILU(k) preconditioner, "
                         "in [0, 4].");
       prm.declare_entry(
+        "ILU reuse steps",
+        std::to_string(defaults.ilu_reuse_steps),
+        Patterns::Integer(1, 100),
+        "gmres with <Preconditioner refresh> = every step: its ILU is "
+        "refactorised at the first correction of every n-th step only, the "
+        "steps between reusing the factors of an earlier Jacobian (sooner "
+        "once a solve needs more than twice the iterations of the first "
+        "with them, or fails; and at the step after a checkpoint, so that a "
+        "resumed run solves with the same factors). In [1, 100].");
+      prm.declare_entry(
         "Direct solver",
         option_name(defaults.direct_solver),
         option_pattern<SloshingParameters::DirectSolver>(),
@@ -498,7 +508,19 @@ namespace ferroslosh
     linear_tolerance = prm.get_double("Linear tolerance");
     preconditioner_refresh =
       get_option<PreconditionerRefresh>(prm, flow, "Preconditioner refresh");
-    ilu_fill_level = prm.get_integer("ILU fill level");
+    ilu_fill_level  = prm.get_integer("ILU fill level");
+    ilu_reuse_steps = prm.get_integer("ILU reuse steps");
+    if (ilu_reuse_steps > 1 &&
+        (linear_solver != LinearSolver::gmres ||
+         preconditioner_refresh != PreconditionerRefresh::every_step))
+      throw InputError(
+        "The entry <Flow/ILU reuse steps> = " +
+        std::to_string(ilu_reuse_steps) +
+        " needs <Flow/Linear solver> = gmres and <Flow/Preconditioner "
+        "refresh> = every step (they are <" +
+        option_name(linear_solver) + "> and <" +
+        option_name(preconditioner_refresh) +
+        ">): only gmres keeps an ILU over steps. Use 1, or those two.");
     boundary_conditions =
       get_option<BoundaryConditions>(prm, flow, "Boundary conditions");
     body_acceleration = prm.get("Body acceleration");

@@ -91,6 +91,10 @@ namespace ferroslosh
      * builds); the wall times restart with the process. */
     void
     continue_solver_counters(const SolverStatistics &counters);
+    /** Refactorise gmres's ILU at the next correction, as a run resumed
+     * here would (<Flow/ILU reuse steps>; called at a checkpoint). */
+    void
+    renew_preconditioner();
 
     /**
      * Advance from t to t + dt with the cell-wise volume fraction

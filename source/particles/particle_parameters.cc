@@ -68,168 +68,194 @@ namespace ferroslosh
 
 
 
+  namespace
+  {
+    /** Particles: the system (sizes, fractions, couplings, field, shear,
+     * friction, temperature). */
+    void
+    declare_system_entries(ParameterHandler &prm, const ParticleParameters &d)
+    {
+      prm.declare_entry("Number of particles",
+                        std::to_string(d.n_particles),
+                        Patterns::Integer(8, 64000),
+                        "N = N_s + N_l, a cube n^3 with 2 <= n <= 40 (the run "
+                        "starts from a simple cubic lattice); the split into "
+                        "species follows from the volume fractions.");
+      prm.declare_entry("Volume fraction",
+                        number_to_string(d.volume_fraction),
+                        Patterns::Double(1e-6, 0.4),
+                        "Total volume fraction phi = phi_s + phi_l of Eq. "
+                        "(4.12), in [1e-6, 0.4]; sets the cubic box.");
+      prm.declare_entry("Large particle volume fraction",
+                        number_to_string(d.large_volume_fraction),
+                        Patterns::Double(0, 0.4),
+                        "phi_l of Eq. (4.12), in [0, phi]; 0 is a monodisperse "
+                        "system of small particles, phi one of large ones.");
+      prm.declare_entry("Size ratio",
+                        number_to_string(d.size_ratio),
+                        Patterns::Double(1, 5),
+                        "sigma_l / sigma_s, in [1, 5]; m_l = m_s sigma^3, "
+                        "M_l = M_s sigma^3, I_l = I_s sigma^5 (Sec. 4.1).");
+      prm.declare_entry("Dipolar coupling",
+                        number_to_string(d.dipolar_coupling),
+                        Patterns::Double(1e-6, 20),
+                        "lambda_s = m_s*^2 / T* of Eq. (4.13), in [1e-6, 20]; "
+                        "lambda_l = lambda_s sigma^3.");
+      prm.declare_entry("Langevin parameter",
+                        number_to_string(d.langevin_parameter),
+                        Patterns::Double(0, 1000),
+                        "alpha = m_s* H* / T* of Eq. (4.13), in [0, 1000].");
+      prm.declare_entry("Field angle",
+                        number_to_string(d.field_angle),
+                        Patterns::Double(0, 360),
+                        "theta of H = H (cos theta, sin theta, 0), in degrees, "
+                        "[0, 360]; 90 is the flow-gradient direction y.");
+      prm.declare_entry("Shear rate",
+                        number_to_string(d.shear_rate),
+                        Patterns::Double(0, 10),
+                        "gamma* of the shear flow V = (gamma y, 0, 0), in [0, "
+                        "10]; > 0 needs <Dipolar solver> = ewald/disp or none "
+                        "(the box deforms into a triclinic one).");
+      prm.declare_entry("Translational friction",
+                        number_to_string(d.translational_friction),
+                        Patterns::Double(1e-6),
+                        "Gamma_Ts* of the small particles, Eq. (4.9), >= 1e-6 "
+                        "(Eq. 4.16: 241 for water at 300 K, 10 in Sec. 4.2).");
+      prm.declare_entry("Rotational friction",
+                        number_to_string(d.rotational_friction),
+                        Patterns::Double(1e-6),
+                        "Gamma_Rs* of the small particles, >= 1e-6 (Eq. 4.16: "
+                        "Gamma_Ts*/3).");
+      prm.declare_entry("Large translational friction",
+                        number_to_string(d.large_translational_friction),
+                        Patterns::Double(1e-6),
+                        "Gamma_Tl*, >= 1e-6 (Eq. 4.16: sigma Gamma_Ts*).");
+      prm.declare_entry("Large rotational friction",
+                        number_to_string(d.large_rotational_friction),
+                        Patterns::Double(1e-6),
+                        "Gamma_Rl*, >= 1e-6 (Eq. 4.16: sigma^3 Gamma_Rs*).");
+      prm.declare_entry("Temperature",
+                        number_to_string(d.temperature),
+                        Patterns::Double(1e-6, 100),
+                        "T* = k_B T / epsilon, in [1e-6, 100].");
+    }
+
+
+
+    /** Particles: the run (steps, sampling, output, dipolar solver,
+     * ladders and replicas). */
+    void
+    declare_run_entries(ParameterHandler &prm, const ParticleParameters &d)
+    {
+      prm.declare_entry("Time step",
+                        number_to_string(d.time_step),
+                        Patterns::Double(0),
+                        "dt*, > 0 and below min(M_i*/Gamma_Ti*, "
+                        "I_i*/Gamma_Ri*) over the species present (the "
+                        "friction relaxation times).");
+      prm.declare_entry("Equilibration steps",
+                        std::to_string(d.equilibration_steps),
+                        Patterns::Integer(0, maximum_steps),
+                        "Steps run before sampling, in [0, 2e9] with the "
+                        "sampling steps.");
+      prm.declare_entry("Sampling steps",
+                        std::to_string(d.sampling_steps),
+                        Patterns::Integer(0, maximum_steps),
+                        "Steps sampled, >= <Sample interval> x <Number of "
+                        "blocks>, and with the equilibration steps at most "
+                        "2e9.");
+      prm.declare_entry("Sample interval",
+                        std::to_string(d.sample_interval),
+                        Patterns::Integer(1, maximum_steps),
+                        "M, the spin and the velocity profile are sampled "
+                        "every this many steps, in [1, 2e9].");
+      prm.declare_entry("Number of blocks",
+                        std::to_string(d.n_blocks),
+                        Patterns::Integer(2, maximum_steps),
+                        "The sampling phase is cut into this many blocks; the "
+                        "standard errors are those of the block means, in [2, "
+                        "2e9].");
+      prm.declare_entry("Cluster interval",
+                        std::to_string(d.cluster_interval),
+                        Patterns::Integer(1, maximum_steps),
+                        "Cluster analysis every this many sampling steps, "
+                        "in [1, 2e9].");
+      prm.declare_entry("Snapshot interval",
+                        std::to_string(d.snapshot_interval),
+                        Patterns::Integer(0, maximum_steps),
+                        "Particle snapshots (particles-NNNN.vtp) every this "
+                        "many steps with <Output/Write graphics>, in [0, 2e9]; "
+                        "0: the first and the last state only.");
+      prm.declare_entry(
+        "Random seed",
+        std::to_string(d.random_seed),
+        Patterns::Integer(1, 900000000),
+        "Seed of the lattice species, the random dipoles, the "
+        "velocities and the Brownian noise, in [1, 900000000].");
+      prm.declare_entry(
+        "Dipolar solver",
+        option_name(d.dipolar_solver),
+        option_pattern<ParticleParameters::DipolarSolver>(),
+        "Long-range dipolar sums with metallic (tin-foil) "
+        "boundaries: pppm/dipole (fast, orthogonal box only), "
+        "ewald/disp (accepts the sheared box); none: no "
+        "dipole-dipole interaction (ideal dipoles, for tests).");
+      prm.declare_entry(
+        "Solver accuracy",
+        number_to_string(d.solver_accuracy),
+        Patterns::Double(1e-12, 1e-2),
+        "Absolute rms error of the dipolar forces in reduced "
+        "units (LAMMPS' kspace accuracy), in [1e-12, 1e-2]. The "
+        "dissertation's 1e-4 m_s*^2 is 3e-4 at lambda = 3; "
+        "1e-4 is stricter.");
+      prm.declare_entry("Real-space cutoff",
+                        number_to_string(d.real_space_cutoff),
+                        Patterns::Double(1),
+                        "Real-space cutoff of the dipolar sums in sigma_s, "
+                        "above the WCA range 2^(1/6) sigma_l and at most half "
+                        "the box (doc/particles.md has the cutoffs the studies "
+                        "use).");
+      prm.declare_entry("Vorticity torque",
+                        d.vorticity_torque ? "true" : "false",
+                        Patterns::Bool(),
+                        "true: the rotational drag is -Gamma_R (omega - Omega) "
+                        "with the flow's vorticity Omega = (0, 0, -gamma/2), "
+                        "Eq. (4.11). false: -Gamma_R omega, what stock LAMMPS' "
+                        "fix langevin ... omega yes does; only for the control "
+                        "experiment that shows what the vorticity term does.");
+      prm.declare_entry("Ladder entry",
+                        option_name(d.ladder_entry),
+                        option_pattern<ParticleParameters::LadderEntry>(),
+                        "Run a ladder of independent points instead of one "
+                        "run: the entry of this section that takes the values "
+                        "of <Ladder values> (empty: a single run). Each point "
+                        "runs in <Output directory>/<entry>_<value>[_r<k>]/; "
+                        "mpirun -np N spreads the points over the ranks "
+                        "(doc/particles.md).");
+      prm.declare_entry("Ladder values",
+                        "",
+                        Patterns::List(Patterns::Double(), 0),
+                        "The values of <Ladder entry>, comma-separated; each "
+                        "must be a valid value of that entry.");
+      prm.declare_entry("Replicas",
+                        std::to_string(d.replicas),
+                        Patterns::Integer(1, 1000),
+                        "Independent replicas of each point (a single run or "
+                        "each ladder value), in [1, 1000]: replica k runs with "
+                        "<Random seed> + 7919 k. Their spread gives a standard "
+                        "error independent of the block averages.");
+    }
+  } // namespace
+
+
+
   void
   ParticleParameters::declare_parameters(ParameterHandler &prm)
   {
-    const ParticleParameters d;
+    const ParticleParameters defaults;
     prm.enter_subsection("Particles");
-    prm.declare_entry("Number of particles",
-                      std::to_string(d.n_particles),
-                      Patterns::Integer(8, 64000),
-                      "N = N_s + N_l, a cube n^3 with 2 <= n <= 40 (the run "
-                      "starts from a simple cubic lattice); the split into "
-                      "species follows from the volume fractions.");
-    prm.declare_entry("Volume fraction",
-                      number_to_string(d.volume_fraction),
-                      Patterns::Double(1e-6, 0.4),
-                      "Total volume fraction phi = phi_s + phi_l of Eq. "
-                      "(4.12), in [1e-6, 0.4]; sets the cubic box.");
-    prm.declare_entry("Large particle volume fraction",
-                      number_to_string(d.large_volume_fraction),
-                      Patterns::Double(0, 0.4),
-                      "phi_l of Eq. (4.12), in [0, phi]; 0 is a monodisperse "
-                      "system of small particles, phi one of large ones.");
-    prm.declare_entry("Size ratio",
-                      number_to_string(d.size_ratio),
-                      Patterns::Double(1, 5),
-                      "sigma_l / sigma_s, in [1, 5]; m_l = m_s sigma^3, "
-                      "M_l = M_s sigma^3, I_l = I_s sigma^5 (Sec. 4.1).");
-    prm.declare_entry("Dipolar coupling",
-                      number_to_string(d.dipolar_coupling),
-                      Patterns::Double(1e-6, 20),
-                      "lambda_s = m_s*^2 / T* of Eq. (4.13), in [1e-6, 20]; "
-                      "lambda_l = lambda_s sigma^3.");
-    prm.declare_entry("Langevin parameter",
-                      number_to_string(d.langevin_parameter),
-                      Patterns::Double(0, 1000),
-                      "alpha = m_s* H* / T* of Eq. (4.13), in [0, 1000].");
-    prm.declare_entry("Field angle",
-                      number_to_string(d.field_angle),
-                      Patterns::Double(0, 360),
-                      "theta of H = H (cos theta, sin theta, 0), in degrees, "
-                      "[0, 360]; 90 is the flow-gradient direction y.");
-    prm.declare_entry("Shear rate",
-                      number_to_string(d.shear_rate),
-                      Patterns::Double(0, 10),
-                      "gamma* of the shear flow V = (gamma y, 0, 0), in [0, "
-                      "10]; > 0 needs <Dipolar solver> = ewald/disp or none "
-                      "(the box deforms into a triclinic one).");
-    prm.declare_entry("Translational friction",
-                      number_to_string(d.translational_friction),
-                      Patterns::Double(1e-6),
-                      "Gamma_Ts* of the small particles, Eq. (4.9), >= 1e-6 "
-                      "(Eq. 4.16: 241 for water at 300 K, 10 in Sec. 4.2).");
-    prm.declare_entry("Rotational friction",
-                      number_to_string(d.rotational_friction),
-                      Patterns::Double(1e-6),
-                      "Gamma_Rs* of the small particles, >= 1e-6 (Eq. 4.16: "
-                      "Gamma_Ts*/3).");
-    prm.declare_entry("Large translational friction",
-                      number_to_string(d.large_translational_friction),
-                      Patterns::Double(1e-6),
-                      "Gamma_Tl*, >= 1e-6 (Eq. 4.16: sigma Gamma_Ts*).");
-    prm.declare_entry("Large rotational friction",
-                      number_to_string(d.large_rotational_friction),
-                      Patterns::Double(1e-6),
-                      "Gamma_Rl*, >= 1e-6 (Eq. 4.16: sigma^3 Gamma_Rs*).");
-    prm.declare_entry("Temperature",
-                      number_to_string(d.temperature),
-                      Patterns::Double(1e-6, 100),
-                      "T* = k_B T / epsilon, in [1e-6, 100].");
-    prm.declare_entry("Time step",
-                      number_to_string(d.time_step),
-                      Patterns::Double(0),
-                      "dt*, > 0 and below min(M_i*/Gamma_Ti*, "
-                      "I_i*/Gamma_Ri*) over the species present (the "
-                      "friction relaxation times).");
-    prm.declare_entry("Equilibration steps",
-                      std::to_string(d.equilibration_steps),
-                      Patterns::Integer(0, maximum_steps),
-                      "Steps run before sampling, in [0, 2e9] with the "
-                      "sampling steps.");
-    prm.declare_entry("Sampling steps",
-                      std::to_string(d.sampling_steps),
-                      Patterns::Integer(0, maximum_steps),
-                      "Steps sampled, >= <Sample interval> x <Number of "
-                      "blocks>, and with the equilibration steps at most "
-                      "2e9.");
-    prm.declare_entry("Sample interval",
-                      std::to_string(d.sample_interval),
-                      Patterns::Integer(1, maximum_steps),
-                      "M, the spin and the velocity profile are sampled "
-                      "every this many steps, in [1, 2e9].");
-    prm.declare_entry("Number of blocks",
-                      std::to_string(d.n_blocks),
-                      Patterns::Integer(2, maximum_steps),
-                      "The sampling phase is cut into this many blocks; the "
-                      "standard errors are those of the block means, in [2, "
-                      "2e9].");
-    prm.declare_entry("Cluster interval",
-                      std::to_string(d.cluster_interval),
-                      Patterns::Integer(1, maximum_steps),
-                      "Cluster analysis every this many sampling steps, "
-                      "in [1, 2e9].");
-    prm.declare_entry("Snapshot interval",
-                      std::to_string(d.snapshot_interval),
-                      Patterns::Integer(0, maximum_steps),
-                      "Particle snapshots (particles-NNNN.vtp) every this "
-                      "many steps with <Output/Write graphics>, in [0, 2e9]; "
-                      "0: the first and the last state only.");
-    prm.declare_entry("Random seed",
-                      std::to_string(d.random_seed),
-                      Patterns::Integer(1, 900000000),
-                      "Seed of the lattice species, the random dipoles, the "
-                      "velocities and the Brownian noise, in [1, 900000000].");
-    prm.declare_entry("Dipolar solver",
-                      option_name(d.dipolar_solver),
-                      option_pattern<DipolarSolver>(),
-                      "Long-range dipolar sums with metallic (tin-foil) "
-                      "boundaries: pppm/dipole (fast, orthogonal box only), "
-                      "ewald/disp (accepts the sheared box); none: no "
-                      "dipole-dipole interaction (ideal dipoles, for tests).");
-    prm.declare_entry("Solver accuracy",
-                      number_to_string(d.solver_accuracy),
-                      Patterns::Double(1e-12, 1e-2),
-                      "Absolute rms error of the dipolar forces in reduced "
-                      "units (LAMMPS' kspace accuracy), in [1e-12, 1e-2]. The "
-                      "dissertation's 1e-4 m_s*^2 is 3e-4 at lambda = 3; "
-                      "1e-4 is stricter.");
-    prm.declare_entry("Real-space cutoff",
-                      number_to_string(d.real_space_cutoff),
-                      Patterns::Double(1),
-                      "Real-space cutoff of the dipolar sums in sigma_s, "
-                      "above the WCA range 2^(1/6) sigma_l and at most half "
-                      "the box (doc/particles.md has the cutoffs the studies "
-                      "use).");
-    prm.declare_entry("Vorticity torque",
-                      d.vorticity_torque ? "true" : "false",
-                      Patterns::Bool(),
-                      "true: the rotational drag is -Gamma_R (omega - Omega) "
-                      "with the flow's vorticity Omega = (0, 0, -gamma/2), "
-                      "Eq. (4.11). false: -Gamma_R omega, what stock LAMMPS' "
-                      "fix langevin ... omega yes does; only for the control "
-                      "experiment that shows what the vorticity term does.");
-    prm.declare_entry("Ladder entry",
-                      option_name(d.ladder_entry),
-                      option_pattern<LadderEntry>(),
-                      "Run a ladder of independent points instead of one "
-                      "run: the entry of this section that takes the values "
-                      "of <Ladder values> (empty: a single run). Each point "
-                      "runs in <Output directory>/<entry>_<value>[_r<k>]/; "
-                      "mpirun -np N spreads the points over the ranks "
-                      "(doc/particles.md).");
-    prm.declare_entry("Ladder values",
-                      "",
-                      Patterns::List(Patterns::Double(), 0),
-                      "The values of <Ladder entry>, comma-separated; each "
-                      "must be a valid value of that entry.");
-    prm.declare_entry("Replicas",
-                      std::to_string(d.replicas),
-                      Patterns::Integer(1, 1000),
-                      "Independent replicas of each point (a single run or "
-                      "each ladder value), in [1, 1000]: replica k runs with "
-                      "<Random seed> + 7919 k. Their spread gives a standard "
-                      "error independent of the block averages.");
+    declare_system_entries(prm, defaults);
+    declare_run_entries(prm, defaults);
     prm.leave_subsection();
   }
 

@@ -118,8 +118,19 @@ namespace ferroslosh
            std::vector<int>                   &types);
     PeriodicBox
     box() const;
+    /** The sampling phase's block estimates and the theory's values for
+     * the same system (particle_study_report.cc). */
+    struct Estimates;
     ParticleStudy::Result
     report();
+    Estimates
+    estimate() const;
+    void
+    print_estimates(const Estimates &e) const;
+    void
+    write_profiles();
+    void
+    write_summary(const Estimates &e);
 
     const MPI_Comm           mpi_communicator;
     const ParticleParameters p;

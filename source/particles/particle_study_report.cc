@@ -41,8 +41,21 @@ namespace ferroslosh
 
 
 
-  ParticleStudy::Result
-  ParticleStudy::Implementation::report()
+  struct ParticleStudy::Implementation::Estimates
+  {
+    /** Standard errors of the block means; t_trans and t_rot the
+     * temperatures, m_theta / m_perp / m_abs M along h, across it and
+     * |M|. */
+    Estimate mx, my, mz, spin, slope, t_trans, t_rot, m_theta, m_perp, m_abs;
+    Estimate cluster_size;
+    double   bonds = 0, m_sat = 0, langevin_law = 0, mmf2 = 0;
+    unsigned int n_samples = 0, block_size = 0;
+  };
+
+
+
+  ParticleStudy::Implementation::Estimates
+  ParticleStudy::Implementation::estimate() const
   {
     // Block means of every observable over the sampling phase.
     const unsigned int               n_samples  = samples.size();
@@ -63,25 +76,33 @@ namespace ferroslosh
         blocks[n_observables + 2].push_back(
           std::sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]));
       }
-    std::vector<Estimate> e;
-    for (const auto &b : blocks)
-      e.push_back(block_estimate(b));
-    const Estimate &mx = e[0], &my = e[1], &mz = e[2], &spin = e[3],
-                   &slope = e[4], &t_trans = e[5], &t_rot = e[6],
-                   &m_theta = e[7], &m_perp = e[8], &m_abs = e[9];
+    std::vector<Estimate> b;
+    for (const auto &observable : blocks)
+      b.push_back(block_estimate(observable));
+    Estimates e;
+    e.n_samples  = n_samples;
+    e.block_size = block_size;
+    e.mx         = b[0];
+    e.my         = b[1];
+    e.mz         = b[2];
+    e.spin       = b[3];
+    e.slope      = b[4];
+    e.t_trans    = b[5];
+    e.t_rot      = b[6];
+    e.m_theta    = b[7];
+    e.m_perp     = b[8];
+    e.m_abs      = b[9];
 
     // Theory for the same system: ideal dipoles (Langevin) and MMF2.
     using namespace MagnetizationTheory;
     const std::vector<Species> species = {{p.n_small / volume, p.dipole(0)},
                                           {p.n_large / volume, p.dipole(1)}};
-    const double               m_sat   = saturation_magnetization(species);
-    const double               langevin_law =
-      langevin_magnetization(species, p.field_strength, p.temperature) / m_sat;
-    const double mmf2 =
-      mmf2_magnetization(species, p.field_strength, p.temperature) / m_sat;
-    const bool ideal =
-      p.dipolar_solver == ParticleParameters::DipolarSolver::none;
-    const bool sheared = p.shear_rate > 0;
+    e.m_sat                            = saturation_magnetization(species);
+    e.langevin_law =
+      langevin_magnetization(species, p.field_strength, p.temperature) /
+      e.m_sat;
+    e.mmf2 =
+      mmf2_magnetization(species, p.field_strength, p.temperature) / e.m_sat;
 
     // Clusters: C_avg (4.15) over the analyses, blocked like M.
     std::vector<double> c_avg;
@@ -101,14 +122,28 @@ namespace ferroslosh
       }
     else
       c_blocks = c_avg;
-    const Estimate cluster_size = block_estimate(c_blocks);
-    double         bonds        = 0;
+    e.cluster_size = block_estimate(c_blocks);
     for (const auto &row : cluster_rows)
-      bonds += row[3] / cluster_rows.size();
+      e.bonds += row[3] / cluster_rows.size();
+    return e;
+  }
 
+
+
+  void
+  ParticleStudy::Implementation::print_estimates(const Estimates &e) const
+  {
+    const Estimate &mx = e.mx, &my = e.my, &mz = e.mz, &spin = e.spin,
+                   &slope = e.slope, &t_trans = e.t_trans, &t_rot = e.t_rot,
+                   &m_theta = e.m_theta, &m_perp = e.m_perp, &m_abs = e.m_abs;
+    const double m_sat = e.m_sat, langevin_law = e.langevin_law, mmf2 = e.mmf2;
+    const bool   ideal =
+      p.dipolar_solver == ParticleParameters::DipolarSolver::none;
+    const bool sheared = p.shear_rate > 0;
     if (root)
       {
-        const double t_block = block_size * p.sample_interval * p.time_step;
+        const unsigned int n_samples = e.n_samples;
+        const double t_block = e.block_size * p.sample_interval * p.time_step;
         out << "Sampled " << n_samples
             << " states over t* = " << fixed(p.sampling_steps * p.time_step, 2)
             << " in " << p.n_blocks << " blocks of t* = " << fixed(t_block, 2)
@@ -180,8 +215,8 @@ namespace ferroslosh
             << ", rotational (relative to Omega) " << with_error(t_rot)
             << " (T* = " << fixed(p.temperature) << ")" << std::endl
             << "Clusters (" << cluster_rows.size()
-            << " analyses): C_avg = " << with_error(cluster_size)
-            << ", bonds per particle " << fixed(bonds / p.n_particles)
+            << " analyses): C_avg = " << with_error(e.cluster_size)
+            << ", bonds per particle " << fixed(e.bonds / p.n_particles)
             << std::endl;
         if (output.print_timing)
           out << "Wall time: equilibration " << fixed(wall_equilibration, 1)
@@ -192,8 +227,13 @@ namespace ferroslosh
                        3)
               << " ms per step" << std::endl;
       }
+  }
 
-    // Files.
+
+
+  void
+  ParticleStudy::Implementation::write_profiles()
+  {
     writer.write_text_file("magnetization.csv", magnetization_csv.str());
     std::ostringstream c;
     c << "# cluster analysis (energy criterion of Sec. 4.1) every <Cluster "
@@ -226,7 +266,13 @@ namespace ferroslosh
           << p.shear_rate * y << '\n';
       }
     writer.write_text_file("velocity_profile.csv", v.str());
+  }
 
+
+
+  void
+  ParticleStudy::Implementation::write_summary(const Estimates &e)
+  {
     const auto json = [](const Estimate &x) {
       return JsonObject()
         .set("mean", x.mean)
@@ -251,26 +297,26 @@ namespace ferroslosh
       .set("equilibration_steps", p.equilibration_steps)
       .set("sampling_steps", p.sampling_steps);
     JsonObject magnetization;
-    magnetization.set("M_sat_reduced", m_sat)
-      .set("Mx", json(mx))
-      .set("My", json(my))
-      .set("Mz", json(mz))
-      .set("M_theta", json(m_theta))
-      .set("M_theta_minus_pi_half", json(m_perp))
-      .set("M_magnitude", json(m_abs))
-      .set("langevin_law", langevin_law)
-      .set("mmf2", mmf2);
+    magnetization.set("M_sat_reduced", e.m_sat)
+      .set("Mx", json(e.mx))
+      .set("My", json(e.my))
+      .set("Mz", json(e.mz))
+      .set("M_theta", json(e.m_theta))
+      .set("M_theta_minus_pi_half", json(e.m_perp))
+      .set("M_magnitude", json(e.m_abs))
+      .set("langevin_law", e.langevin_law)
+      .set("mmf2", e.mmf2);
     JsonObject summary;
     summary.set("scene", scene_name)
       .set("physics", "particles")
       .set("mpi_ranks", Utilities::MPI::n_mpi_processes(mpi_communicator))
       .set("system", system)
       .set("magnetization_over_M_sat", magnetization)
-      .set("spin_omega_z", json(spin))
-      .set("velocity_slope", json(slope))
-      .set("temperature_translational", json(t_trans))
-      .set("temperature_rotational", json(t_rot))
-      .set("cluster_average_size", json(cluster_size))
+      .set("spin_omega_z", json(e.spin))
+      .set("velocity_slope", json(e.slope))
+      .set("temperature_translational", json(e.t_trans))
+      .set("temperature_rotational", json(e.t_rot))
+      .set("cluster_average_size", json(e.cluster_size))
       .set("cluster_analyses", static_cast<unsigned int>(cluster_rows.size()))
       .set("wall_time_s",
            JsonObject()
@@ -286,17 +332,27 @@ namespace ferroslosh
           << "/{magnetization,clusters,cluster_sizes,velocity_profile}.csv, "
              "summary.json"
           << (output.write_graphics ? ", particles.pvd" : "") << std::endl;
+  }
 
+
+
+  ParticleStudy::Result
+  ParticleStudy::Implementation::report()
+  {
+    const Estimates e = estimate();
+    print_estimates(e);
+    write_profiles();
+    write_summary(e);
     Result result;
-    result.m_x                     = mx;
-    result.m_y                     = my;
-    result.m_theta                 = m_theta;
-    result.m_perpendicular         = m_perp;
-    result.m_magnitude             = m_abs;
-    result.spin                    = spin;
-    result.cluster_size            = cluster_size;
-    result.langevin_law            = langevin_law;
-    result.mmf2                    = mmf2;
+    result.m_x                     = e.mx;
+    result.m_y                     = e.my;
+    result.m_theta                 = e.m_theta;
+    result.m_perpendicular         = e.m_perp;
+    result.m_magnitude             = e.m_abs;
+    result.spin                    = e.spin;
+    result.cluster_size            = e.cluster_size;
+    result.langevin_law            = e.langevin_law;
+    result.mmf2                    = e.mmf2;
     result.wall_time_before_resume = wall_before;
     result.ms_per_step = 1e3 * (wall_equilibration + wall_sampling) /
                          std::max<uint64_t>(total_steps, 1);

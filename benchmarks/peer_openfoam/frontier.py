@@ -32,8 +32,13 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import run as peer  # noqa: E402  (benchmarks/peer_openfoam/run.py)
 
-# One Newton correction per step from the last step's acceleration, more
-# (up to four) where it changed by more than half of itself.
+# Two Newton corrections per step from a zero acceleration (the scene's
+# numerics before 2026-12-24), and one correction per step from the last
+# step's acceleration, more (up to four) where it changed by more than half
+# of itself (prm/faltinsen.prm since).
+TWO_CORRECTIONS = ("Flow/Acceleration predictor=zero",
+                   "Flow/Nonlinear iterations=2",
+                   "Flow/Nonlinear tolerance=0")
 ONE_CORRECTION = ("Flow/Acceleration predictor=last",
                   "Flow/Nonlinear iterations=1",
                   "Flow/Nonlinear tolerance=0.5",
@@ -45,41 +50,48 @@ def step(max_step, subcycles):
             f"Time/Interface subcycles={subcycles}")
 
 
-# (label, code, cells, ferroslosh's added entries or interFoam's
-# (Courant number, maximum step)); the scene's own Courant number and
-# maximum step where none is given.
+# (label, code, cells, ferroslosh's entries or interFoam's (Courant number,
+# maximum step)). Every ferroslosh variant sets its Newton corrections and
+# steps, so that it does not depend on what the scene ships; the rest (ILU,
+# tolerances) is the scene's.
+ONE_8 = ONE_CORRECTION + step(8e-3, 4)
 VARIANTS = [
-    ("shipped", "ours", (50, 40), ()),
-    ("one_correction", "ours", (50, 40), ONE_CORRECTION),
-    ("step_8e-3", "ours", (50, 40), step(8e-3, 4)),
+    ("two_corrections_step_2e-3", "ours", (50, 40),
+     TWO_CORRECTIONS + step(2e-3, 1)),
+    ("one_correction_step_2e-3", "ours", (50, 40),
+     ONE_CORRECTION + step(2e-3, 1)),
+    ("two_corrections_step_8e-3", "ours", (50, 40),
+     TWO_CORRECTIONS + step(8e-3, 4)),
     ("one_correction_step_4e-3", "ours", (50, 40),
      ONE_CORRECTION + step(4e-3, 2)),
-    ("one_correction_step_8e-3", "ours", (50, 40),
-     ONE_CORRECTION + step(8e-3, 4)),
+    ("one_correction_step_8e-3", "ours", (50, 40), ONE_8),
     ("one_correction_step_1.6e-2", "ours", (50, 40),
      ONE_CORRECTION + step(1.6e-2, 8)),
     ("one_correction_step_8e-3_ilu_1", "ours", (50, 40),
-     ONE_CORRECTION + step(8e-3, 4) + ("Flow/ILU fill level=1",)),
+     ONE_8 + ("Flow/ILU fill level=1",)),
     ("one_correction_step_8e-3_reuse_4", "ours", (50, 40),
-     ONE_CORRECTION + step(8e-3, 4) + ("Flow/ILU reuse steps=4",)),
+     ONE_8 + ("Flow/ILU reuse steps=4",)),
     ("one_correction_step_8e-3_reuse_4_ilu_1", "ours", (50, 40),
-     ONE_CORRECTION + step(8e-3, 4) + ("Flow/ILU reuse steps=4",
-                                       "Flow/ILU fill level=1")),
+     ONE_8 + ("Flow/ILU reuse steps=4", "Flow/ILU fill level=1")),
     ("one_correction_step_8e-3_linear_1e-3", "ours", (50, 40),
-     ONE_CORRECTION + step(8e-3, 4) + ("Flow/Linear tolerance=1e-3",)),
+     ONE_8 + ("Flow/Linear tolerance=1e-3",)),
     ("one_correction_step_8e-3_linear_1e-7", "ours", (50, 40),
-     ONE_CORRECTION + step(8e-3, 4) + ("Flow/Linear tolerance=1e-7",)),
+     ONE_8 + ("Flow/Linear tolerance=1e-7",)),
     ("one_correction_step_8e-3_courant_0.125", "ours", (50, 40),
-     ONE_CORRECTION + step(8e-3, 4) + ("Time/Courant number=0.125",)),
-    ("shipped", "ours", (25, 20), ()),
-    ("one_correction_step_8e-3", "ours", (25, 20),
-     ONE_CORRECTION + step(8e-3, 4)),
-    ("shipped", "ours", (100, 80), ()),
-    ("one_correction_step_8e-3", "ours", (100, 80),
-     ONE_CORRECTION + step(8e-3, 4)),
-    ("courant_0.25", "interfoam", (25, 20), (0.25, None)),
-    ("courant_0.25", "interfoam", (50, 40), (0.25, None)),
-    ("courant_0.25", "interfoam", (100, 80), (0.25, None)),
+     ONE_8 + ("Time/Courant number=0.125",)),
+    ("two_corrections_step_2e-3", "ours", (25, 20),
+     TWO_CORRECTIONS + step(2e-3, 1)),
+    ("one_correction_step_8e-3", "ours", (25, 20), ONE_8),
+    ("two_corrections_step_2e-3", "ours", (100, 80),
+     TWO_CORRECTIONS + step(2e-3, 1)),
+    ("one_correction_step_8e-3", "ours", (100, 80), ONE_8),
+    ("one_correction_step_2e-3", "ours", (100, 80),
+     ONE_CORRECTION + step(2e-3, 1)),
+    ("one_correction_step_4e-3", "ours", (100, 80),
+     ONE_CORRECTION + step(4e-3, 2)),
+    ("courant_0.25", "interfoam", (25, 20), (0.25, 2e-3)),
+    ("courant_0.25", "interfoam", (50, 40), (0.25, 2e-3)),
+    ("courant_0.25", "interfoam", (100, 80), (0.25, 2e-3)),
     ("courant_0.5", "interfoam", (50, 40), (0.5, 8e-3)),
     ("courant_0.5", "interfoam", (100, 80), (0.5, 8e-3)),
 ]
@@ -167,34 +179,48 @@ def plot(rows, path, scene):
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+        from matplotlib.lines import Line2D
     except ImportError:
         return
-    figure, axis = plt.subplots(figsize=(9, 6))
+    figure, axis = plt.subplots(figsize=(10, 6))
     markers = {"25x20": "v", "50x40": "o", "100x80": "s"}
-    for code, colour in (("ours", "C0"), ("interfoam", "k")):
-        chosen = [r for r in rows if r["code"] == code]
+    labels = sorted({(r["code"], r["label"]) for r in rows})
+    colours = {}
+    for code, label in labels:
+        foam = len([c for c in colours if c[0] == "interfoam"])
+        colours[(code, label)] = ("k", "0.55", "0.3")[foam % 3] \
+            if code == "interfoam" else \
+            plt.cm.tab20(len([c for c in colours if c[0] == "ours"]) % 20)
+    handles = []
+    for code, label in labels:
+        chosen = [r for r in rows if (r["code"], r["label"]) == (code, label)]
+        colour = colours[(code, label)]
         for row in chosen:
-            x = float(row["cpu_s_per_sim_s"])
-            y = 100 * float(row["error_grid"])
-            axis.plot(x, y, markers.get(row["mesh"], "o"), color=colour,
-                      mfc="none" if code == "interfoam" else colour, ms=7)
-            axis.annotate(f"{row['label']} {row['mesh']}", (x, y),
-                          textcoords="offset points", xytext=(5, 3),
-                          fontsize=6.5, color=colour)
-        # The mesh ladder of each code's default settings.
-        for label in ("shipped", "one_correction_step_8e-3", "courant_0.25"):
-            ladder = sorted((float(r["cpu_s_per_sim_s"]),
-                             100 * float(r["error_grid"]))
-                            for r in chosen if r["label"] == label)
-            if len(ladder) > 1:
-                axis.plot(*zip(*ladder), "-", color=colour, lw=0.8,
-                          alpha=0.6)
+            axis.plot(float(row["cpu_s_per_sim_s"]),
+                      100 * float(row["error_grid"]),
+                      markers.get(row["mesh"], "o"), color=colour, ms=8,
+                      mfc="none" if code == "interfoam" else colour)
+        # A label's mesh ladder, joined.
+        ladder = sorted((int(r["mesh"].split("x")[0]),
+                         float(r["cpu_s_per_sim_s"]),
+                         100 * float(r["error_grid"])) for r in chosen)
+        if len(ladder) > 1:
+            axis.plot([l[1] for l in ladder], [l[2] for l in ladder], "-",
+                      color=colour, lw=0.8, alpha=0.7)
+        handles.append(Line2D([], [], color=colour, marker="o", ls="-",
+                              mfc="none" if code == "interfoam" else colour,
+                              label=("interFoam " if code == "interfoam"
+                                     else "") + label))
+    handles += [Line2D([], [], color="grey", marker=m, ls="", label=mesh)
+                for mesh, m in markers.items()]
+    axis.legend(handles=handles, fontsize=7, loc="center left",
+                bbox_to_anchor=(1.01, 0.5))
     axis.set_xscale("log")
     axis.set_yscale("log")
     axis.set_xlabel("CPU time per simulated second (s/s), one core")
     axis.set_ylabel("elevation error against linear theory (%)")
-    axis.set_title(f"{os.path.relpath(scene, peer.ROOT)}: ferroslosh (filled)"
-                   " and interFoam (open); v 25x20, o 50x40, s 100x80",
+    axis.set_title(f"{os.path.relpath(scene, peer.ROOT)}, 10 s: ferroslosh "
+                   "(filled, one colour per setting) and interFoam (open)",
                    fontsize=9)
     axis.grid(alpha=0.3, which="both")
     figure.tight_layout()

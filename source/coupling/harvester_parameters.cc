@@ -148,6 +148,15 @@ namespace ferroslosh
     // of its acceleration, not a convergence measure: the rejection may
     // judge it only where Nonlinear tolerance has added corrections above
     // that size.
+    if (flow.ilu_reuse_steps > 1 && time.checkpoint_interval > 0 &&
+        time.checkpoint_interval % flow.ilu_reuse_steps != 0)
+      throw InputError(
+        "The entry <Checkpoint/Interval> = " +
+        std::to_string(time.checkpoint_interval) +
+        " must be a multiple of <Flow/ILU reuse steps> = " +
+        std::to_string(flow.ilu_reuse_steps) +
+        ": the ILU is refactorised after every such multiple, and a run "
+        "resumed from a checkpoint starts with a fresh one.");
     if (flow.nonlinear_iterations == 1 && time.step_rejection > 0 &&
         !(flow.nonlinear_tolerance > 0 &&
           flow.nonlinear_tolerance <= time.step_rejection))

@@ -87,6 +87,13 @@ namespace ferroslosh
         record_step(dt, result);
 
         const unsigned int step = state.step;
+        // <Flow/ILU reuse steps> = n: the flow's ILU refactorised before
+        // the steps 1, n + 1, 2n + 1, ... (and where it went stale); the
+        // checkpoints lie on multiples of n, so a resumed run, which starts
+        // without it, refactorises where this one does.
+        if (sloshing && parameters.flow.ilu_reuse_steps > 1 &&
+            step % parameters.flow.ilu_reuse_steps == 0)
+          sloshing->renew_preconditioner();
         if (graphics && tp.output_interval > 0 &&
             step % tp.output_interval == 0 && state.time < end_time)
           {

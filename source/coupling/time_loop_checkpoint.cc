@@ -245,8 +245,6 @@ namespace ferroslosh
                                        double(counters.fallbacks),
                                        double(counters.preconditioner_builds)});
         local.put(sloshing->get_state());
-        // A resumed run starts without the ILU: so does this one.
-        sloshing->renew_preconditioner();
       }
     if (model.magnetic)
       save_field(shared, local);

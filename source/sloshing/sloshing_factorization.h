@@ -57,9 +57,6 @@ namespace ferroslosh
     /** Corrections solved with the current ILU factors, and the GMRES
      * iterations of the first of them (Flow/Preconditioner refresh). */
     unsigned int ilu_uses = 0, ilu_first_iterations = 0;
-    /** Steps whose first correction found these factors, the one that
-     * built them included (<Flow/ILU reuse steps>). */
-    unsigned int ilu_steps = 0;
     bool         ilu_stale = false;
 
     /** Count a solve with the current factors; it marks them stale once

@@ -80,21 +80,18 @@ namespace ferroslosh
         // it, the ILU went stale after about one step: at 40^2 17.0
         // instead of 11.4 iterations per correction for 16 % fewer
         // factorisations, benchmarks/results/solver_speed_40_interval.txt.)
-        // With <ILU reuse steps> = n > 1 only every n-th step's first
-        // correction refactorises (renew_preconditioner() marks the factors
-        // stale at a checkpoint).
-        if (first_correction)
-          ++factorization->ilu_steps;
+        // With <ILU reuse steps> = n > 1 the driver renews the factors
+        // before the steps 1, n + 1, 2n + 1, ... (renew_preconditioner()):
+        // a fixed cycle, so that a run resumed from a checkpoint at a
+        // multiple of n refactorises where the uninterrupted one does.
         if (!factorization->ilu_pattern_valid || factorization->ilu_stale ||
-            (first_correction &&
-             factorization->ilu_steps > parameters.ilu_reuse_steps) ||
+            (first_correction && parameters.ilu_reuse_steps == 1) ||
             parameters.preconditioner_refresh ==
               SloshingParameters::PreconditionerRefresh::every_correction)
           {
             Timer build;
             factorization->refactorize_ilu(system_matrix,
                                            parameters.ilu_fill_level);
-            factorization->ilu_steps = 1;
             ++statistics.preconditioner_builds;
             statistics.preconditioner_time += build.wall_time();
           }

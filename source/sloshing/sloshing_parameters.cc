@@ -253,11 +253,11 @@ namespace ferroslosh
         std::to_string(defaults.ilu_reuse_steps),
         Patterns::Integer(1, 100),
         "gmres with <Preconditioner refresh> = every step: its ILU is "
-        "refactorised at the first correction of every n-th step only, the "
-        "steps between reusing the factors of an earlier Jacobian (sooner "
-        "once a solve needs more than twice the iterations of the first "
-        "with them, or fails; and at the step after a checkpoint, so that a "
-        "resumed run solves with the same factors). In [1, 100].");
+        "refactorised at the first correction of the steps 1, n + 1, 2n + "
+        "1, ... only, the steps between reusing the factors of an earlier "
+        "Jacobian (sooner once a solve needs more than twice the iterations "
+        "of the first with them, or fails). <Checkpoint/Interval> must be a "
+        "multiple of n. In [1, 100].");
       prm.declare_entry(
         "Direct solver",
         option_name(defaults.direct_solver),

@@ -30,6 +30,12 @@
 # them, the window's start at step 132 and the end time among them).
 # Variant 1g: 1r and 1f together, stopped after step 200: the retries of a
 # rejected step that re-solved the field re-solve it too.
+# Variant 1u: 1 rank with <Flow/ILU reuse steps> = 8, stopped after step 80:
+# the ILU is refactorised before the steps 1, 9, 17, ... (and where it went
+# stale), so the resumed run, which starts without it, must refactorise at
+# step 81 as the uninterrupted run does, and the writing of checkpoints must
+# not change the run; the ILU must be kept over steps (fewer builds than
+# steps).
 # Variant 1e: another end time. The run to the end of cycle 1 (<RMS cycles>
 # = 0, 1) stopped after step 80 (t = 0.32 s) and resumed as the scene
 # (cycles 1 to 2: its window starts after the checkpoint) must continue to
@@ -83,7 +89,10 @@ end"
 interval="subsection Magnetics
   set Field update interval = 7
 end"
-for variant in 1 2 1r 1n 1a 1f 1g; do
+reuse="subsection Flow
+  set ILU reuse steps = 8
+end"
+for variant in 1 2 1r 1n 1a 1f 1g 1u; do
   ranks=${variant%%[a-z]*}
   extra=""
   stop=80
@@ -92,6 +101,7 @@ for variant in 1 2 1r 1n 1a 1f 1g; do
     *n) extra=$langevin ;;
     *a) extra=$adjoints ;;
     *f) extra=$interval; stop=40 ;;
+    *u) extra=$reuse ;;
     *g) extra="$rejection
 $interval"; stop=200 ;;
   esac
@@ -140,6 +150,12 @@ sys.exit(full['picard_iterations_max'] < 2 or any(full[k] != part[k] for k in ke
 full, part = (json.load(open(d + '/summary.json'))['emf']['field_adjoint_cg_iterations'] for d in ('full_1a', 'part_1a'))
 print(full, part)
 sys.exit(full == 0 or full != part)"
+  fi
+  if [ "$variant" = 1u ]; then
+    check "1u: the ILU is kept over steps" /usr/bin/python3 -c "import json, sys
+flow = json.load(open('full_1u/summary.json'))['flow']
+print(flow['preconditioner_builds'], flow['steps'])
+sys.exit(not 0 < flow['preconditioner_builds'] < flow['steps'])"
   fi
   if [ "$variant" = 1f ] || [ "$variant" = 1g ]; then
     check "$variant: the field is re-solved on a seventh of the steps, resumed or not" \

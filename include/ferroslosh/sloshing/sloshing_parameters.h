@@ -79,8 +79,8 @@ namespace ferroslosh
     /** gmres: the fill level k of its ILU(k), in [0, 4]. */
     unsigned int ilu_fill_level = 2;
     /** gmres with <Preconditioner refresh> = every step: the ILU is
-     * refactorised at the first correction of every n-th step (sooner
-     * where it went stale, see above), in [1, 100]. */
+     * refactorised at the first correction of the steps 1, n + 1, 2n + 1,
+     * ... (sooner where it went stale, see above), in [1, 100]. */
     unsigned int ilu_reuse_steps = 1;
     /** The sparse direct solver of direct, lagged direct and gmres's
      * fallback: klu (Amesos KLU, on one rank) or mumps (Amesos MUMPS,

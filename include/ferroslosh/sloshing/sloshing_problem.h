@@ -91,8 +91,8 @@ namespace ferroslosh
      * builds); the wall times restart with the process. */
     void
     continue_solver_counters(const SolverStatistics &counters);
-    /** Refactorise gmres's ILU at the next correction, as a run resumed
-     * here would (<Flow/ILU reuse steps>; called at a checkpoint). */
+    /** Refactorise gmres's ILU at the next correction (<Flow/ILU reuse
+     * steps>: the driver calls it after every n-th step). */
     void
     renew_preconditioner();
 

@@ -23,12 +23,12 @@ rows to NAME.csv, and error against wall time to NAME.png. Runs go to
 --list prints the variants and their settings.
 """
 import argparse
+import concurrent.futures
 import csv
 import datetime
 import json
 import os
 import re
-import resource
 import subprocess
 import sys
 import tempfile
@@ -101,6 +101,10 @@ VARIANTS = {
     "shipped_field_interval_2": [("Magnetics", "Field update interval", "2")],
     "shipped_field_interval_4": [("Magnetics", "Field update interval", "4")],
     "shipped_field_interval_8": [("Magnetics", "Field update interval", "8")],
+    # Field re-solves from the projection onto the last n fields.
+    "shipped_projection_2": [("Magnetics", "Projection basis", "2")],
+    "shipped_projection_4": [("Magnetics", "Projection basis", "4")],
+    "shipped_projection_8": [("Magnetics", "Projection basis", "8")],
     "shipped_ilu_1": [("Flow", "ILU fill level", "1")],
     "shipped_ilu_0": [("Flow", "ILU fill level", "0")],
     "shipped_interval_4_nonlinear_0.25": [
@@ -165,17 +169,18 @@ def run_variant(harvester, work, name, args):
     if not os.path.exists(summary):
         prm = os.path.join(work, name + ".prm")
         write_scene(prm, folder, args, VARIANTS[name])
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         with open(log, "w") as out:
-            status = subprocess.run([harvester, prm], stdout=out,
-                                    stderr=subprocess.STDOUT).returncode
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        if status != 0:
-            print(f"{name}: failed (exit {status}), see {log}",
+            process = subprocess.Popen([harvester, prm], stdout=out,
+                                       stderr=subprocess.STDOUT)
+            # This child's own CPU time (other variants may run beside it).
+            _, status, usage = os.wait4(process.pid, 0)
+            process.returncode = os.waitstatus_to_exitcode(status)
+        if process.returncode != 0:
+            print(f"{name}: failed (exit {process.returncode}), see {log}",
                   file=sys.stderr)
             return None
         with open(os.path.join(folder, "cpu_s"), "w") as f:
-            f.write(f"{after.ru_utime - before.ru_utime:.2f}\n")
+            f.write(f"{usage.ru_utime:.2f}\n")
     with open(summary) as f:
         s = json.load(f)
     with open(os.path.join(folder, "cpu_s")) as f:
@@ -221,6 +226,9 @@ def main():
                         default=["reference", "shipped"])
     parser.add_argument("--work", default="")
     parser.add_argument("--results", default="solver_speed")
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="variants run at the same time (default 1: "
+                        "one after the other)")
     parser.add_argument("--baseline", default="reference",
                         help="the variant the deviations are taken from")
     parser.add_argument("--list", action="store_true")
@@ -240,12 +248,14 @@ def main():
     harvester = os.path.abspath(args.harvester)
     work = args.work or tempfile.mkdtemp(prefix="solver_speed_")
     os.makedirs(work, exist_ok=True)
-    rows = []
-    for name in args.variants:
+    def run(name):
         print(f"running {name} ...", flush=True)
-        row = run_variant(harvester, work, name, args)
-        if row:
-            rows.append(row)
+        return run_variant(harvester, work, name, args)
+
+    # --jobs 2 runs the variants two at a time side by side, so that a
+    # pair sees the same load on a shared machine.
+    with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+        rows = [row for row in pool.map(run, args.variants) if row]
     reference = next((r for r in rows if r["variant"] == args.baseline),
                      None)
     head = ("variant", "H_mV", "dH_%", "V_mV", "dV_%", "dHr_%", "dVr_%",
@@ -260,7 +270,8 @@ def main():
         f"{datetime.date.today()}, commit "
         + subprocess.run(["git", "-C", root, "rev-parse", "--short", "HEAD"],
                          capture_output=True, text=True).stdout.strip()
-        + ", one run after the other on one core",
+        + (", one run after the other on one core" if args.jobs == 1 else
+           f", {args.jobs} runs at a time side by side, one core each"),
         f"# dH, dV: EMF RMS against `{args.baseline}`; dHr, dVr: the same "
         "for the EMF RMS of the linkage resampled at 32 times per cycle; "
         "kry/cor: Krylov iterations per Newton correction; ilu: ILU "

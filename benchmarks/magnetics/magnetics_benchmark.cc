@@ -203,27 +203,65 @@ namespace
   // variant (lines for subsection Magnetics), the cold solve and the warm
   // re-solves of (c) with adjoint-corrected fluxes at two correction
   // tolerances, the per-step flux change against cold solves of every state.
+  using Variants = std::vector<std::pair<std::string, std::string>>;
+
+  void
+  preconditioner_ladder(const std::vector<unsigned int> &meshes,
+                        const Variants                  &variants,
+                        const std::vector<double>       &tolerances);
+
   void
   preconditioner_ladder(const std::vector<unsigned int> &meshes)
   {
-    const std::vector<std::pair<std::string, std::string>> variants = {
-      {"AMG, sweeps 3", "set Preconditioner = algebraic multigrid\n"},
-      {"AMG, sweeps 2",
-       "set Preconditioner = algebraic multigrid\nset AMG smoother sweeps = "
-       "2\n"},
-      {"GMG, degree 2",
-       "set Preconditioner = geometric multigrid\nset Multigrid smoother "
-       "degree = 2\n"},
-      {"GMG, degree 4",
-       "set Preconditioner = geometric multigrid\nset Multigrid smoother "
-       "degree = 4\n"},
-      {"GMG, degree 6",
-       "set Preconditioner = geometric multigrid\nset Multigrid smoother "
-       "degree = 6\n"}};
-    const std::vector<double> tolerances = {1e-2, 1e-3};
+    std::cout << "\n(d) Field preconditioners against the tank mesh ";
+    preconditioner_ladder(
+      meshes,
+      {{"AMG, sweeps 3", "set Preconditioner = algebraic multigrid\n"},
+       {"AMG, sweeps 2",
+        "set Preconditioner = algebraic multigrid\nset AMG smoother sweeps = "
+        "2\n"},
+       {"GMG, degree 2",
+        "set Preconditioner = geometric multigrid\nset Multigrid smoother "
+        "degree = 2\n"},
+       {"GMG, degree 4",
+        "set Preconditioner = geometric multigrid\nset Multigrid smoother "
+        "degree = 4\n"},
+       {"GMG, degree 6",
+        "set Preconditioner = geometric multigrid\nset Multigrid smoother "
+        "degree = 6\n"}},
+      {1e-2, 1e-3});
+  }
 
-    std::cout << "\n(d) Field preconditioners against the tank mesh "
-                 "(Config. 1 with its initial fluid; cold: DoFs + assembly + "
+
+
+  // (e) The re-solve's start (<Magnetics/Projection basis>): the last field
+  // against the Galerkin projection onto the last n fields, as in (d).
+  void
+  projection_ladder(const std::vector<unsigned int> &meshes)
+  {
+    std::cout << "\n(e) Re-solves from the projection onto the last n fields "
+                 "(<Magnetics/Projection basis>), ";
+    preconditioner_ladder(
+      meshes,
+      {{"AMG, last", "set Projection basis = 0\n"},
+       {"AMG, extrap.", "set Extrapolated start = true\n"},
+       {"AMG, proj. 2", "set Projection basis = 2\n"},
+       {"AMG, proj. 4", "set Projection basis = 4\n"},
+       {"AMG, proj. 8", "set Projection basis = 8\n"},
+       {"GMG2, proj. 4",
+        "set Preconditioner = geometric multigrid\nset Multigrid smoother "
+        "degree = 2\nset Projection basis = 4\n"}},
+      {1e-1, 1e-2, 1e-3, 1e-4});
+  }
+
+
+
+  void
+  preconditioner_ladder(const std::vector<unsigned int> &meshes,
+                        const Variants                  &variants,
+                        const std::vector<double>       &tolerances)
+  {
+    std::cout << "(Config. 1 with its initial fluid; cold: DoFs + assembly + "
                  "preconditioner + CG to 1e-10 |b|; warm: 12 steps of (c), "
                  "adjoint-corrected flux, mean per step)\n"
               << "tank cells |    DoFs | preconditioner | cold its | cold s "
@@ -271,6 +309,9 @@ namespace
 
         for (const auto &[name, lines] : variants)
           {
+            // The harvester's flag for MagneticProblem::solve(true).
+            const bool extrapolate =
+              lines.find("Extrapolated start = true") != std::string::npos;
             verification::StaticMagneticSolve<2> cold(MPI_COMM_WORLD,
                                                       scene(lines, 1e-14));
             const double                         cold_time =
@@ -299,7 +340,8 @@ namespace
                       sloshing_fractions(warm.tank, step * dt);
                     Timer timer;
                     warm.problem->update_volume_fraction(fractions);
-                    total_iterations += warm.problem->solve().iterations;
+                    total_iterations +=
+                      warm.problem->solve(extrapolate).iterations;
                     total_time += timer.wall_time();
                     const double flux = warm.problem->corrected_flux_integrals(
                       warm.layout.coil_region)[0];
@@ -330,8 +372,8 @@ int
 main(int argc, char *argv[])
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  // Arguments select parts: magnetics_benchmark [a] [b] [c] [d] [small]
-  // (small: part d on 20^2 and 40^2 only); none: all.
+  // Arguments select parts: magnetics_benchmark [a] [b] [c] [d] [e] [small]
+  // (small: parts d and e on 20^2 and 40^2 only); none: all.
   std::string parts;
   bool        small = false;
   for (int i = 1; i < argc; ++i)
@@ -340,7 +382,7 @@ main(int argc, char *argv[])
     else
       parts += argv[i];
   if (parts.empty())
-    parts = "abcd";
+    parts = "abcde";
   std::cout << "ferroslosh magnetics benchmark, "
             << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
             << " MPI rank(s)\n";
@@ -383,7 +425,11 @@ main(int argc, char *argv[])
       warm_resolve_study(160);
     }
 
+  const std::vector<unsigned int> meshes =
+    small ? std::vector<unsigned int>{20, 40} :
+            std::vector<unsigned int>{20, 40, 80, 160};
   if (parts.find('d') != std::string::npos)
-    preconditioner_ladder(small ? std::vector<unsigned int>{20, 40} :
-                                  std::vector<unsigned int>{20, 40, 80, 160});
+    preconditioner_ladder(meshes);
+  if (parts.find('e') != std::string::npos)
+    projection_ladder(meshes);
 }

@@ -22,7 +22,7 @@ namespace ferroslosh
   {
     /** The version of the checkpoint's layout, the start of its
      * fingerprint: a checkpoint of another layout is refused. */
-    const std::string checkpoint_format = "checkpoint format 2";
+    const std::string checkpoint_format = "checkpoint format 3";
 
     /** A fingerprint without its end time, and that end time (0 when it has
      * none). */
@@ -107,6 +107,8 @@ namespace ferroslosh
       print << ", extrapolated field start";
     if (model.magnetic && ml.field_update_interval > 1)
       print << ", field update interval " << ml.field_update_interval;
+    if (model.magnetic && !model.one_way && ml.projection_basis > 0)
+      print << ", field projection basis " << ml.projection_basis;
     return print.str();
   }
 
@@ -139,7 +141,7 @@ namespace ferroslosh
     if (nonlinear)
       shared.put(field.fluid_susceptibility)
         .put(field.preconditioner_fluid_susceptibility);
-    local.put(field.solution);
+    local.put(field.solution).put(field.matrix_values);
     if (ml.adjoint_refresh_interval > 0)
       {
         shared.put(std::uint64_t(magnetics->n_adjoint_iterations()));
@@ -147,6 +149,8 @@ namespace ferroslosh
       }
     if (!nonlinear && ml.extrapolated_start)
       local.put(field.previous_solution);
+    if (ml.projection_basis > 0)
+      local.put(field.solution_history);
   }
 
 
@@ -197,7 +201,8 @@ namespace ferroslosh
         field.fluid_susceptibility                = shared.get_vector();
         field.preconditioner_fluid_susceptibility = shared.get_vector();
       }
-    field.solution = local.get_vector();
+    field.solution      = local.get_vector();
+    field.matrix_values = local.get_vector();
     if (ml.adjoint_refresh_interval > 0)
       {
         magnetics->continue_adjoint_iterations(shared.get_integer());
@@ -205,6 +210,8 @@ namespace ferroslosh
       }
     if (!nonlinear && ml.extrapolated_start)
       field.previous_solution = local.get_vector();
+    if (ml.projection_basis > 0)
+      field.solution_history = local.get_vector();
     TimerOutput::Scope scope(timer, "checkpoint");
     magnetics->set_state(field, interface->get_volume_fractions());
   }

@@ -78,6 +78,17 @@ namespace ferroslosh
       "the residual the start from psi_n would stop at (<Correction "
       "tolerance> times the residual psi_n leaves in the new matrix): as "
       "accurate, in fewer CG iterations. false: start from psi_n.");
+    prm.declare_entry(
+      "Projection basis",
+      std::to_string(defaults.projection_basis),
+      Patterns::Integer(0, 16),
+      "Re-solves of the field (the harvester's and the Picard iterations' "
+      "warm solves) start from the field in the span of the last n solutions "
+      "that is closest in energy for the new matrix (Galerkin projection, "
+      "A-orthonormalised by modified Gram-Schmidt; n products with the "
+      "matrix per re-solve), in [0, 16]; it replaces <Extrapolated start>, "
+      "whose start lies in that span for n >= 2, and stops at the same "
+      "residual. 0: off.");
     prm.declare_entry("AMG smoother sweeps",
                       std::to_string(defaults.smoother_sweeps),
                       Patterns::Integer(1, 6),
@@ -167,6 +178,7 @@ namespace ferroslosh
     adjoint_refresh_interval = prm.get_integer("Adjoint refresh interval");
     field_update_interval    = prm.get_integer("Field update interval");
     extrapolated_start       = prm.get_bool("Extrapolated start");
+    projection_basis         = prm.get_integer("Projection basis");
     smoother_sweeps          = prm.get_integer("AMG smoother sweeps");
     preconditioner =
       get_option<Preconditioner>(prm, "Magnetics", "Preconditioner");

@@ -164,6 +164,7 @@ namespace ferroslosh
     preconditioner.reset();
     multigrid.reset();
     have_solution = false;
+    solution_history.clear();
   }
 
 
@@ -418,7 +419,9 @@ namespace ferroslosh
           system_matrix.residual(residual_scratch, solution, system_rhs);
         tolerance =
           std::max(tolerance, parameters.correction_tolerance * initial);
-        if (extrapolate)
+        if (parameters.projection_basis > 0 && !solution_history.empty())
+          project_start();
+        else if (extrapolate)
           {
             // The field follows the fluid smoothly from step to step:
             // 2 psi_n - psi_{n-1} leaves a smaller residual than psi_n,
@@ -456,6 +459,7 @@ namespace ferroslosh
                       "). Raise <Magnetics/Maximum iterations> or "
                       "check the mesh."));
       }
+    record_solution();
     constraints.distribute(solution);
     locally_relevant_solution = solution;
     have_solution             = true;
@@ -481,6 +485,64 @@ namespace ferroslosh
             history.empty() ? 0. : history.front(),
             control.last_value(),
             rebuild};
+  }
+
+
+
+  template <int dim>
+  void
+  MagneticProblem<dim>::record_solution()
+  {
+    if (parameters.projection_basis == 0)
+      return;
+    // The CG iterate: its constrained entries are zero, as the start's.
+    if (solution_history.size() == parameters.projection_basis)
+      {
+        solution_history.push_front(std::move(solution_history.back()));
+        solution_history.pop_back();
+        solution_history.front() = solution;
+      }
+    else
+      solution_history.push_front(solution);
+  }
+
+
+
+  template <int dim>
+  void
+  MagneticProblem<dim>::project_start()
+  {
+    const unsigned int n = solution_history.size();
+    projection_vectors.resize(n);
+    projection_products.resize(n);
+    unsigned int rank = 0;
+    for (const auto &x : solution_history)
+      {
+        auto &q = projection_vectors[rank];
+        auto &w = projection_products[rank];
+        q       = x;
+        w.reinit(q, true);
+        system_matrix.vmult(w, q);
+        const double energy_before = q * w;
+        // Modified Gram-Schmidt in the energy inner product: the products
+        // follow the vectors, so each step needs no further vmult.
+        for (unsigned int j = 0; j < rank; ++j)
+          {
+            const double alpha = w * projection_vectors[j];
+            q.add(-alpha, projection_vectors[j]);
+            w.add(-alpha, projection_products[j]);
+          }
+        // Dropped once its remainder is below 1e-6 of its energy norm.
+        const double energy = q * w;
+        if (!(energy > 1e-12 * energy_before))
+          continue;
+        q /= std::sqrt(energy);
+        w /= std::sqrt(energy);
+        ++rank;
+      }
+    solution = 0;
+    for (unsigned int j = 0; j < rank; ++j)
+      solution.add(projection_vectors[j] * system_rhs, projection_vectors[j]);
   }
 
 
@@ -697,6 +759,14 @@ namespace ferroslosh
     if (have_previous_solution)
       for (const auto i : locally_owned_dofs)
         state.previous_solution.push_back(previous_solution[i]);
+    for (const auto &x : solution_history)
+      for (const auto i : locally_owned_dofs)
+        state.solution_history.push_back(x[i]);
+    for (const auto row : locally_owned_dofs)
+      for (auto entry = system_matrix.begin(row);
+           entry != system_matrix.end(row);
+           ++entry)
+        state.matrix_values.push_back(entry->value());
     return state;
   }
 
@@ -729,6 +799,26 @@ namespace ferroslosh
     set_fluid_susceptibility(state.fluid_susceptibility);
     update_volume_fraction(volume_fraction);
     unsigned int k = 0;
+    if (!state.matrix_values.empty())
+      {
+        // The update above leaves the round-off of one update instead of
+        // the run's many: the saved entries replace it.
+        for (const auto row : locally_owned_dofs)
+          for (auto entry = system_matrix.begin(row);
+               entry != system_matrix.end(row);
+               ++entry)
+            {
+              AssertThrow(k < state.matrix_values.size(),
+                          ExcMessage("The checkpoint's field matrix does not "
+                                     "fit this mesh."));
+              entry->value() = state.matrix_values[k++];
+            }
+        AssertThrow(k == state.matrix_values.size(),
+                    ExcMessage("The checkpoint's field matrix does not fit "
+                               "this mesh."));
+        system_matrix.compress(VectorOperation::insert);
+        k = 0;
+      }
     for (const auto i : locally_owned_dofs)
       solution[i] = state.solution[k++];
     solution.compress(VectorOperation::insert);
@@ -747,6 +837,22 @@ namespace ferroslosh
         for (const auto i : locally_owned_dofs)
           previous_solution[i] = state.previous_solution[k++];
         previous_solution.compress(VectorOperation::insert);
+      }
+
+    const std::size_t n_owned = locally_owned_dofs.n_elements();
+    AssertThrow(state.solution_history.size() % n_owned == 0 &&
+                  state.solution_history.size() / n_owned <=
+                    parameters.projection_basis,
+                ExcMessage("The checkpoint's projection basis does not fit "
+                           "this mesh and <Magnetics/Projection basis>."));
+    solution_history.resize(state.solution_history.size() / n_owned);
+    k = 0;
+    for (auto &x : solution_history)
+      {
+        x.reinit(locally_owned_dofs, mpi_communicator);
+        for (const auto i : locally_owned_dofs)
+          x[i] = state.solution_history[k++];
+        x.compress(VectorOperation::insert);
       }
 
     flux_adjoints.clear();

@@ -1,6 +1,7 @@
 // The scene and the fluid of the magnetic re-solve tests: Config. 1 at 40^2
-// tank cells with a given <Magnetics/Correction tolerance>, and the 2.5 cm
-// layer tilted by `tilt` metres across the tank.
+// tank cells with a given <Magnetics/Correction tolerance> (and further
+// Magnetics entries), and the 2.5 cm layer tilted by `tilt` metres across
+// the tank.
 #ifndef ferroslosh_tests_magnetic_tilted_layer_h
 #define ferroslosh_tests_magnetic_tilted_layer_h
 
@@ -15,12 +16,12 @@ namespace ferroslosh
   namespace tests
   {
     inline HarvesterParameters
-    scene(const double correction_tolerance)
+    scene(const double correction_tolerance, const std::string &magnetics = "")
     {
       return HarvesterParameters::from_string(verification::scene_text(
         "subsection Mesh\n  set Tank cells = 40, 40\nend\n"
         "subsection Magnetics\n  set Correction tolerance = " +
-        number_to_string(correction_tolerance) + "\nend\n"));
+        number_to_string(correction_tolerance) + "\n" + magnetics + "end\n"));
     }
 
     inline std::vector<double>

@@ -46,6 +46,9 @@ namespace ferroslosh
     /** The coupled harvester's re-solves start from the field extrapolated
      * from the last two steps (MagneticProblem::solve(true)). */
     bool extrapolated_start = false;
+    /** Re-solves start from the Galerkin projection of the field equation
+     * onto the last n fields (MagneticProblem::solve()); 0: off. */
+    unsigned int projection_basis = 0;
     /** The degree of the AMG's Chebyshev smoother, in [1, 6]. */
     unsigned int smoother_sweeps = 3;
     /** How CG on the field equation is preconditioned. */

@@ -27,6 +27,7 @@
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
 
+#include <deque>
 #include <limits>
 #include <memory>
 #include <utility>
@@ -346,13 +347,22 @@ namespace ferroslosh
       /** The owned entries of the solution before the last extrapolated
        * solve (solve(true)); empty if there was none. */
       std::vector<double> previous_solution;
+      /** The owned entries of the fields a projected start spans
+       * (<Magnetics/Projection basis>), newest first, one after the other;
+       * empty if off. */
+      std::vector<double> solution_history;
+      /** The field matrix's entries of this rank's rows, row after row in
+       * the order of its sparsity pattern: the restored matrix equals the
+       * one updated step by step to the last bit. */
+      std::vector<double> matrix_values;
     };
     State
     get_state() const;
     /**
      * Restore a State on a problem assembled as the run started: the AMG is
      * rebuilt from the matrix of the saved build's volume fractions, then
-     * the matrix updated to `volume_fraction` and the solution restored.
+     * the matrix updated to `volume_fraction` (its entries then set to the
+     * saved ones, if any) and the solution restored.
      */
     void
     set_state(const State &state, const std::vector<double> &volume_fraction);
@@ -460,6 +470,25 @@ namespace ferroslosh
      * extrapolation. */
     TrilinosWrappers::MPI::Vector previous_solution;
     bool                          have_previous_solution = false;
+    /** The last <Projection basis> solutions, constrained entries zero,
+     * newest first: the span of a projected start. */
+    std::deque<TrilinosWrappers::MPI::Vector> solution_history;
+    /** The projection's A-orthonormal basis and its products with the
+     * matrix (scratch of project_start()). */
+    std::vector<TrilinosWrappers::MPI::Vector> projection_vectors;
+    std::vector<TrilinosWrappers::MPI::Vector> projection_products;
+    /**
+     * Replace the solution by the Galerkin approximation of the current
+     * system in the span of solution_history: the basis A-orthonormalised
+     * by modified Gram-Schmidt (a vector whose remainder has fallen below
+     * 1e-6 of its energy norm is dropped), then the start sum_j (q_j . b)
+     * q_j, which minimises the energy norm of the error over that span.
+     */
+    void
+    project_start();
+    /** Add the solution (constrained entries zero) to solution_history. */
+    void
+    record_solution();
 
     /** Adjoint solutions of the flux functionals (compute_flux_adjoints). */
     std::vector<TrilinosWrappers::MPI::Vector> flux_adjoints;

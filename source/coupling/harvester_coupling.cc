@@ -75,10 +75,11 @@ namespace ferroslosh
             magnet_field.kelvin_potential.resize(tank.n_cells());
             for (unsigned int c = 0; c < tank.n_cells(); ++c)
               magnet_field.kelvin_potential[c] =
-                0.5 * vacuum_permeability * magnet_field.susceptibility[c] *
-                (magnet_field.field_integral[c] *
-                 magnet_field.field_integral[c]) /
-                (tank.cell_volume() * tank.cell_volume());
+                FluidMagnetization::one_way_kelvin_potential(
+                  magnet_field.susceptibility[c],
+                  (magnet_field.field_integral[c] *
+                   magnet_field.field_integral[c]) /
+                    (tank.cell_volume() * tank.cell_volume()));
           }
       }
     coil_emf = std::make_unique<CoilEmf>(rms_start, rms_end);
@@ -163,11 +164,14 @@ namespace ferroslosh
       force = magnetics->cell_kelvin_forces();
     else
       {
-        // M = chi H0 where the fluid is: mu0 chi f (H0 . grad) H0.
+        // M = chi H0 where the fluid is, with field_gradient the cell mean
+        // of (H0 . grad) H0.
         force.resize(tank.n_cells());
         for (unsigned int c = 0; c < tank.n_cells(); ++c)
-          force[c] = vacuum_permeability * magnet_field.susceptibility[c] *
-                     volume_fraction[c] * magnet_field.field_gradient[c];
+          force[c] = FluidMagnetization::one_way_kelvin_factor(
+                       volume_fraction[c],
+                       magnet_field.susceptibility[c]) *
+                     magnet_field.field_gradient[c];
       }
   }
 

@@ -20,7 +20,8 @@ namespace ferroslosh
    * the fraction f, is M_1 = (chi_bar / f) H_bar, and its field is
    * H_1 = M_1 / chi_1. Every use of the relation (the graphics, the Picard
    * update of a nonlinear law, the Kelvin force and its interface
-   * potential) goes through this one place.
+   * potential, and their one-way forms with the magnets' field) goes
+   * through this one place.
    */
   struct FluidMagnetization
   {
@@ -73,6 +74,26 @@ namespace ferroslosh
     kelvin_factor() const
     {
       return vacuum_permeability * chi_bar * chi_bar / (f * chi_1);
+    }
+
+    /**
+     * One-way coupling: the magnets' field H0 alone, not changed by the
+     * fluid, magnetizes it to M = chi H0 (chi of the law at |H0|). The
+     * Kelvin force density f mu0 (M . grad) H0 = [f mu0 chi] (H0 . grad)
+     * H0: the factor in brackets.
+     */
+    static double
+    one_way_kelvin_factor(const double f, const double chi)
+    {
+      return vacuum_permeability * chi * f;
+    }
+
+    /** One-way coupling: the interface's Kelvin potential phi_K = mu0 chi
+     * |H0|^2 / 2. */
+    static double
+    one_way_kelvin_potential(const double chi, const double H0_squared)
+    {
+      return 0.5 * vacuum_permeability * chi * H0_squared;
     }
   };
 } // namespace ferroslosh

@@ -11,9 +11,9 @@ the same mesh and configuration).
 
     benchmarks/harvester/study_cost.py [--results DIR] [--output FILE]
 
-The wall times are those each point's run reported (one MPI rank each);
-the record says beside what the study ran, so compare the figures of one
-table, not across machines.
+The wall times are those each point's run reported (one MPI rank each),
+with the load beside it and any time the study was paused; the steps are
+load-independent. Compare the figures of one table, not across machines.
 """
 import argparse
 import csv
@@ -88,6 +88,8 @@ def main():
     lines.append("# is the study's total points (values x points per finished value; pooled over the studies of its "
                  "configuration")
     lines.append("# and mesh while none of its values has finished) and its wall hours at its mean cost per point.")
+    lines.append("# The wall times are those each point recorded: they include the load beside it and any time its")
+    lines.append("# study was paused (kill -STOP); the steps are not load-dependent.")
     header = (f"{'study':40s} {'cfg':>3s} {'mesh':>5s} {'status':>8s} {'values':>7s} {'points':>6s} {'steps':>8s} "
               f"{'wall_h':>7s} {'s/point':>8s} {'ms/step':>8s} {'expected':>8s} {'exp_h':>6s}")
     lines.append(header)

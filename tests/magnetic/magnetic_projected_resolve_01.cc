@@ -31,17 +31,7 @@ main(int argc, char *argv[])
 
   const std::vector<std::string> tilts = {"0.001", "0.002", "0.003", "0.004"};
 
-  verification::StaticMagneticSolve<2> reference(MPI_COMM_WORLD, scene(1e-8));
-  const double                         flat =
-    reference.problem->flux_integrals(reference.layout.coil_region)
-      .flux_density[1];
-  reference.problem->setup_dofs(); // a cold solve of the last tilt
-  reference.problem->assemble_system(tilted(reference.tank, tilts.back()));
-  reference.problem->build_preconditioner();
-  reference.problem->solve();
-  const double exact =
-    reference.problem->flux_integrals(reference.layout.coil_region)
-      .flux_density[1];
+  const auto [flat, exact] = tests::flat_and_tilted_flux(tilts.back());
 
   unsigned int total_iterations[2] = {0, 0};
   double       last_error[2];

@@ -9,6 +9,7 @@
 #include <ferroslosh/magnetic/verification.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ferroslosh
@@ -31,6 +32,25 @@ namespace ferroslosh
       geometry.initial_fluid = GeometryParameters::InitialFluid::level_set;
       geometry.level_set = "y - (-0.0635 + 0.025 + " + tilt + " * x / 0.0635)";
       return initial_volume_fractions(tank, geometry);
+    }
+
+    /** int By (coil region) of the flat layer, solved tightly, and of a
+     * cold tight solve of the layer tilted by `tilt`. */
+    inline std::pair<double, double>
+    flat_and_tilted_flux(const std::string &tilt)
+    {
+      verification::StaticMagneticSolve<2> reference(MPI_COMM_WORLD,
+                                                     scene(1e-8));
+      const double                         flat =
+        reference.problem->flux_integrals(reference.layout.coil_region)
+          .flux_density[1];
+      reference.problem->setup_dofs();
+      reference.problem->assemble_system(tilted(reference.tank, tilt));
+      reference.problem->build_preconditioner();
+      reference.problem->solve();
+      return {flat,
+              reference.problem->flux_integrals(reference.layout.coil_region)
+                .flux_density[1]};
     }
   } // namespace tests
 } // namespace ferroslosh

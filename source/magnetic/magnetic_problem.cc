@@ -845,15 +845,19 @@ namespace ferroslosh
                     parameters.projection_basis,
                 ExcMessage("The checkpoint's projection basis does not fit "
                            "this mesh and <Magnetics/Projection basis>."));
+    // Vectors saved one after the other as this rank's entries.
+    const auto restore = [&](auto &vectors, const std::vector<double> &values) {
+      unsigned int k = 0;
+      for (auto &x : vectors)
+        {
+          x.reinit(locally_owned_dofs, mpi_communicator);
+          for (const auto i : locally_owned_dofs)
+            x[i] = values[k++];
+          x.compress(VectorOperation::insert);
+        }
+    };
     solution_history.resize(state.solution_history.size() / n_owned);
-    k = 0;
-    for (auto &x : solution_history)
-      {
-        x.reinit(locally_owned_dofs, mpi_communicator);
-        for (const auto i : locally_owned_dofs)
-          x[i] = state.solution_history[k++];
-        x.compress(VectorOperation::insert);
-      }
+    restore(solution_history, state.solution_history);
 
     flux_adjoints.clear();
     if (!state.flux_adjoints.empty())
@@ -862,14 +866,7 @@ namespace ferroslosh
           state.flux_adjoints.size() == dim * locally_owned_dofs.n_elements(),
           ExcMessage("The checkpoint's flux adjoints do not fit this mesh."));
         flux_adjoints.resize(dim);
-        k = 0;
-        for (auto &adjoint : flux_adjoints)
-          {
-            adjoint.reinit(locally_owned_dofs, mpi_communicator);
-            for (const auto i : locally_owned_dofs)
-              adjoint[i] = state.flux_adjoints[k++];
-            adjoint.compress(VectorOperation::insert);
-          }
+        restore(flux_adjoints, state.flux_adjoints);
       }
   }
 

@@ -66,6 +66,54 @@ namespace ferroslosh
 
 
   template <int dim>
+  unsigned int
+  TankBlock<dim>::index_of(const std::array<unsigned int, dim> &position) const
+  {
+    unsigned int index  = 0;
+    unsigned int stride = 1;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        AssertIndexRange(position[d], cells_per_direction[d]);
+        index += position[d] * stride;
+        stride *= cells_per_direction[d];
+      }
+    return index;
+  }
+
+
+
+  template <int dim>
+  std::array<unsigned int, dim>
+  TankBlock<dim>::position_of(const unsigned int index) const
+  {
+    AssertIndexRange(index, n_cells());
+    std::array<unsigned int, dim> position;
+    unsigned int                  rest = index;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        position[d] = rest % cells_per_direction[d];
+        rest /= cells_per_direction[d];
+      }
+    return position;
+  }
+
+
+
+  template <int dim>
+  void
+  TankCellMap<dim>::reinit(const Triangulation<dim> &triangulation,
+                           const TankBlock<dim>     &tank)
+  {
+    tank_cell.assign(triangulation.n_active_cells(),
+                     numbers::invalid_unsigned_int);
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (tank.contains(cell->center()))
+        tank_cell[cell->active_cell_index()] = tank.index_of(cell->center());
+  }
+
+
+
+  template <int dim>
   bool
   TankBlock<dim>::contains(const Point<dim> &p) const
   {
@@ -547,12 +595,11 @@ namespace ferroslosh
     // The ring of a tank cell: its distance in cells from the nearest wall.
     // Neighbouring rings differ by one level, so the mesh stays balanced.
     const auto target_level = [&](const Point<dim> &centre) {
-      unsigned int ring = std::numeric_limits<unsigned int>::max();
-      unsigned int rest = tank.index_of(centre);
+      unsigned int ring     = std::numeric_limits<unsigned int>::max();
+      const auto   position = tank.position_of(tank.index_of(centre));
       for (unsigned int d = 0; d < dim; ++d)
         {
-          const unsigned int i = rest % tank.n_cells(d);
-          rest /= tank.n_cells(d);
+          const unsigned int i = position[d];
           if (d == 0 && periodic_x)
             continue;
           ring = std::min({ring, i, tank.n_cells(d) - 1 - i});
@@ -574,6 +621,8 @@ namespace ferroslosh
 
   template class TankBlock<2>;
   template class TankBlock<3>;
+  template class TankCellMap<2>;
+  template class TankCellMap<3>;
   template struct HarvesterLayout<2>;
   template struct HarvesterLayout<3>;
   template void

@@ -105,6 +105,7 @@ namespace ferroslosh
                         parameters.flow.periodic_x());
     for (const auto &cell : tank_triangulation.active_cell_iterators())
       cell->set_material_id(MaterialId::tank);
+    tank_cells.reinit(tank_triangulation, tank);
     pcout << "Mesh: the tank alone, "
           << tank_triangulation.n_global_active_cells() << " cells"
           << std::endl;
@@ -148,7 +149,7 @@ namespace ferroslosh
       if (cell->is_locally_owned())
         {
           const unsigned int k = cell->active_cell_index();
-          const unsigned int c = tank.index_of(cell->center());
+          const unsigned int c = tank_cells(cell);
           fraction[k]          = f[c];
           curvature[k]         = kappa[c];
           normal_x[k]          = normals[c][0];

@@ -23,7 +23,7 @@ namespace ferroslosh
     force.assign(quadrature.size(), Tensor<1, dim>());
     if (tria_cell->material_id() != MaterialId::tank)
       return;
-    const unsigned int index = tank.index_of(tria_cell->center());
+    const unsigned int index = tank_cells(tria_cell);
     const double       f     = tank_volume_fraction[index];
     if (f <= 0 || fluid_susceptibility == 0)
       return;
@@ -91,7 +91,7 @@ namespace ferroslosh
       if (cell->is_locally_owned() && cell->material_id() == MaterialId::tank)
         {
           kelvin_force(cell, quadrature, force);
-          const unsigned int c = tank.index_of(cell->center());
+          const unsigned int c = tank_cells(cell);
           // The weights of the reference cell sum to one: on these affine
           // cells their weighted sum is the cell mean.
           for (unsigned int q = 0; q < quadrature.size(); ++q)
@@ -120,7 +120,7 @@ namespace ferroslosh
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned() && cell->material_id() == MaterialId::tank)
         {
-          const unsigned int index = tank.index_of(cell->center());
+          const unsigned int index = tank_cells(cell);
           const double       f     = tank_volume_fraction[index];
           const double       chi1  = tank_fluid_susceptibility[index];
           if (f <= 0 || chi1 <= 0)
@@ -148,16 +148,17 @@ namespace ferroslosh
       {
         if (is_interface(index))
           continue;
-        const Point<dim> centre = tank.cell_box(index).center();
-        double           sum    = 0;
-        unsigned int     n      = 0;
+        const auto   position = tank.position_of(index);
+        double       sum      = 0;
+        unsigned int n        = 0;
         for (unsigned int d = 0; d < dim; ++d)
-          for (const double side : {-1., 1.})
+          for (const int side : {-1, 1})
             {
-              Point<dim> neighbour = centre;
-              neighbour[d] += side * tank.cell_size(d);
-              if (!tank.contains(neighbour))
+              if ((side < 0 && position[d] == 0) ||
+                  (side > 0 && position[d] + 1 == tank.n_cells(d)))
                 continue;
+              auto neighbour = position;
+              neighbour[d] += side;
               const unsigned int other = tank.index_of(neighbour);
               if (is_interface(other))
                 {
@@ -192,7 +193,7 @@ namespace ferroslosh
           fe_values.get_function_gradients(locally_relevant_solution,
                                            gradients);
           fe_values.get_function_hessians(locally_relevant_solution, hessians);
-          const unsigned int c = tank.index_of(cell->center());
+          const unsigned int c = tank_cells(cell);
           for (const unsigned int q : fe_values.quadrature_point_indices())
             {
               // H = -grad psi, (H . grad) H = (grad grad psi) grad psi.

@@ -14,6 +14,8 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
 
+#include <Epetra_MultiVector.h>
+#include <Teuchos_ParameterList.hpp>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -97,7 +99,7 @@ namespace ferroslosh
   {
     if (cell->material_id() != MaterialId::tank)
       return 0.;
-    return tank_susceptibility[tank.index_of(cell->center())];
+    return tank_susceptibility[tank_cells(cell)];
   }
 
 
@@ -123,6 +125,7 @@ namespace ferroslosh
   void
   MagneticProblem<dim>::setup_dofs()
   {
+    tank_cells.reinit(triangulation, tank);
     dof_handler.distribute_dofs(fe);
     if (parameters.preconditioner ==
         MagneticParameters::Preconditioner::geometric_multigrid)
@@ -281,7 +284,7 @@ namespace ferroslosh
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned() && cell->material_id() == MaterialId::tank)
         {
-          const unsigned int index = tank.index_of(cell->center());
+          const unsigned int index = tank_cells(cell);
           const double       chi_new =
             averaged_susceptibility(volume_fraction[index],
                                     tank_fluid_susceptibility[index]);
@@ -362,8 +365,13 @@ namespace ferroslosh
     // not the system matrix that update_volume_fraction() changes (else the
     // V-cycle stops being SPD for the changed matrix and CG breaks down).
     preconditioner_matrix.copy_from(system_matrix);
+    Teuchos::ParameterList              ml_parameters;
+    std::unique_ptr<Epetra_MultiVector> constant_modes;
+    data.set_parameters(ml_parameters, constant_modes, preconditioner_matrix);
+    ml_parameters.set("coarse: max size",
+                      static_cast<int>(parameters.amg_coarse_size));
     preconditioner = std::make_unique<TrilinosWrappers::PreconditionAMG>();
-    preconditioner->initialize(preconditioner_matrix, data);
+    preconditioner->initialize(preconditioner_matrix, ml_parameters);
     ++preconditioner_builds;
     convergence_rate_after_build   = std::numeric_limits<double>::quiet_NaN();
     preconditioner_volume_fraction = tank_volume_fraction;
@@ -612,12 +620,10 @@ namespace ferroslosh
              k < (dim == 3 ? last[dim - 1] : 1);
              ++k)
           {
-            Point<dim>                        centre;
             const std::array<unsigned int, 3> ijk = {{i, j, k}};
-            for (unsigned int d = 0; d < dim; ++d)
-              centre[d] =
-                tank.box().lower_bound(d) + (ijk[d] + 0.5) * tank.cell_size(d);
-            sum += tank_susceptibility[tank.index_of(centre)];
+            std::array<unsigned int, dim>     position;
+            std::copy_n(ijk.begin(), dim, position.begin());
+            sum += tank_susceptibility[tank.index_of(position)];
             ++n;
           }
     return 1. + (n > 0 ? sum / n : 0.);
@@ -893,9 +899,8 @@ namespace ferroslosh
     const double         chi     = problem.cell_susceptibility(cell);
     const Tensor<1, dim> b0      = problem.cell_remanence(cell);
     const bool           in_tank = cell->material_id() == MaterialId::tank;
-    const unsigned int   index =
-      in_tank ? problem.tank.index_of(cell->center()) : 0;
-    const double f    = in_tank ? problem.tank_volume_fraction[index] : 0.;
+    const unsigned int   index   = in_tank ? problem.tank_cells(cell) : 0;
+    const double         f = in_tank ? problem.tank_volume_fraction[index] : 0.;
     const double chi1 = in_tank ? problem.tank_fluid_susceptibility[index] : 0.;
     for (unsigned int q = 0; q < computed_quantities.size(); ++q)
       {
@@ -1086,7 +1091,7 @@ namespace ferroslosh
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned() && cell->material_id() == MaterialId::tank)
         {
-          const unsigned int index = tank.index_of(cell->center());
+          const unsigned int index = tank_cells(cell);
           fe_values.reinit(cell);
           fe_values.get_function_gradients(locally_relevant_solution, gradient);
           const double             f        = volume_fraction[index];

@@ -51,6 +51,7 @@ namespace ferroslosh
   void
   SloshingProblem<dim>::setup_dofs()
   {
+    tank_cells.reinit(triangulation, tank);
     dof_handler.distribute_dofs(fe);
     DoFRenumbering::Cuthill_McKee(dof_handler);
     locally_owned_dofs = dof_handler.locally_owned_dofs();
@@ -572,7 +573,7 @@ namespace ferroslosh
             sum += ghosted_solution[cell->vertex_dof_index(v, dim)];
           // The mean over the tank cell's flow cells (2^-(dim level) of
           // it each).
-          pressure[tank.index_of(cell->center())] +=
+          pressure[tank_cells(cell)] +=
             std::ldexp(sum / cell->n_vertices(), -dim * cell->level());
         }
     Utilities::MPI::sum(pressure, mpi_communicator, pressure);

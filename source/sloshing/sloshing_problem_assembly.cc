@@ -139,7 +139,7 @@ namespace ferroslosh
       }
     // Tank-vertex fields at the cell's vertices: exact on tank cells,
     // interpolated on refined flow cells.
-    const unsigned int k       = tank.index_of(cell->center());
+    const unsigned int k       = tank_cells(cell);
     const bool         refined = cell->level() > 0;
     const auto at_vertex       = [&](const auto &values, const unsigned int v) {
       return refined ? tank_cell_interpolant(tank, values, k, cell->vertex(v)) :

@@ -8,6 +8,7 @@
 
 #include <deal.II/grid/tria.h>
 
+#include <array>
 #include <vector>
 
 namespace ferroslosh
@@ -47,6 +48,14 @@ namespace ferroslosh
     unsigned int
     index_of(const Point<dim> &p) const;
 
+    /** Linear index of the tank cell at position (i, j[, k]). */
+    unsigned int
+    index_of(const std::array<unsigned int, dim> &position) const;
+
+    /** Position (i, j[, k]) of tank cell `index`. */
+    std::array<unsigned int, dim>
+    position_of(const unsigned int index) const;
+
     /** True if p lies inside the tank (closed box, to round-off). */
     bool
     contains(const Point<dim> &p) const;
@@ -68,6 +77,50 @@ namespace ferroslosh
     BoundingBox<dim>              tank_box;
     std::array<unsigned int, dim> cells_per_direction;
     std::array<double, dim>       spacing;
+  };
+
+  /**
+   * The tank cell of every active cell of one mesh (the domain's, whose tank
+   * is a block of its cells, or the flow's, whose refined cells each lie in
+   * one tank cell), built once per mesh by reinit(). The transfers between
+   * the field, the flow and the VOF look a cell's tank cell up here by its
+   * active_cell_index() instead of locating its centre.
+   */
+  template <int dim>
+  class TankCellMap
+  {
+  public:
+    /** Map the active cells of `triangulation`: those whose centre lies in
+     * the tank to TankBlock::index_of() of the centre. Call again after the
+     * mesh changes. */
+    void
+    reinit(const Triangulation<dim> &triangulation, const TankBlock<dim> &tank);
+
+    /** True if `cell` (an active cell of the mapped mesh) lies in the tank. */
+    template <class CellIterator>
+    bool
+    in_tank(const CellIterator &cell) const
+    {
+      AssertIndexRange(cell->active_cell_index(), tank_cell.size());
+      return tank_cell[cell->active_cell_index()] !=
+             numbers::invalid_unsigned_int;
+    }
+
+    /** The tank cell of `cell`, which must lie in the tank. */
+    template <class CellIterator>
+    unsigned int
+    operator()(const CellIterator &cell) const
+    {
+      Assert(in_tank(cell),
+             ExcMessage("The cell does not lie in the tank, or the map is of "
+                        "another mesh."));
+      return tank_cell[cell->active_cell_index()];
+    }
+
+  private:
+    /** By active cell index; numbers::invalid_unsigned_int outside the
+     * tank. */
+    std::vector<unsigned int> tank_cell;
   };
 
   /**

@@ -313,11 +313,13 @@ namespace ferroslosh
     parallel::distributed::Triangulation<dim> tank_triangulation;
     const HarvesterLayout<dim>                layout;
     const TankBlock<dim>                      tank;
-    std::vector<double>                       volume_fraction;
-    std::unique_ptr<MagneticProblem<dim>>     magnetics;
-    std::unique_ptr<InterfaceTracker<dim>>    interface;
-    std::unique_ptr<SloshingProblem<dim>>     sloshing;
-    std::unique_ptr<CoilEmf>                  coil_emf;
+    /** The tank cell of each active cell of tank_triangulation. */
+    TankCellMap<dim>                       tank_cells;
+    std::vector<double>                    volume_fraction;
+    std::unique_ptr<MagneticProblem<dim>>  magnetics;
+    std::unique_ptr<InterfaceTracker<dim>> interface;
+    std::unique_ptr<SloshingProblem<dim>>  sloshing;
+    std::unique_ptr<CoilEmf>               coil_emf;
     /** One-way coupling: the field of the magnets alone, per tank cell
      * (its integral and the mean of (H . grad) H), its coil flux, the
      * fluid's chi per tank cell in it and, with the interface form of the

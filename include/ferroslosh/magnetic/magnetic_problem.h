@@ -432,10 +432,12 @@ namespace ferroslosh
       const MagneticProblem<dim> &problem;
     };
 
-    const MPI_Comm                              mpi_communicator;
-    const Triangulation<dim>                   &triangulation;
-    const HarvesterLayout<dim>                  layout;
-    const TankBlock<dim>                       &tank;
+    const MPI_Comm             mpi_communicator;
+    const Triangulation<dim>  &triangulation;
+    const HarvesterLayout<dim> layout;
+    const TankBlock<dim>      &tank;
+    /** The tank cell of each of this mesh's active cells. */
+    TankCellMap<dim>                            tank_cells;
     const std::vector<MagnetParameters::Magnet> magnets;
     const double                                fluid_susceptibility;
     const MagneticParameters                    parameters;

@@ -270,8 +270,10 @@ namespace ferroslosh
     const MPI_Comm                                   mpi_communicator;
     const parallel::distributed::Triangulation<dim> &triangulation;
     const TankBlock<dim>                            &tank;
-    const MaterialParameters                         materials;
-    const SloshingParameters                         parameters;
+    /** The tank cell of each of this mesh's active cells. */
+    TankCellMap<dim>         tank_cells;
+    const MaterialParameters materials;
+    const SloshingParameters parameters;
     /** Flow/Body acceleration, parsed once. */
     Tensor<1, dim> body_acceleration;
 

@@ -132,10 +132,6 @@ VARIANTS = {
     "shipped_one_correction_interval_4_ilu_0": ONE_CORRECTION + [
         ("Magnetics", "Field update interval", "4"),
         ("Flow", "ILU fill level", "0")],
-    # The field's AMG coarsened further (its coarse KLU solve is cheaper).
-    "shipped_amg_coarse_500": [("Magnetics", "AMG coarse size", "500")],
-    "shipped_amg_coarse_200": [("Magnetics", "AMG coarse size", "200")],
-    "shipped_amg_coarse_50": [("Magnetics", "AMG coarse size", "50")],
     # The flow's system solved by a factorisation (refreshed when GMRES on
     # it takes more than 8 iterations), or one per correction.
     "shipped_lagged_direct": [("Flow", "Linear solver", "lagged direct")],

@@ -13,7 +13,10 @@ the same mesh and configuration).
 
 The wall times are those each point's run reported (one MPI rank each),
 with the load beside it and any time the study was paused; the steps are
-load-independent. Compare the figures of one table, not across machines.
+load-independent. Points written since 2026-12-25 also hold the CPU time
+of their process (cpu_time_s): 'cpu_h' sums it over those points
+('cpu_pts' of them), which a pause does not inflate. Compare the figures
+of one table, not across machines.
 """
 import argparse
 import csv
@@ -38,7 +41,9 @@ def study_record(folder):
     points = []
     for path in glob.glob(os.path.join(folder, "v*", "f*", "point.csv")):
         for row in read_rows(path):
-            points.append((float(row["steps"]), float(row["wall_time_s"])))
+            cpu = row.get("cpu_time_s")
+            points.append((float(row["steps"]), float(row["wall_time_s"]),
+                           float(cpu) if cpu not in (None, "", "nan") else None))
     values = {}
     for path in glob.glob(os.path.join(folder, "v*", "value.csv")):
         for row in read_rows(path):
@@ -54,6 +59,8 @@ def study_record(folder):
         "points": len(points),
         "steps": sum(p[0] for p in points),
         "wall_s": sum(p[1] for p in points),
+        "cpu_points": sum(1 for p in points if p[2] is not None),
+        "cpu_s": sum(p[2] for p in points if p[2] is not None),
         "values_done": len(values),
         "values": n_values,
         "points_per_value": (sum(values.values()) / len(values)) if values else None,
@@ -89,9 +96,10 @@ def main():
                  "configuration")
     lines.append("# and mesh while none of its values has finished) and its wall hours at its mean cost per point.")
     lines.append("# The wall times are those each point recorded: they include the load beside it and any time its")
-    lines.append("# study was paused (kill -STOP); the steps are not load-dependent.")
+    lines.append("# study was paused (kill -STOP); the steps are not load-dependent. cpu_h: the CPU hours of the cpu_pts")
+    lines.append("# points that recorded theirs (point.csv since 2026-12-25).")
     header = (f"{'study':40s} {'cfg':>3s} {'mesh':>5s} {'status':>8s} {'values':>7s} {'points':>6s} {'steps':>8s} "
-              f"{'wall_h':>7s} {'s/point':>8s} {'ms/step':>8s} {'expected':>8s} {'exp_h':>6s}")
+              f"{'wall_h':>7s} {'s/point':>8s} {'ms/step':>8s} {'expected':>8s} {'exp_h':>6s} {'cpu_pts':>7s} {'cpu_h':>6s}")
     lines.append(header)
     totals = {}
     for r in records:
@@ -108,7 +116,8 @@ def main():
         status = "finished" if r["finished"] else "partial"
         lines.append(f"{r['parameter']:40s} {r['config']:3d} {r['cells']:3d}^2 {status:>8s} "
                      f"{r['values_done']:3d}/{r['values']:<3d} {r['points']:6d} {r['steps']:8.0f} "
-                     f"{r['wall_s'] / 3600.:7.2f} {per_point:8.1f} {per_step:8.1f} {expected:8.0f} {expected_h:6.1f}")
+                     f"{r['wall_s'] / 3600.:7.2f} {per_point:8.1f} {per_step:8.1f} {expected:8.0f} {expected_h:6.1f} "
+                     f"{r['cpu_points']:7d} {r['cpu_s'] / 3600.:6.2f}")
         key = (r["config"], r["cells"])
         t = totals.setdefault(key, [0, 0., 0., 0., 0])
         t[0] += r["points"]

@@ -21,8 +21,9 @@ namespace ferroslosh
 {
   namespace
   {
-    /** Columns of point.csv and sweep.csv; point.csv files written before
-     * 2026-12-23 end with wall_time_s. */
+    /** Columns of sweep.csv; point.csv adds cpu_time_s. point.csv files
+     * written before 2026-12-23 end with wall_time_s, those before
+     * 2026-12-25 with emf_rms_resampled_vertical_V. */
     const char *point_header =
       "frequency_Hz,emf_rms_horizontal_V,emf_rms_vertical_V,"
       "peak_elevation_m,steps,wall_time_s,emf_rms_resampled_horizontal_V,"
@@ -66,7 +67,7 @@ namespace ferroslosh
     std::vector<double> values;
     for (const auto &item : Utilities::split_string_list(line, ','))
       values.push_back(std::strtod(item.c_str(), nullptr));
-    if ((values.size() != 6 && values.size() != 8) ||
+    if ((values.size() != 6 && values.size() != 8 && values.size() != 9) ||
         std::abs(values[0] - frequency) > 1e-9)
       return false;
     point                    = Point();
@@ -76,11 +77,13 @@ namespace ferroslosh
     point.peak_elevation     = values[3];
     point.steps              = static_cast<unsigned int>(values[4]);
     point.wall_time          = values[5];
-    if (values.size() == 8)
+    if (values.size() >= 8)
       {
         point.emf_rms_resampled_horizontal = values[6];
         point.emf_rms_resampled_vertical   = values[7];
       }
+    if (values.size() == 9)
+      point.cpu_time = values[8];
     return true;
   }
 
@@ -137,18 +140,20 @@ namespace ferroslosh
     if (failure)
       std::rethrow_exception(failure);
     point.wall_time += wall_clock.wall_time();
+    point.cpu_time = wall_clock.cpu_time();
     if (point.stopped)
       return point;
 
     // Written last: its presence marks the point as done.
     std::ostringstream csv;
-    csv << point_header << '\n'
+    csv << point_header << ",cpu_time_s\n"
         << std::scientific << std::setprecision(12) << point.frequency << ','
         << point.emf_rms_horizontal << ',' << point.emf_rms_vertical << ','
         << point.peak_elevation << ',' << point.steps << ',' << std::fixed
         << std::setprecision(3) << point.wall_time << ',' << std::scientific
         << std::setprecision(12) << point.emf_rms_resampled_horizontal << ','
-        << point.emf_rms_resampled_vertical << '\n';
+        << point.emf_rms_resampled_vertical << ',' << std::fixed
+        << std::setprecision(3) << point.cpu_time << '\n';
     OutputWriter(communicator, point_parameters.output.directory)
       .write_text_file("point.csv", csv.str());
     return point;

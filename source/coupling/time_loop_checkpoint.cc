@@ -109,9 +109,6 @@ namespace ferroslosh
       print << ", field update interval " << ml.field_update_interval;
     if (model.magnetic && !model.one_way && ml.projection_basis > 0)
       print << ", field projection basis " << ml.projection_basis;
-    if (model.magnetic &&
-        ml.amg_coarse_size != MagneticParameters().amg_coarse_size)
-      print << ", AMG coarse size " << ml.amg_coarse_size;
     return print.str();
   }
 

@@ -97,14 +97,6 @@ namespace ferroslosh
                       "costs more per CG iteration and takes fewer "
                       "iterations.");
     prm.declare_entry(
-      "AMG coarse size",
-      std::to_string(defaults.amg_coarse_size),
-      Patterns::Integer(10, 100000),
-      "The field's algebraic multigrid coarsens the matrix until a level has "
-      "at most this many rows and solves that level by a sparse LU "
-      "factorisation (KLU) in every V-cycle, in [10, 100000]. Smaller: more "
-      "levels and a cheaper coarse solve; the iterations may grow.");
-    prm.declare_entry(
       "Preconditioner",
       option_name(defaults.preconditioner),
       option_pattern<Preconditioner>(),
@@ -188,7 +180,6 @@ namespace ferroslosh
     extrapolated_start       = prm.get_bool("Extrapolated start");
     projection_basis         = prm.get_integer("Projection basis");
     smoother_sweeps          = prm.get_integer("AMG smoother sweeps");
-    amg_coarse_size          = prm.get_integer("AMG coarse size");
     preconditioner =
       get_option<Preconditioner>(prm, "Magnetics", "Preconditioner");
     multigrid_smoother_degree = prm.get_integer("Multigrid smoother degree");

@@ -14,8 +14,6 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
 
-#include <Epetra_MultiVector.h>
-#include <Teuchos_ParameterList.hpp>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -365,13 +363,8 @@ namespace ferroslosh
     // not the system matrix that update_volume_fraction() changes (else the
     // V-cycle stops being SPD for the changed matrix and CG breaks down).
     preconditioner_matrix.copy_from(system_matrix);
-    Teuchos::ParameterList              ml_parameters;
-    std::unique_ptr<Epetra_MultiVector> constant_modes;
-    data.set_parameters(ml_parameters, constant_modes, preconditioner_matrix);
-    ml_parameters.set("coarse: max size",
-                      static_cast<int>(parameters.amg_coarse_size));
     preconditioner = std::make_unique<TrilinosWrappers::PreconditionAMG>();
-    preconditioner->initialize(preconditioner_matrix, ml_parameters);
+    preconditioner->initialize(preconditioner_matrix, data);
     ++preconditioner_builds;
     convergence_rate_after_build   = std::numeric_limits<double>::quiet_NaN();
     preconditioner_volume_fraction = tank_volume_fraction;

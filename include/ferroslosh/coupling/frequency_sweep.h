@@ -53,6 +53,10 @@ namespace ferroslosh
         std::numeric_limits<double>::quiet_NaN();
       double emf_rms_resampled_vertical =
         std::numeric_limits<double>::quiet_NaN();
+      /** CPU time (s) of the process that ran the point, over its last
+       * segment only if it was resumed from a checkpoint (NaN in a
+       * point.csv written before 2026-12-25). */
+      double cpu_time = std::numeric_limits<double>::quiet_NaN();
       /** Stopped after a checkpoint (Checkpoint/Stop after step): not
        * done, no point.csv. */
       bool stopped = false;

@@ -51,9 +51,6 @@ namespace ferroslosh
     unsigned int projection_basis = 0;
     /** The degree of the AMG's Chebyshev smoother, in [1, 6]. */
     unsigned int smoother_sweeps = 3;
-    /** The AMG coarsens until a level has at most this many rows, then
-     * factorises it (ML's "coarse: max size"; 2000 is what deal.II sets). */
-    unsigned int amg_coarse_size = 2000;
     /** How CG on the field equation is preconditioned. */
     enum class Preconditioner
     {

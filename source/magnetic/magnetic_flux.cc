@@ -87,7 +87,8 @@ namespace ferroslosh
             }
         functional.compress(VectorOperation::add);
 
-        if (!(preconditioner || multigrid))
+        if (!(preconditioner || multigrid || condensation) ||
+            (condensation && !condensation_is_current))
           build_preconditioner();
         // The first solve is cold, to Solver tolerance * |l_d|; a refresh
         // starts from the last adjoint and, like a re-solve of the field,

@@ -87,8 +87,7 @@ namespace ferroslosh
             }
         functional.compress(VectorOperation::add);
 
-        if (!(preconditioner || multigrid || condensation) ||
-            (condensation && !condensation_is_current))
+        if (!(preconditioner || multigrid))
           build_preconditioner();
         // The first solve is cold, to Solver tolerance * |l_d|; a refresh
         // starts from the last adjoint and, like a re-solve of the field,

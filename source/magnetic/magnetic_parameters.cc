@@ -106,12 +106,7 @@ namespace ferroslosh
       "V-cycle over the refinement levels of the mesh with matrix-free "
       "level operators (<Multigrid smoother degree>): fewer CG iterations, "
       "growing less with the mesh, each costing more; a rebuild only "
-      "refreshes the cell coefficients. condensed direct: the exact inverse "
-      "(one CG iteration per solve): the exterior of the tank, which the "
-      "fluid does not change, is factorised once and condensed onto the "
-      "tank's boundary, and the tank's block is refactorised after every "
-      "change of the fluid; one MPI rank per field (a sweep or a study runs "
-      "each point on one rank).");
+      "refreshes the cell coefficients.");
     prm.declare_entry("Multigrid smoother degree",
                       std::to_string(defaults.multigrid_smoother_degree),
                       Patterns::Integer(1, 10),
@@ -294,8 +289,7 @@ namespace ferroslosh
   option_names(MagneticParameters::Preconditioner)
   {
     static const std::vector<std::string> names = {"algebraic multigrid",
-                                                   "geometric multigrid",
-                                                   "condensed direct"};
+                                                   "geometric multigrid"};
     return names;
   }
 

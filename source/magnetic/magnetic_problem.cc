@@ -182,9 +182,8 @@ namespace ferroslosh
         averaged_susceptibility(volume_fraction[i],
                                 tank_fluid_susceptibility[i]);
 
-    system_matrix           = 0;
-    system_rhs              = 0;
-    condensation_is_current = false;
+    system_matrix = 0;
+    system_rhs    = 0;
 
     const QGauss<dim>     quadrature(fe.degree + 1);
     const QGauss<dim - 1> face_quadrature(fe.degree + 1);
@@ -310,8 +309,6 @@ namespace ferroslosh
           ++n_changed;
         }
     system_matrix.compress(VectorOperation::add);
-    if (n_changed > 0)
-      condensation_is_current = false;
 
     tank_volume_fraction = volume_fraction;
     for (unsigned int i = 0; i < volume_fraction.size(); ++i)
@@ -327,25 +324,6 @@ namespace ferroslosh
   void
   MagneticProblem<dim>::build_preconditioner()
   {
-    if (parameters.preconditioner ==
-        MagneticParameters::Preconditioner::condensed_direct)
-      {
-        // The exterior is factorised once; a rebuild refactorises the
-        // tank's block of the current matrix.
-        if (!condensation)
-          condensation =
-            std::make_unique<FieldCondensation<dim>>(dof_handler,
-                                                     tank_cells,
-                                                     system_matrix);
-        else
-          condensation->refactorize(system_matrix);
-        condensation_is_current = true;
-        ++preconditioner_builds;
-        convergence_rate_after_build = std::numeric_limits<double>::quiet_NaN();
-        preconditioner_volume_fraction      = tank_volume_fraction;
-        preconditioner_fluid_susceptibility = tank_fluid_susceptibility;
-        return;
-      }
     if (parameters.preconditioner ==
         MagneticParameters::Preconditioner::geometric_multigrid)
       {
@@ -399,9 +377,8 @@ namespace ferroslosh
   bool
   MagneticProblem<dim>::prepare_preconditioner()
   {
-    const bool rebuild = !(preconditioner || multigrid || condensation) ||
-                         preconditioner_is_stale ||
-                         (condensation && !condensation_is_current);
+    const bool rebuild =
+      !(preconditioner || multigrid) || preconditioner_is_stale;
     if (rebuild)
       build_preconditioner();
     preconditioner_is_stale = false;
@@ -578,23 +555,6 @@ namespace ferroslosh
     TrilinosWrappers::MPI::Vector       &x,
     const TrilinosWrappers::MPI::Vector &b) const
   {
-    if (condensation)
-      {
-        // The exact inverse of the matrix it was factorised from: one
-        // iteration when that is the current matrix.
-        const auto precondition =
-          [this](TrilinosWrappers::MPI::Vector       &dst,
-                 const TrilinosWrappers::MPI::Vector &src) {
-            condensation->vmult(dst, src);
-            constraints.set_zero(dst);
-          };
-        SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
-        cg.solve(system_matrix,
-                 x,
-                 b,
-                 PreconditionByFunction<decltype(precondition)>{precondition});
-        return;
-      }
     if (!multigrid)
       {
         TrilinosWrappers::SolverCG cg(control);
@@ -856,8 +816,7 @@ namespace ferroslosh
                     ExcMessage("The checkpoint's field matrix does not fit "
                                "this mesh."));
         system_matrix.compress(VectorOperation::insert);
-        condensation_is_current = false;
-        k                       = 0;
+        k = 0;
       }
     for (const auto i : locally_owned_dofs)
       solution[i] = state.solution[k++];

@@ -57,10 +57,7 @@ namespace ferroslosh
       /** Trilinos ML on the assembled matrix. */
       algebraic_multigrid,
       /** FieldMultigrid: matrix-free levels of the mesh. */
-      geometric_multigrid,
-      /** FieldCondensation: the exact solve, the fixed exterior condensed
-       * onto the tank (one MPI rank). */
-      condensed_direct
+      geometric_multigrid
     };
     Preconditioner preconditioner = Preconditioner::algebraic_multigrid;
     /** The degree of the geometric multigrid's level Chebyshev smoothers,

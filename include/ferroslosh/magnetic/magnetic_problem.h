@@ -3,7 +3,6 @@
 
 #include <ferroslosh/core/harvester_mesh.h>
 #include <ferroslosh/core/parameters.h>
-#include <ferroslosh/magnetic/field_condensation.h>
 #include <ferroslosh/magnetic/field_multigrid.h>
 #include <ferroslosh/magnetic/fluid_magnetization.h>
 #include <ferroslosh/magnetic/magnetic_parameters.h>
@@ -462,12 +461,8 @@ namespace ferroslosh
     std::unique_ptr<FieldMultigrid<dim>> multigrid;
     /** Scratch of the multigrid's vmult (constrained entries zeroed). */
     mutable TrilinosWrappers::MPI::Vector multigrid_scratch;
-    /** The condensed direct solve, instead of `preconditioner`, and whether
-     * it is of the current matrix. */
-    std::unique_ptr<FieldCondensation<dim>> condensation;
-    bool                                    condensation_is_current = false;
-    bool                                    preconditioner_is_stale = false;
-    unsigned int                            preconditioner_builds   = 0;
+    bool                                  preconditioner_is_stale = false;
+    unsigned int                          preconditioner_builds   = 0;
     /** log(residual reduction) per CG iteration in the first solve after
      * the last AMG build (NaN until known). */
     double convergence_rate_after_build =

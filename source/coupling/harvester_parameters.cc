@@ -55,6 +55,144 @@ namespace ferroslosh
 
 
 
+  namespace
+  {
+    /** <Scene/Physics> must be a combination this version provides, and
+     * an interface scene needs 2-D and fluid. */
+    void
+    check_physics(const HarvesterParameters &p)
+    {
+      // The physics combinations this version provides: magnetics (the
+      // static field), interface (VOF with a prescribed velocity), and flow
+      // with interface (sloshing), with or without surface tension.
+      const std::vector<std::string> available    = {"magnetics",
+                                                     "flow",
+                                                     "interface",
+                                                     "surface tension",
+                                                     "particles"};
+      const std::vector<std::string> combinations = {
+        "magnetics",
+        "interface",
+        "flow",
+        "flow, interface",
+        "flow, interface, surface tension",
+        "magnetics, flow, interface",
+        "magnetics, flow, interface, surface tension",
+        "particles"};
+      if (p.scene.physics.empty())
+        throw InputError("The entry <Scene/Physics> is empty; name one of: " +
+                         join(combinations, " | ") + ".");
+      std::vector<std::string> sorted;
+      for (const auto &name : available)
+        if (p.scene.has(name))
+          sorted.push_back(name);
+      if (std::find(combinations.begin(),
+                    combinations.end(),
+                    join(sorted, ", ")) == combinations.end())
+        throw InputError("The entry <Scene/Physics> = <" +
+                         join(p.scene.physics, ", ") +
+                         "> is not a combination this version of ferroslosh "
+                         "provides; the available ones are: " +
+                         join(combinations, " | ") + ".");
+      if (p.scene.has("interface"))
+        {
+          if (p.scene.dimension != 2)
+            throw InputError("The entry <Scene/Physics> = <" +
+                             join(p.scene.physics, ", ") +
+                             "> needs <Scene/Dimension> = 2 (the VOF tracker "
+                             "is 2-D).");
+          if (p.geometry.initial_fluid ==
+              GeometryParameters::InitialFluid::none)
+            throw InputError(
+              "The entry <Geometry/Initial fluid> is <none>, but "
+              "an interface scene needs fluid: flat or level "
+              "set.");
+        }
+    }
+
+
+
+    /** The flow's entries that must agree with each other and with the
+     * scene (ranges of single entries are their Patterns). */
+    void
+    check_flow_settings(const HarvesterParameters &p)
+    {
+      if (p.flow.kelvin_force_form ==
+            SloshingParameters::KelvinForceForm::interface &&
+          p.scene.has("magnetics") &&
+          p.flow.body_force_form !=
+            SloshingParameters::BodyForceForm::interface)
+        throw InputError("The entry <Flow/Kelvin force form> = interface needs "
+                         "<Flow/Body force form> = interface (its density of "
+                         "the bilinear H(f) in the inertia), not " +
+                         option_name(p.flow.body_force_form) + ".");
+      // With one Newton iteration the last correction of a step is the change
+      // of its acceleration, not a convergence measure: the rejection may
+      // judge it only where Nonlinear tolerance has added corrections above
+      // that size.
+      if (p.flow.ilu_reuse_steps > 1 && p.time.checkpoint_interval > 0 &&
+          p.time.checkpoint_interval % p.flow.ilu_reuse_steps != 0)
+        throw InputError(
+          "The entry <Checkpoint/Interval> = " +
+          std::to_string(p.time.checkpoint_interval) +
+          " must be a multiple of <Flow/ILU reuse steps> = " +
+          std::to_string(p.flow.ilu_reuse_steps) +
+          ": the ILU is refactorised after every such multiple, and a run "
+          "resumed from a checkpoint starts with a fresh one.");
+      if (p.flow.nonlinear_iterations == 1 && p.time.step_rejection > 0 &&
+          !(p.flow.nonlinear_tolerance > 0 &&
+            p.flow.nonlinear_tolerance <= p.time.step_rejection))
+        throw InputError(
+          "The entry <Flow/Nonlinear iterations> = 1 with <Time/Step "
+          "rejection> = " +
+          number_to_string(p.time.step_rejection) +
+          " needs <Flow/Nonlinear tolerance> in (0, " +
+          number_to_string(p.time.step_rejection) + "] (it is " +
+          number_to_string(p.flow.nonlinear_tolerance) +
+          "): a single correction is the change of the step's acceleration, "
+          "and the rejection would judge that instead of the Newton "
+          "convergence.");
+      if (p.flow.reference_solution ==
+            SloshingParameters::ReferenceSolution::linear_sloshing &&
+          (p.flow.probe_positions().empty() ||
+           p.geometry.initial_fluid != GeometryParameters::InitialFluid::flat ||
+           !p.scene.has("interface")))
+        throw InputError("The entry <Flow/Reference solution> = <linear "
+                         "sloshing> needs <Scene/Physics> with interface, "
+                         "<Geometry/Initial fluid> = flat and at least one "
+                         "<Flow/Probe positions>.");
+      if (p.flow.reference_solution ==
+          SloshingParameters::ReferenceSolution::capillary_wave)
+        {
+          const double nu_1 = p.materials.ferrofluid_viscosity /
+                              p.materials.ferrofluid_density,
+                       nu_2 =
+                         p.materials.gas_viscosity / p.materials.gas_density;
+          if (p.flow.probe_positions().empty() || !p.flow.periodic_x() ||
+              !p.scene.has("surface tension") || p.flow.gravity != 0 ||
+              !(std::abs(nu_1 - nu_2) <= 1e-12 * nu_1))
+            throw InputError(
+              "The entry <Flow/Reference solution> = <capillary wave> "
+              "(Prosperetti's solution) needs <Scene/Physics> with surface "
+              "tension, periodic <Flow/Boundary conditions>, <Flow/Gravity> = "
+              "0, the same kinematic viscosity in both fluids (now " +
+              number_to_string(nu_1) + " and " + number_to_string(nu_2) +
+              " m^2/s) and at least one <Flow/Probe positions>.");
+        }
+      for (const double x : p.flow.probe_positions())
+        if (!(std::abs(x) <= 0.5 * p.geometry.tank_length))
+          throw_out_of_range("Flow/Probe positions",
+                             number_to_string(x),
+                             "[-L/2, L/2] = [" +
+                               number_to_string(-0.5 * p.geometry.tank_length) +
+                               ", " +
+                               number_to_string(0.5 * p.geometry.tank_length) +
+                               "] m (the tank is centred at x = 0)");
+    }
+  } // namespace
+
+
+
   void
   HarvesterParameters::parse_parameters(ParameterHandler &prm)
   {
@@ -70,50 +208,7 @@ namespace ferroslosh
     magnetics.parse_parameters(prm);
     output.parse_parameters(prm, scene);
 
-    // The physics combinations this version provides: magnetics (the
-    // static field), interface (VOF with a prescribed velocity), and flow
-    // with interface (sloshing), with or without surface tension.
-    const std::vector<std::string> available    = {"magnetics",
-                                                   "flow",
-                                                   "interface",
-                                                   "surface tension",
-                                                   "particles"};
-    const std::vector<std::string> combinations = {
-      "magnetics",
-      "interface",
-      "flow",
-      "flow, interface",
-      "flow, interface, surface tension",
-      "magnetics, flow, interface",
-      "magnetics, flow, interface, surface tension",
-      "particles"};
-    if (scene.physics.empty())
-      throw InputError("The entry <Scene/Physics> is empty; name one of: " +
-                       join(combinations, " | ") + ".");
-    std::vector<std::string> sorted;
-    for (const auto &name : available)
-      if (scene.has(name))
-        sorted.push_back(name);
-    if (std::find(combinations.begin(),
-                  combinations.end(),
-                  join(sorted, ", ")) == combinations.end())
-      throw InputError("The entry <Scene/Physics> = <" +
-                       join(scene.physics, ", ") +
-                       "> is not a combination this version of ferroslosh "
-                       "provides; the available ones are: " +
-                       join(combinations, " | ") + ".");
-    if (scene.has("interface"))
-      {
-        if (scene.dimension != 2)
-          throw InputError("The entry <Scene/Physics> = <" +
-                           join(scene.physics, ", ") +
-                           "> needs <Scene/Dimension> = 2 (the VOF tracker "
-                           "is 2-D).");
-        if (geometry.initial_fluid == GeometryParameters::InitialFluid::none)
-          throw InputError("The entry <Geometry/Initial fluid> is <none>, but "
-                           "an interface scene needs fluid: flat or level "
-                           "set.");
-      }
+    check_physics(*this);
 
     particles.parse_parameters(prm);
 #ifndef FERROSLOSH_WITH_LAMMPS
@@ -136,75 +231,7 @@ namespace ferroslosh
     particles.resume              = time.resume;
     particles.stop_after_step     = time.stop_after_step;
     flow.parse_parameters(prm);
-    if (flow.kelvin_force_form ==
-          SloshingParameters::KelvinForceForm::interface &&
-        scene.has("magnetics") &&
-        flow.body_force_form != SloshingParameters::BodyForceForm::interface)
-      throw InputError("The entry <Flow/Kelvin force form> = interface needs "
-                       "<Flow/Body force form> = interface (its density of "
-                       "the bilinear H(f) in the inertia), not " +
-                       option_name(flow.body_force_form) + ".");
-    // With one Newton iteration the last correction of a step is the change
-    // of its acceleration, not a convergence measure: the rejection may
-    // judge it only where Nonlinear tolerance has added corrections above
-    // that size.
-    if (flow.ilu_reuse_steps > 1 && time.checkpoint_interval > 0 &&
-        time.checkpoint_interval % flow.ilu_reuse_steps != 0)
-      throw InputError(
-        "The entry <Checkpoint/Interval> = " +
-        std::to_string(time.checkpoint_interval) +
-        " must be a multiple of <Flow/ILU reuse steps> = " +
-        std::to_string(flow.ilu_reuse_steps) +
-        ": the ILU is refactorised after every such multiple, and a run "
-        "resumed from a checkpoint starts with a fresh one.");
-    if (flow.nonlinear_iterations == 1 && time.step_rejection > 0 &&
-        !(flow.nonlinear_tolerance > 0 &&
-          flow.nonlinear_tolerance <= time.step_rejection))
-      throw InputError(
-        "The entry <Flow/Nonlinear iterations> = 1 with <Time/Step "
-        "rejection> = " +
-        number_to_string(time.step_rejection) +
-        " needs <Flow/Nonlinear tolerance> in (0, " +
-        number_to_string(time.step_rejection) + "] (it is " +
-        number_to_string(flow.nonlinear_tolerance) +
-        "): a single correction is the change of the step's acceleration, "
-        "and the rejection would judge that instead of the Newton "
-        "convergence.");
-    if (flow.reference_solution ==
-          SloshingParameters::ReferenceSolution::linear_sloshing &&
-        (flow.probe_positions().empty() ||
-         geometry.initial_fluid != GeometryParameters::InitialFluid::flat ||
-         !scene.has("interface")))
-      throw InputError("The entry <Flow/Reference solution> = <linear "
-                       "sloshing> needs <Scene/Physics> with interface, "
-                       "<Geometry/Initial fluid> = flat and at least one "
-                       "<Flow/Probe positions>.");
-    if (flow.reference_solution ==
-        SloshingParameters::ReferenceSolution::capillary_wave)
-      {
-        const double nu_1 = materials.ferrofluid_viscosity /
-                            materials.ferrofluid_density,
-                     nu_2 = materials.gas_viscosity / materials.gas_density;
-        if (flow.probe_positions().empty() || !flow.periodic_x() ||
-            !scene.has("surface tension") || flow.gravity != 0 ||
-            !(std::abs(nu_1 - nu_2) <= 1e-12 * nu_1))
-          throw InputError(
-            "The entry <Flow/Reference solution> = <capillary wave> "
-            "(Prosperetti's solution) needs <Scene/Physics> with surface "
-            "tension, periodic <Flow/Boundary conditions>, <Flow/Gravity> = "
-            "0, the same kinematic viscosity in both fluids (now " +
-            number_to_string(nu_1) + " and " + number_to_string(nu_2) +
-            " m^2/s) and at least one <Flow/Probe positions>.");
-      }
-    for (const double x : flow.probe_positions())
-      if (!(std::abs(x) <= 0.5 * geometry.tank_length))
-        throw_out_of_range("Flow/Probe positions",
-                           number_to_string(x),
-                           "[-L/2, L/2] = [" +
-                             number_to_string(-0.5 * geometry.tank_length) +
-                             ", " +
-                             number_to_string(0.5 * geometry.tank_length) +
-                             "] m (the tank is centred at x = 0)");
+    check_flow_settings(*this);
 
     study.parse_parameters(prm);
     if (study.enabled() && !(scene.has("magnetics") && scene.has("flow")))

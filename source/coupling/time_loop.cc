@@ -127,10 +127,8 @@ namespace ferroslosh
 
   template <int dim>
   void
-  CoupledHarvester<dim>::setup_time_loop()
+  CoupledHarvester<dim>::setup_model()
   {
-    const auto &ip = parameters.interface;
-    const auto &tp = parameters.time;
     const auto &fp = parameters.flow;
     // Without the interface (Scene/Physics = flow) the tank is full of the
     // ferrofluid: one fluid, f = 1 everywhere; without the flow
@@ -155,7 +153,16 @@ namespace ferroslosh
       fp.momentum_form == SloshingParameters::MomentumForm::energy_stable;
     model.extrapolate = fp.interface_velocity ==
                         SloshingParameters::InterfaceVelocity::extrapolated;
+  }
 
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::setup_initial_fluid()
+  {
+    const auto &ip = parameters.interface;
+    const auto &fp = parameters.flow;
     state.initial.assign(tank.n_cells(), 1.);
     if (model.interface)
       {
@@ -190,6 +197,19 @@ namespace ferroslosh
       }
     state.initial_volume =
       model.interface ? interface->volume() : tank.box().volume();
+  }
+
+
+
+  template <int dim>
+  void
+  CoupledHarvester<dim>::setup_time_loop()
+  {
+    const auto &ip = parameters.interface;
+    const auto &tp = parameters.time;
+    const auto &fp = parameters.flow;
+    setup_model();
+    setup_initial_fluid();
     if (!model.flow)
       {
         setup_prescribed_velocity();
@@ -635,6 +655,8 @@ namespace ferroslosh
 #define FERROSLOSH_INSTANTIATE(dim)                                           \
   template void   CoupledHarvester<dim>::run_time_loop();                     \
   template void   CoupledHarvester<dim>::setup_time_loop();                   \
+  template void   CoupledHarvester<dim>::setup_model();                       \
+  template void   CoupledHarvester<dim>::setup_initial_fluid();               \
   template double CoupledHarvester<dim>::choose_time_step();                  \
   template double CoupledHarvester<dim>::take_step(double, AttemptResult &);  \
   template typename CoupledHarvester<dim>::AttemptResult                      \

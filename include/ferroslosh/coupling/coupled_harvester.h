@@ -192,6 +192,14 @@ namespace ferroslosh
      * controller and the recorder. */
     void
     setup_time_loop();
+    /** `model` from <Scene/Physics> and the options that change the step. */
+    void
+    setup_model();
+    /** The fluid at t = 0: the interface with its volume fractions (f = 1
+     * without it), the reference position of the interface form of the
+     * body force, and the initial volume. */
+    void
+    setup_initial_fluid();
     /** The velocities at the step's start, and the step the controller
      * chooses for them. */
     double

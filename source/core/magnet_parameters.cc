@@ -11,17 +11,6 @@
 
 namespace ferroslosh
 {
-  namespace
-  {
-    std::string
-    to_string(const double value)
-    {
-      return number_to_string(value);
-    }
-  } // namespace
-
-
-
   void
   MagnetParameters::declare_parameters(ParameterHandler &prm)
   {
@@ -35,14 +24,14 @@ namespace ferroslosh
       "the tank); above and below tank: Configs. 3-4; explicit: the lists "
       "<Centres>, <Sizes>, <Remanent flux densities>; none.");
     prm.declare_entry("Distance to tank",
-                      to_string(defaults.distance_to_tank),
+                      number_to_string(defaults.distance_to_tank),
                       Patterns::Double(minimum_length, maximum_length),
                       "beside tank, above and below tank: distance d_m from "
                       "the tank's inner wall to the nearest magnet face (m), "
                       "in [1e-4, 1e3] and larger than <Geometry/Coil gap> "
                       "(Sec. 2.1: 0.04).");
     prm.declare_entry("Height above surface",
-                      to_string(defaults.height_above_surface),
+                      number_to_string(defaults.height_above_surface),
                       Patterns::Double(-maximum_length, maximum_length),
                       "beside tank: height h_m of the magnet centres above the "
                       "initial free surface (m), in [-1e3, 1e3]; negative "
@@ -87,7 +76,7 @@ namespace ferroslosh
                       "first (left/bottom) magnet along +x/+y and the second "
                       "opposite.");
     prm.declare_entry("Remanence",
-                      to_string(defaults.remanence),
+                      number_to_string(defaults.remanence),
                       Patterns::Double(1e-3, 10),
                       "beside tank, above and below tank: magnitude of the "
                       "remanent flux density B0 (T), in [1e-3, 10] (ferrite: "
@@ -244,14 +233,15 @@ namespace ferroslosh
         if (boxes_overlap(a.centre, a.size, coil_centre, coil_size, n_dims))
           throw InputError(
             "Magnet " + std::to_string(m + 1) + " (centre " +
-            to_string(a.centre[0]) + ", " + to_string(a.centre[1]) +
-            " m, size " + to_string(a.size[0]) + " x " + to_string(a.size[1]) +
+            number_to_string(a.centre[0]) + ", " +
+            number_to_string(a.centre[1]) + " m, size " +
+            number_to_string(a.size[0]) + " x " + number_to_string(a.size[1]) +
             " m) overlaps the tank or the coil around it (the tank grown by "
             "<Geometry/Coil gap>); move it out (<Magnets/Distance to tank> "
             "must exceed <Geometry/Coil gap>, explicit centres must keep the "
             "magnet outside |x| < " +
-            to_string(0.5 * coil_size[0]) + ", |y| < " +
-            to_string(0.5 * coil_size[1]) + " m).");
+            number_to_string(0.5 * coil_size[0]) + ", |y| < " +
+            number_to_string(0.5 * coil_size[1]) + " m).");
         for (unsigned int n = 0; n < m; ++n)
           if (boxes_overlap(a.centre,
                             a.size,

@@ -15,18 +15,13 @@ A partial value's figures move as its refinement runs; the table marks
 them `partial`.
 """
 import argparse
-import csv
 import glob
 import math
 import os
 import re
 import sys
 
-
-def read_rows(path):
-    with open(path) as f:
-        lines = [line for line in f if not line.startswith("#")]
-    return list(csv.DictReader(lines))
+from study_cost import read_rows
 
 
 def value_of(folder):

@@ -1,10 +1,9 @@
 #include <ferroslosh/core/dof_selection.h>
 
-#include <deal.II/dofs/dof_tools.h>
-
 #include <deal.II/fe/mapping_q1.h>
 
 #include <array>
+#include <cmath>
 #include <limits>
 #include <map>
 
@@ -17,15 +16,35 @@ namespace ferroslosh
                  const std::function<bool(types::global_dof_index)> &eligible,
                  const MPI_Comm mpi_communicator)
   {
+    // The support points of this rank's cells' DoFs: cells of an hp
+    // collection with FE_Nothing (no DoFs) are skipped.
     std::map<types::global_dof_index, Point<dim>> support_points;
-    DoFTools::map_dofs_to_support_points(MappingQ1<dim>(),
-                                         dof_handler,
-                                         support_points);
+    const MappingQ1<dim>                          mapping;
+    std::vector<types::global_dof_index>          dof_indices;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->get_fe().n_dofs_per_cell() > 0)
+        {
+          const auto &unit_points = cell->get_fe().get_unit_support_points();
+          dof_indices.resize(cell->get_fe().n_dofs_per_cell());
+          cell->get_dof_indices(dof_indices);
+          for (unsigned int i = 0; i < dof_indices.size(); ++i)
+            support_points.emplace(
+              dof_indices[i],
+              mapping.transform_unit_to_real_cell(cell, unit_points[i]));
+        }
     const IndexSet owned  = dof_handler.locally_owned_dofs();
     const double   top    = box.upper_bound(1);
     Point<dim>     target = box.center();
     target[1]             = top;
-    // (distance, x, index) of the best candidate, then the best over ranks.
+    // (distance, x, index) of the best candidate, then the best over ranks;
+    // distances equal to round-off are a tie, which the smaller x wins.
+    const double tie    = 1e-12 * box.side_length(0);
+    const auto   closer = [tie](const double                 distance,
+                              const double                 x,
+                              const std::array<double, 3> &best) {
+      return distance < best[0] - tie ||
+             (std::abs(distance - best[0]) <= tie && x < best[1]);
+    };
     std::array<double, 3> best = {{std::numeric_limits<double>::max(),
                                    std::numeric_limits<double>::max(),
                                    -1.}};
@@ -34,11 +53,11 @@ namespace ferroslosh
           std::abs(point[1] - top) < 1e-9 * box.side_length(1))
         {
           const double distance = point.distance(target);
-          if (distance < best[0] || (distance == best[0] && point[0] < best[1]))
+          if (closer(distance, point[0], best))
             best = {{distance, point[0], double(index)}};
         }
     for (const auto &c : Utilities::MPI::all_gather(mpi_communicator, best))
-      if (c[0] < best[0] || (c[0] == best[0] && c[1] < best[1]))
+      if (closer(c[0], c[1], best))
         best = c;
     AssertThrow(best[2] >= 0,
                 ExcMessage("No degree of freedom on the top boundary to pin."));

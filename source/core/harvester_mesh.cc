@@ -106,9 +106,30 @@ namespace ferroslosh
   {
     tank_cell.assign(triangulation.n_active_cells(),
                      numbers::invalid_unsigned_int);
+    cell_refinement.assign(triangulation.n_active_cells(), 0);
+    // Artificial cells (of a distributed mesh, other ranks' and maybe
+    // coarser than theirs) are not mapped.
     for (const auto &cell : triangulation.active_cell_iterators())
-      if (tank.contains(cell->center()))
-        tank_cell[cell->active_cell_index()] = tank.index_of(cell->center());
+      if (!cell->is_artificial() && tank.contains(cell->center()))
+        {
+          const unsigned int k = cell->active_cell_index();
+          tank_cell[k]         = tank.index_of(cell->center());
+          // The cells are the tank cell's halved `refinement` times.
+          cell_refinement[k] = static_cast<unsigned char>(std::lround(
+            std::log2(tank.cell_size(0) / cell->extent_in_direction(0))));
+        }
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  TankCellMap<dim>::max_refinement() const
+  {
+    unsigned int maximum = 0;
+    for (const unsigned char k : cell_refinement)
+      maximum = std::max<unsigned int>(maximum, k);
+    return maximum;
   }
 
 
@@ -609,10 +630,13 @@ namespace ferroslosh
     for (unsigned int level = 0; level < levels; ++level)
       {
         for (const auto &cell : triangulation.active_cell_iterators())
-          if (cell->is_locally_owned() &&
-              static_cast<unsigned int>(cell->level()) <
-                target_level(cell->center()))
-            cell->set_refine_flag();
+          if (cell->is_locally_owned() && tank.contains(cell->center()))
+            {
+              const auto refinement = std::lround(
+                std::log2(tank.cell_size(0) / cell->extent_in_direction(0)));
+              if (refinement < target_level(cell->center()))
+                cell->set_refine_flag();
+            }
         triangulation.execute_coarsening_and_refinement();
       }
   }

@@ -21,7 +21,7 @@ namespace ferroslosh
     const double               rms_start,
     const double               rms_end)
   {
-    make_mesh();
+    // The domain mesh was made with the flow's (make_flow_mesh()).
     setup_magnetics();
     using Coupling              = SceneParameters::Coupling;
     const Coupling     coupling = parameters.scene.coupling;

@@ -71,8 +71,44 @@ namespace ferroslosh
 
   template <int dim>
   void
-  CoupledHarvester<dim>::make_tank_mesh()
+  CoupledHarvester<dim>::make_flow_mesh()
   {
+    const bool         flow     = parameters.scene.has("flow");
+    const bool         periodic = flow && parameters.flow.periodic_x();
+    const unsigned int levels   = flow ? parameters.mesh.wall_refinement : 0;
+    if (levels > 0 && dim != 2)
+      throw InputError("<Mesh/Wall refinement> = " + std::to_string(levels) +
+                       " is implemented in 2-D only; set it to 0.");
+    if (parameters.scene.has("magnetics"))
+      {
+        // The coupled scenes: the flow on the tank's cells of the domain
+        // mesh. p4est balances the ranks by the cells' cost: a tank cell
+        // carries the flow besides the field, about ten times a field
+        // cell's work per step (the 20^2 and 80^2 profiles of doc/cost.md).
+        make_mesh();
+        TimerOutput::Scope scope(timer, "mesh");
+        triangulation.signals.weight.connect(
+          [](const typename Triangulation<dim>::cell_iterator &cell,
+             const typename Triangulation<dim>::CellStatus) -> unsigned int {
+            return cell->material_id() == MaterialId::tank ? 11 : 1;
+          });
+        refine_tank_walls(triangulation, tank, levels, false);
+        triangulation.repartition();
+        tank_cells.reinit(triangulation, tank);
+        if (levels > 0)
+          {
+            unsigned int n = 0;
+            for (const auto &cell : triangulation.active_cell_iterators())
+              if (cell->is_locally_owned() && tank_cells.in_tank(cell))
+                ++n;
+            pcout << "Mesh: the walls refined, "
+                  << triangulation.n_global_active_cells() << " cells (tank "
+                  << Utilities::MPI::sum(n, mpi_communicator) << ")"
+                  << std::endl;
+          }
+        return;
+      }
+
     TimerOutput::Scope        scope(timer, "mesh");
     std::vector<unsigned int> repetitions(dim);
     for (unsigned int d = 0; d < dim; ++d)
@@ -84,7 +120,7 @@ namespace ferroslosh
       tank.box().get_boundary_points().first,
       tank.box().get_boundary_points().second,
       true);
-    if (parameters.scene.has("flow") && parameters.flow.periodic_x())
+    if (periodic)
       {
         std::vector<GridTools::PeriodicFacePair<
           typename parallel::distributed::Triangulation<dim>::cell_iterator>>
@@ -92,19 +128,10 @@ namespace ferroslosh
         GridTools::collect_periodic_faces(tank_triangulation, 0, 1, 0, pairs);
         tank_triangulation.add_periodicity(pairs);
       }
-    // Mesh/Wall refinement: the flow's cells near the walls.
-    const unsigned int levels =
-      parameters.scene.has("flow") ? parameters.mesh.wall_refinement : 0;
-    if (levels > 0 && dim != 2)
-      throw InputError("<Mesh/Wall refinement> = " + std::to_string(levels) +
-                       " is implemented in 2-D only; set it to 0.");
-    refine_tank_walls(tank_triangulation,
-                      tank,
-                      levels,
-                      parameters.scene.has("flow") &&
-                        parameters.flow.periodic_x());
     for (const auto &cell : tank_triangulation.active_cell_iterators())
       cell->set_material_id(MaterialId::tank);
+    // Mesh/Wall refinement: the flow's cells near the walls.
+    refine_tank_walls(tank_triangulation, tank, levels, periodic);
     tank_cells.reinit(tank_triangulation, tank);
     pcout << "Mesh: the tank alone, "
           << tank_triangulation.n_global_active_cells() << " cells"
@@ -121,16 +148,47 @@ namespace ferroslosh
 
 
   template <int dim>
+  const parallel::distributed::Triangulation<dim> &
+  CoupledHarvester<dim>::flow_mesh() const
+  {
+    return parameters.scene.has("magnetics") ? triangulation :
+                                               tank_triangulation;
+  }
+
+
+
+  template <int dim>
   void
   CoupledHarvester<dim>::write_interface_graphics(const unsigned int step,
                                                   const double       time)
   {
     TimerOutput::Scope scope(timer, "output");
+    const auto        &mesh = flow_mesh();
+    // This rank's cells of the tank (on the shared mesh the field's series
+    // below has the others).
+    using CellIterator        = typename Triangulation<dim>::cell_iterator;
+    const auto next_tank_cell = [this](CellIterator cell) {
+      while (cell.state() == IteratorState::valid &&
+             !(cell->is_active() && cell->is_locally_owned() &&
+               tank_cells.in_tank(cell)))
+        ++cell;
+      return cell;
+    };
+    const auto select_tank_cells = [&](DataOut<dim> &data_out) {
+      data_out.set_cell_selection(
+        [next_tank_cell](const Triangulation<dim> &t) {
+          return next_tank_cell(t.begin());
+        },
+        [next_tank_cell](const Triangulation<dim> &, CellIterator cell) {
+          return next_tank_cell(++cell);
+        });
+    };
     if (!interface)
       {
         // A flow-only scene: velocity and pressure.
         DataOut<dim> data_out;
-        data_out.attach_triangulation(tank_triangulation);
+        data_out.attach_triangulation(mesh);
+        select_tank_cells(data_out);
         sloshing->attach_output(data_out);
         data_out.build_patches();
         writer.write_solution(data_out, step, time);
@@ -142,11 +200,11 @@ namespace ferroslosh
     const auto  force =
       interface->surface_tension_force(parameters.materials.surface_tension);
 
-    const unsigned int n = tank_triangulation.n_active_cells();
+    const unsigned int n = mesh.n_active_cells();
     Vector<float>      fraction(n), curvature(n), normal_x(n), normal_y(n),
       force_x(n), force_y(n), subdomain(n);
-    for (const auto &cell : tank_triangulation.active_cell_iterators())
-      if (cell->is_locally_owned())
+    for (const auto &cell : mesh.active_cell_iterators())
+      if (cell->is_locally_owned() && tank_cells.in_tank(cell))
         {
           const unsigned int k = cell->active_cell_index();
           const unsigned int c = tank_cells(cell);
@@ -157,10 +215,11 @@ namespace ferroslosh
           force_x[k]           = force[c][0];
           force_y[k]           = force[c][1];
         }
-    subdomain = tank_triangulation.locally_owned_subdomain();
+    subdomain = mesh.locally_owned_subdomain();
 
     DataOut<dim> data_out;
-    data_out.attach_triangulation(tank_triangulation);
+    data_out.attach_triangulation(mesh);
+    select_tank_cells(data_out);
     data_out.add_data_vector(fraction, "volume_fraction");
     data_out.add_data_vector(curvature, "curvature");
     data_out.add_data_vector(normal_x, "normal_x");
@@ -360,7 +419,9 @@ namespace ferroslosh
   // The members defined in this file (the class itself is instantiated in
   // coupled_harvester.cc).
 #define FERROSLOSH_INSTANTIATE(dim)                                         \
-  template void CoupledHarvester<dim>::make_tank_mesh();                    \
+  template void CoupledHarvester<dim>::make_flow_mesh();                    \
+  template const parallel::distributed::Triangulation<dim>                  \
+               &CoupledHarvester<dim>::flow_mesh() const;                   \
   template void CoupledHarvester<dim>::setup_prescribed_velocity();         \
   template void CoupledHarvester<dim>::finish_interface_run();              \
   template void CoupledHarvester<dim>::report_curvature_error(JsonObject &) \

@@ -57,7 +57,7 @@ namespace ferroslosh
   void
   CoupledHarvester<dim>::run_time_loop()
   {
-    make_tank_mesh();
+    make_flow_mesh();
     setup_time_loop();
 
     const auto &tp = parameters.time;
@@ -247,7 +247,7 @@ namespace ferroslosh
     landing_times.push_back(end_time);
 
     sloshing = std::make_unique<SloshingProblem<dim>>(mpi_communicator,
-                                                      tank_triangulation,
+                                                      flow_mesh(),
                                                       tank,
                                                       parameters.materials,
                                                       fp);

@@ -93,10 +93,12 @@ namespace ferroslosh
           kelvin_force(cell, quadrature, force);
           const unsigned int c = tank_cells(cell);
           // The weights of the reference cell sum to one: on these affine
-          // cells their weighted sum is the cell mean.
+          // cells their weighted sum is the cell mean, and a tank cell's
+          // mean that of its cells weighted by their share of it.
+          const double share = tank_cells.share(cell);
           for (unsigned int q = 0; q < quadrature.size(); ++q)
             for (unsigned int d = 0; d < dim; ++d)
-              mean[dim * c + d] += force[q][d] * quadrature.weight(q);
+              mean[dim * c + d] += force[q][d] * quadrature.weight(q) * share;
         }
     Utilities::MPI::sum(mean, mpi_communicator, mean);
     std::vector<Tensor<1, dim>> result(tank.n_cells());
@@ -130,12 +132,14 @@ namespace ferroslosh
           // H_1 = chi_bar H_bar / (f chi_1), Eqs. (2.33)-(2.34).
           const FluidMagnetization fluid{f, tank_susceptibility[index], chi1};
           const Tensor<1, dim>     H1 = -fluid.field_factor() * gradient[0];
-          potential[index] = 0.5 * vacuum_permeability * chi1 * (H1 * H1);
+          double value = 0.5 * vacuum_permeability * chi1 * (H1 * H1);
           if (f < 1)
             {
               const double M_n = chi1 * (H1 * normals[index]);
-              potential[index] += 0.5 * vacuum_permeability * M_n * M_n;
+              value += 0.5 * vacuum_permeability * M_n * M_n;
             }
+          // At the centre of each of the tank cell's cells, their mean.
+          potential[index] += tank_cells.share(cell) * value;
         }
     Utilities::MPI::sum(potential, mpi_communicator, potential);
 
@@ -193,7 +197,8 @@ namespace ferroslosh
           fe_values.get_function_gradients(locally_relevant_solution,
                                            gradients);
           fe_values.get_function_hessians(locally_relevant_solution, hessians);
-          const unsigned int c = tank_cells(cell);
+          const unsigned int c     = tank_cells(cell);
+          const double       share = tank_cells.share(cell);
           for (const unsigned int q : fe_values.quadrature_point_indices())
             {
               // H = -grad psi, (H . grad) H = (grad grad psi) grad psi.
@@ -202,7 +207,8 @@ namespace ferroslosh
               for (unsigned int d = 0; d < dim; ++d)
                 {
                   values[2 * dim * c + d] += H[d] * fe_values.JxW(q);
-                  values[2 * dim * c + dim + d] += HH[d] * quadrature.weight(q);
+                  values[2 * dim * c + dim + d] +=
+                    HH[d] * quadrature.weight(q) * share;
                 }
             }
         }

@@ -124,14 +124,19 @@ namespace ferroslosh
                                          tank_susceptibility[index],
                                          chi1_old};
           const double H1 = fluid.has_fluid() ? fluid.field_norm(H_bar) : H_bar;
-          updated[index]  = parameters.susceptibility(H1, fluid_susceptibility);
-          if (f > 0 && chi1_old > 0)
-            change =
-              std::max(change, std::abs(updated[index] - chi1_old) / chi1_old);
+          const double chi1_new =
+            parameters.susceptibility(H1, fluid_susceptibility);
+          // At the centre of each of the tank cell's cells, their mean.
+          updated[index] += tank_cells.share(cell) * chi1_new;
         }
-    // Each tank cell is owned by one rank.
     Utilities::MPI::sum(updated, mpi_communicator, updated);
-    return {updated, Utilities::MPI::max(change, mpi_communicator)};
+    for (unsigned int c = 0; c < tank.n_cells(); ++c)
+      {
+        const double chi1_old = tank_fluid_susceptibility[c];
+        if (volume_fraction[c] > 0 && chi1_old > 0)
+          change = std::max(change, std::abs(updated[c] - chi1_old) / chi1_old);
+      }
+    return {updated, change};
   }
 
 

@@ -14,8 +14,10 @@ namespace ferroslosh
   namespace SloshingAssembly
   {
     template <int dim>
-    ScratchData<dim>::ScratchData(const DoFHandler<dim> &dof_handler,
-                                  const double           cell_h)
+    ScratchData<dim>::ScratchData(
+      const typename DoFHandler<dim>::active_cell_iterator &reference_cell,
+      const unsigned int                                    refinement,
+      const double                                          cell_h)
       : N(QGauss<dim>(2).size())
       , G(N.size())
       , G_reference(N.size())
@@ -24,7 +26,7 @@ namespace ferroslosh
       , reference_h(cell_h)
       , current_h(cell_h)
     {
-      const FiniteElement<dim> &fe = dof_handler.get_fe();
+      const FiniteElement<dim> &fe = reference_cell->get_fe();
       for (unsigned int a = 0; a < n; ++a)
         {
           for (unsigned int c = 0; c < dim; ++c)
@@ -35,8 +37,8 @@ namespace ferroslosh
                               QGauss<dim>(2),
                               update_values | update_gradients |
                                 update_JxW_values);
-      reference.reinit(dof_handler.begin_active());
-      reference_level = dof_handler.begin_active()->level();
+      reference.reinit(reference_cell);
+      reference_refinement = refinement;
       for (unsigned int q = 0; q < N.size(); ++q)
         {
           JxW_reference[q] = reference.JxW(q);
@@ -52,20 +54,21 @@ namespace ferroslosh
 
     template <int dim>
     void
-    ScratchData<dim>::set_level(const int level)
+    ScratchData<dim>::set_refinement(const int refinement)
     {
-      if (level == current_level)
+      if (refinement == current_refinement)
         return;
-      current_level         = level;
-      const double gradient = std::ldexp(1., level - reference_level);
-      const double weight   = std::ldexp(1., dim * (reference_level - level));
+      current_refinement    = refinement;
+      const double gradient = std::ldexp(1., refinement - reference_refinement);
+      const double weight =
+        std::ldexp(1., dim * (reference_refinement - refinement));
       for (unsigned int q = 0; q < N.size(); ++q)
         {
           JxW[q] = JxW_reference[q] * weight;
           for (unsigned int a = 0; a < n; ++a)
             G[q][a] = G_reference[q][a] * gradient;
         }
-      current_h = std::ldexp(reference_h, -level);
+      current_h = std::ldexp(reference_h, -refinement);
     }
 
 

@@ -11,6 +11,7 @@
 #include <deal.II/dofs/dof_tools.h>
 
 #include <deal.II/fe/component_mask.h>
+#include <deal.II/fe/fe_nothing.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
@@ -40,6 +41,11 @@ namespace ferroslosh
     , fe(FE_Q<dim>(1), dim, FE_Q<dim>(1), 1)
     , dof_handler(triangulation)
   {
+    fe_collection.push_back(fe);
+    // Dominating, so that DoFTools::make_hanging_node_constraints() accepts
+    // hanging faces between the tank's cells and the others
+    // (make_flow_hanging_node_constraints()).
+    fe_collection.push_back(FE_Nothing<dim>(dim + 1, true));
     const auto extra = parameters.body_acceleration_vector();
     for (unsigned int d = 0; d < std::min<unsigned int>(dim, 2); ++d)
       body_acceleration[d] = extra[d];
@@ -52,7 +58,12 @@ namespace ferroslosh
   SloshingProblem<dim>::setup_dofs()
   {
     tank_cells.reinit(triangulation, tank);
-    dof_handler.distribute_dofs(fe);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        cell->set_active_fe_index(is_flow_cell(cell) ? 0 : 1);
+    dof_handler.distribute_dofs(fe_collection);
+    refined_within_tank_cells =
+      Utilities::MPI::max(tank_cells.max_refinement(), mpi_communicator) > 0;
     DoFRenumbering::Cuthill_McKee(dof_handler);
     locally_owned_dofs = dof_handler.locally_owned_dofs();
     DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant_dofs);
@@ -81,7 +92,7 @@ namespace ferroslosh
     // homogeneous.
     constraints.clear();
     constraints.reinit(locally_relevant_dofs);
-    DoFTools::make_hanging_node_constraints(dof_handler, constraints);
+    make_flow_hanging_node_constraints();
     if (parameters.periodic_x())
       {
         // Boundary ids of the colorized tank mesh: 0, 1 the x walls, 2, 3
@@ -106,21 +117,7 @@ namespace ferroslosh
                                                    mask);
       }
     else
-      for (const auto id : triangulation.get_boundary_ids())
-        {
-          // Slip: on the walls 2d, 2d + 1 of the colorized tank only the
-          // normal component d is held.
-          const FEValuesExtractors::Scalar normal_velocity(id / 2);
-          VectorTools::interpolate_boundary_values(
-            dof_handler,
-            id,
-            Functions::ZeroFunction<dim>(dim + 1),
-            constraints,
-            parameters.boundary_conditions ==
-                SloshingParameters::BoundaryConditions::slip ?
-              fe.component_mask(normal_velocity) :
-              fe.component_mask(velocities));
-        }
+      make_wall_constraints();
     if (locally_relevant_dofs.is_element(pinned))
       constraints.add_line(pinned);
     constraints.close();
@@ -145,6 +142,63 @@ namespace ferroslosh
     ghosted_rate.reinit(locally_owned_dofs,
                         locally_relevant_dofs,
                         mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  void
+  SloshingProblem<dim>::make_flow_hanging_node_constraints()
+  {
+    // With the dominating FE_Nothing, deal.II sets the flow's DoFs on the
+    // faces to the cells without the flow to zero (lines without entries);
+    // the walls take their own constraints instead (make_wall_constraints():
+    // the velocity, not the pressure). The hanging nodes between the flow's
+    // cells have lines with entries, and only those are kept.
+    AffineConstraints<double> hanging(locally_relevant_dofs);
+    DoFTools::make_hanging_node_constraints(dof_handler, hanging);
+    for (const auto &line : hanging.get_lines())
+      if (!line.entries.empty())
+        {
+          constraints.add_line(line.index);
+          constraints.add_entries(line.index, line.entries);
+          constraints.set_inhomogeneity(line.index, line.inhomogeneity);
+        }
+  }
+
+
+
+  template <int dim>
+  void
+  SloshingProblem<dim>::make_wall_constraints()
+  {
+    // The walls are the faces of the flow's cells on the boundary or next
+    // to a cell without the flow; on them the velocity is held (no-slip),
+    // or with slip its normal component, d on the faces 2d, 2d + 1 of these
+    // axis-aligned cells. A DoF already constrained (a hanging node on the
+    // wall) keeps its constraint, whose parents lie on the wall too.
+    const bool slip = parameters.boundary_conditions ==
+                      SloshingParameters::BoundaryConditions::slip;
+    std::vector<types::global_dof_index> face_dofs(fe.n_dofs_per_face());
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (!cell->is_artificial() && is_flow_cell(cell))
+        for (const unsigned int f : cell->face_indices())
+          {
+            if (!cell->at_boundary(f) && is_flow_cell(cell->neighbor(f)))
+              continue;
+            cell->face(f)->get_dof_indices(face_dofs, 0);
+            for (unsigned int i = 0; i < face_dofs.size(); ++i)
+              {
+                const unsigned int component =
+                  fe.face_system_to_component_index(i).first;
+                if (component >= dim || (slip && component != f / 2))
+                  continue;
+                const auto index = face_dofs[i];
+                if (constraints.can_store_line(index) &&
+                    !constraints.is_constrained(index))
+                  constraints.add_line(index);
+              }
+          }
   }
 
 
@@ -461,7 +515,7 @@ namespace ferroslosh
     std::vector<double> values(dim * (nx + 1) * (ny + 1), 0.);
     std::vector<double> counts((nx + 1) * (ny + 1), 0.);
     for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
+      if (cell->is_locally_owned() && is_flow_cell(cell))
         for (const unsigned int v : cell->vertex_indices())
           {
             const Point<dim> x = cell->vertex(v);
@@ -469,8 +523,9 @@ namespace ferroslosh
                          t     = (x[1] - lower[1]) / tank.cell_size(1);
             // Vertices of refined flow cells inside a tank cell are not
             // the tank block's.
-            if (cell->level() > 0 && (std::abs(s - std::round(s)) > 1e-6 ||
-                                      std::abs(t - std::round(t)) > 1e-6))
+            if (tank_cells.refinement(cell) > 0 &&
+                (std::abs(s - std::round(s)) > 1e-6 ||
+                 std::abs(t - std::round(t)) > 1e-6))
               continue;
             const unsigned int i = static_cast<unsigned int>(std::lround(s));
             const unsigned int j = static_cast<unsigned int>(std::lround(t));
@@ -497,7 +552,7 @@ namespace ferroslosh
     const std::vector<Tensor<1, dim>> &vertex) const
   {
     std::array<std::vector<double>, 2> excess;
-    if (dim != 2 || triangulation.n_global_levels() == 1)
+    if (dim != 2 || !refined_within_tank_cells)
       return excess;
     const unsigned int nx = tank.n_cells(0), ny = tank.n_cells(1);
     const Point<dim>   lower = tank.box().get_boundary_points().first;
@@ -510,7 +565,7 @@ namespace ferroslosh
     integral[0].assign((nx + 1) * ny, 0.);
     integral[1].assign(nx * (ny + 1), 0.);
     for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
+      if (cell->is_locally_owned() && is_flow_cell(cell))
         for (const unsigned int f : cell->face_indices())
           {
             const unsigned int d     = f / 2; // the face's normal direction
@@ -525,7 +580,7 @@ namespace ferroslosh
               static_cast<unsigned int>(std::floor((x[o] - lower[o]) / h[o]));
             double sum = 0;
             for (const unsigned int v : face->vertex_indices())
-              sum += ghosted_solution[face->vertex_dof_index(v, d)];
+              sum += ghosted_solution[face->vertex_dof_index(v, d, 0)];
             const double value =
               sum / face->n_vertices() * face->measure() / h[o];
             const unsigned int index =
@@ -566,15 +621,14 @@ namespace ferroslosh
   {
     std::vector<double> pressure(tank.n_cells(), 0.);
     for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
+      if (cell->is_locally_owned() && is_flow_cell(cell))
         {
           double sum = 0;
           for (const unsigned int v : cell->vertex_indices())
             sum += ghosted_solution[cell->vertex_dof_index(v, dim)];
-          // The mean over the tank cell's flow cells (2^-(dim level) of
-          // it each).
+          // The mean over the tank cell's flow cells.
           pressure[tank_cells(cell)] +=
-            std::ldexp(sum / cell->n_vertices(), -dim * cell->level());
+            tank_cells.share(cell) * sum / cell->n_vertices();
         }
     Utilities::MPI::sum(pressure, mpi_communicator, pressure);
     return pressure;

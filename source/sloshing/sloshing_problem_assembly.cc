@@ -76,7 +76,7 @@ namespace ferroslosh
     std::vector<types::global_dof_index> dof_indices(n_dofs);
     using Index = TrilinosWrappers::types::int_type;
     for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
+      if (cell->is_locally_owned() && is_flow_cell(cell))
         {
           cell->get_dof_indices(dof_indices);
           bool plain = true;
@@ -125,7 +125,7 @@ namespace ferroslosh
     SloshingAssembly::ScratchData<dim>                   &scratch) const
   {
     constexpr unsigned int n_nodes = SloshingAssembly::n_nodes<dim>;
-    scratch.set_level(cell->level());
+    scratch.set_refinement(tank_cells.refinement(cell));
     for (unsigned int a = 0; a < n_nodes; ++a)
       {
         for (unsigned int c = 0; c < dim; ++c)
@@ -140,7 +140,7 @@ namespace ferroslosh
     // Tank-vertex fields at the cell's vertices: exact on tank cells,
     // interpolated on refined flow cells.
     const unsigned int k       = tank_cells(cell);
-    const bool         refined = cell->level() > 0;
+    const bool         refined = tank_cells.refinement(cell) > 0;
     const auto at_vertex       = [&](const auto &values, const unsigned int v) {
       return refined ? tank_cell_interpolant(tank, values, k, cell->vertex(v)) :
                              values[vertex_index(cell->vertex(v))];
@@ -277,16 +277,23 @@ namespace ferroslosh
     double diagonal = 0;
     for (unsigned int d = 0; d < dim; ++d)
       diagonal += tank.cell_size(d) * tank.cell_size(d);
-    SloshingAssembly::ScratchData<dim> scratch(dof_handler,
-                                               std::sqrt(diagonal / dim));
-    SloshingAssembly::CopyData         copy(fe.n_dofs_per_cell());
+    // The shape functions of this rank's first flow cell (a rank may have
+    // none on the shared mesh).
+    std::unique_ptr<SloshingAssembly::ScratchData<dim>> scratch_data;
+    SloshingAssembly::CopyData copy(fe.n_dofs_per_cell());
 
     if (!assembly_cache.valid)
       build_assembly_cache();
     unsigned int cell_number = 0, cached_cells = 0;
     for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
+      if (cell->is_locally_owned() && is_flow_cell(cell))
         {
+          if (!scratch_data)
+            scratch_data = std::make_unique<SloshingAssembly::ScratchData<dim>>(
+              cell,
+              tank_cells.refinement(cell),
+              std::sqrt(diagonal / dim));
+          auto &scratch = *scratch_data;
           cell->get_dof_indices(copy.dof_indices);
           reinit_scratch(cell,
                          copy.dof_indices,

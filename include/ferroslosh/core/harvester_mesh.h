@@ -9,6 +9,7 @@
 #include <deal.II/grid/tria.h>
 
 #include <array>
+#include <cmath>
 #include <vector>
 
 namespace ferroslosh
@@ -91,8 +92,8 @@ namespace ferroslosh
   {
   public:
     /** Map the active cells of `triangulation`: those whose centre lies in
-     * the tank to TankBlock::index_of() of the centre. Call again after the
-     * mesh changes. */
+     * the tank to TankBlock::index_of() of the centre; artificial cells of a
+     * distributed mesh are not mapped. Call again after the mesh changes. */
     void
     reinit(const Triangulation<dim> &triangulation, const TankBlock<dim> &tank);
 
@@ -117,18 +118,47 @@ namespace ferroslosh
       return tank_cell[cell->active_cell_index()];
     }
 
+    /** How many times `cell` (in the tank) is refined inside its tank cell
+     * (Mesh/Wall refinement): 0 for a cell of the tank cell's size. */
+    template <class CellIterator>
+    unsigned int
+    refinement(const CellIterator &cell) const
+    {
+      Assert(in_tank(cell), ExcMessage("The cell does not lie in the tank."));
+      return cell_refinement[cell->active_cell_index()];
+    }
+
+    /** The part of its tank cell that `cell` covers, 2^(-dim refinement):
+     * the weight of its contribution to a tank cell's mean. */
+    template <class CellIterator>
+    double
+    share(const CellIterator &cell) const
+    {
+      return std::ldexp(1., -dim * static_cast<int>(refinement(cell)));
+    }
+
+    /** The largest refinement() over this rank's cells of the tank. */
+    unsigned int
+    max_refinement() const;
+
   private:
     /** By active cell index; numbers::invalid_unsigned_int outside the
      * tank. */
     std::vector<unsigned int> tank_cell;
+    /** By active cell index: refinement(); 0 outside the tank. */
+    std::vector<unsigned char> cell_refinement;
   };
 
   /**
-   * Mesh/Wall refinement on a mesh of the tank block's cells (the flow's):
-   * the cells in the ring r tank cells from a wall are refined max(levels -
-   * r, 0) times, so neighbouring rings differ by one level. With
-   * `periodic_x` only the y walls count. Every refined cell keeps its tank
-   * cell, the one its centre lies in (TankBlock::index_of()).
+   * Mesh/Wall refinement on a mesh whose cells in the tank are the tank
+   * block's (the tank alone, or the domain mesh the field and the flow
+   * share): the tank's cells in the ring r tank
+   * cells from a wall are refined max(levels - r, 0) times inside their tank
+   * cell, so neighbouring rings differ by one level. With `periodic_x` only
+   * the y walls count. Every refined cell keeps its tank cell, the one its
+   * centre lies in (TankBlock::index_of()). On the domain mesh the mesh
+   * smoothing refines the air next to the walls as far as the 2:1 balance
+   * needs.
    */
   template <int dim>
   void

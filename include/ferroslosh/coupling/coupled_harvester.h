@@ -173,8 +173,15 @@ namespace ferroslosh
 
     void
     make_mesh();
+    /** The mesh the flow and the VOF live on, and tank_cells of it: in
+     * the coupled scenes the domain mesh of make_mesh(), shared with the
+     * field; else a mesh of the tank alone. Mesh/Wall refinement refines
+     * its tank's cells near the walls. */
     void
-    make_tank_mesh();
+    make_flow_mesh();
+    /** The mesh of make_flow_mesh(). */
+    const parallel::distributed::Triangulation<dim> &
+    flow_mesh() const;
     void
     write_interface_graphics(const unsigned int step, const double time);
     void
@@ -317,11 +324,11 @@ namespace ferroslosh
     Timer                     wall_clock;
     /** The whole domain: tank, coil gap, magnets and air (magnetics). */
     parallel::distributed::Triangulation<dim> triangulation;
-    /** The tank alone (flow and interface). */
+    /** The tank alone: the flow and interface scenes without the field. */
     parallel::distributed::Triangulation<dim> tank_triangulation;
     const HarvesterLayout<dim>                layout;
     const TankBlock<dim>                      tank;
-    /** The tank cell of each active cell of tank_triangulation. */
+    /** The tank cell of each active cell of flow_mesh(). */
     TankCellMap<dim>                       tank_cells;
     std::vector<double>                    volume_fraction;
     std::unique_ptr<MagneticProblem<dim>>  magnetics;

@@ -90,7 +90,7 @@ namespace ferroslosh
      * Every flow cell is the rectangle of the first one scaled by a power
      * of two (Mesh/Wall refinement), so one FEValues on the first cell
      * serves all of them: N_a at the quadrature points, the gradients and
-     * weights scaled to the cell's level by set_level() (both in
+     * weights scaled to the cell's refinement by set_refinement() (both in
      * sloshing_assembly.cc). The nodal fields and the cell's coefficients
      * are filled by SloshingProblem::reinit_scratch().
      */
@@ -99,15 +99,19 @@ namespace ferroslosh
     {
       static constexpr unsigned int n = n_nodes<dim>;
 
-      /** Shape functions of the first active cell of @p dof_handler;
-       * @p cell_h: the element length (2.43) at rest on an unrefined
-       * tank cell. */
-      ScratchData(const DoFHandler<dim> &dof_handler, const double cell_h);
+      /** Shape functions of the flow cell @p reference, refined
+       * @p reference_refinement times inside its tank cell
+       * (TankCellMap::refinement()); @p cell_h: the element length (2.43)
+       * at rest on an unrefined tank cell. */
+      ScratchData(
+        const typename DoFHandler<dim>::active_cell_iterator &reference,
+        const unsigned int reference_refinement,
+        const double       cell_h);
 
-      /** Scale the gradients and weights to a cell @p level times refined
-       * (exact powers of two). */
+      /** Scale the gradients and weights to a cell @p refinement times
+       * refined inside its tank cell (exact powers of two). */
       void
-      set_level(const int level);
+      set_refinement(const int refinement);
 
       /** Local DoF index of velocity component c at node a, and of the
        * pressure at node a. */
@@ -117,8 +121,8 @@ namespace ferroslosh
       std::vector<std::array<double, n>>         N;
       std::vector<std::array<Tensor<1, dim>, n>> G, G_reference;
       std::vector<double>                        JxW, JxW_reference;
-      int                                        reference_level = 0;
-      int                                        current_level   = -1;
+      int                                        reference_refinement = 0;
+      int                                        current_refinement   = -1;
       /** The element length at rest, of the first cell and of this one. */
       double reference_h = 0, current_h = 0;
 

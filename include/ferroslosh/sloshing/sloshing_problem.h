@@ -20,6 +20,8 @@
 
 #include <deal.II/numerics/data_out.h>
 
+#include <deal.II/hp/fe_collection.h>
+
 #include <array>
 #include <memory>
 #include <vector>
@@ -49,9 +51,13 @@ namespace ferroslosh
    * Kelvin force). No-slip walls and the pressure pinned at the top centre
    * (2.23)-(2.24).
    *
-   * This version lives on a triangulation of the tank alone (the flow and
-   * interface scenes); on the harvester mesh it will take FE_Nothing
-   * outside the tank.
+   * The flow lives on the cells of the mesh it is given that lie in the
+   * tank: a mesh of the tank alone (the flow and interface
+   * scenes), or the harvester's domain mesh, which it shares with the
+   * field (the coupled scenes). There its DoFHandler carries the Q1-Q1
+   * element on the tank's cells and FE_Nothing elsewhere (an hp
+   * collection, as in step-46), and the no-slip walls are the faces
+   * between the tank's cells and the others.
    */
   template <int dim>
   class SloshingProblem
@@ -277,8 +283,34 @@ namespace ferroslosh
     /** Flow/Body acceleration, parsed once. */
     Tensor<1, dim> body_acceleration;
 
-    FESystem<dim>             fe;
-    DoFHandler<dim>           dof_handler;
+    /** The flow's element on the tank's cells, and {fe, FE_Nothing}: the
+     * collection the DoFHandler takes (active FE index 0 on the tank's
+     * cells, 1 elsewhere). */
+    FESystem<dim>         fe;
+    hp::FECollection<dim> fe_collection;
+    DoFHandler<dim>       dof_handler;
+    /** True on the cells that carry the flow, those in the tank (this
+     * rank's active cells and ghosts by tank_cells, others by their
+     * centre). */
+    template <class CellIterator>
+    bool
+    is_flow_cell(const CellIterator &cell) const
+    {
+      return cell->is_active() && !cell->is_artificial() ?
+               tank_cells.in_tank(cell) :
+               tank.contains(cell->center());
+    }
+    /** Whether some flow cell is smaller than its tank cell (Mesh/Wall
+     * refinement), on any rank. */
+    bool refined_within_tank_cells = false;
+    /** The hanging nodes between the flow's cells (Mesh/Wall refinement,
+     * the graded domain mesh). */
+    void
+    make_flow_hanging_node_constraints();
+    /** (2.23): the no-slip (or slip) walls, the faces of the tank's cells
+     * on the boundary or next to a cell without the flow. */
+    void
+                              make_wall_constraints();
     IndexSet                  locally_owned_dofs;
     IndexSet                  locally_relevant_dofs;
     AffineConstraints<double> constraints;

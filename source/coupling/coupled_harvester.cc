@@ -87,6 +87,24 @@ namespace ferroslosh
   {
     TimerOutput::Scope scope(timer, "mesh");
     create_harvester_mesh(triangulation, layout, parameters.mesh);
+    if (parameters.scene.has("flow"))
+      {
+        // The flow shares this mesh on its tank cells. p4est balances the
+        // ranks by the cells' cost: a tank cell carries the flow besides
+        // the field, about ten times a field cell's work per step (the
+        // 20^2 and 80^2 profiles of doc/cost.md). Mesh/Wall refinement
+        // refines the tank's cells near the walls (doc/mesh.md, section 4).
+        triangulation.signals.weight.connect(
+          [](const typename Triangulation<dim>::cell_iterator &cell,
+             const typename Triangulation<dim>::CellStatus) -> unsigned int {
+            return cell->material_id() == MaterialId::tank ? 11 : 1;
+          });
+        refine_tank_walls(triangulation,
+                          tank,
+                          parameters.mesh.wall_refinement,
+                          false);
+        triangulation.repartition();
+      }
 
     std::vector<unsigned int> count(4, 0);
     for (const auto &cell : triangulation.active_cell_iterators())
@@ -113,7 +131,8 @@ namespace ferroslosh
       .set("cells",
            static_cast<unsigned long long>(
              triangulation.n_global_active_cells()))
-      .set("tank_cells", total[MaterialId::tank])
+      .set("tank_cells", tank.n_cells())
+      .set("cells_in_tank", total[MaterialId::tank])
       .set("magnet_cells", total[MaterialId::magnet])
       .set("domain_size_m",
            to_vector(

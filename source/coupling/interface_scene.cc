@@ -82,30 +82,9 @@ namespace ferroslosh
     if (parameters.scene.has("magnetics"))
       {
         // The coupled scenes: the flow on the tank's cells of the domain
-        // mesh. p4est balances the ranks by the cells' cost: a tank cell
-        // carries the flow besides the field, about ten times a field
-        // cell's work per step (the 20^2 and 80^2 profiles of doc/cost.md).
+        // mesh (make_mesh(), which refines its walls).
         make_mesh();
-        TimerOutput::Scope scope(timer, "mesh");
-        triangulation.signals.weight.connect(
-          [](const typename Triangulation<dim>::cell_iterator &cell,
-             const typename Triangulation<dim>::CellStatus) -> unsigned int {
-            return cell->material_id() == MaterialId::tank ? 11 : 1;
-          });
-        refine_tank_walls(triangulation, tank, levels, false);
-        triangulation.repartition();
         tank_cells.reinit(triangulation, tank);
-        if (levels > 0)
-          {
-            unsigned int n = 0;
-            for (const auto &cell : triangulation.active_cell_iterators())
-              if (cell->is_locally_owned() && tank_cells.in_tank(cell))
-                ++n;
-            pcout << "Mesh: the walls refined, "
-                  << triangulation.n_global_active_cells() << " cells (tank "
-                  << Utilities::MPI::sum(n, mpi_communicator) << ")"
-                  << std::endl;
-          }
         return;
       }
 

@@ -99,6 +99,19 @@ namespace ferroslosh
              const typename Triangulation<dim>::CellStatus) -> unsigned int {
             return cell->material_id() == MaterialId::tank ? 11 : 1;
           });
+        unrefined_cells.clear();
+        if (parameters.mesh.wall_refinement > 0)
+          {
+            std::vector<CellId> owned;
+            for (const auto &cell : triangulation.active_cell_iterators())
+              if (cell->is_locally_owned())
+                owned.push_back(cell->id());
+            for (const auto &part :
+                 Utilities::MPI::all_gather(mpi_communicator, owned))
+              unrefined_cells.insert(unrefined_cells.end(),
+                                     part.begin(),
+                                     part.end());
+          }
         refine_tank_walls(triangulation,
                           tank,
                           parameters.mesh.wall_refinement,
@@ -155,12 +168,17 @@ namespace ferroslosh
       parameters.magnets,
       parameters.materials.susceptibility,
       parameters.magnetics);
+    magnetics->keep_space_of(unrefined_cells);
     {
       TimerOutput::Scope scope(timer, "magnetics: setup");
       magnetics->setup_dofs();
     }
-    pcout << "Magnetic problem: " << magnetics->n_dofs() << " DoFs (Q2)"
-          << std::endl;
+    pcout << "Magnetic problem: " << magnetics->n_dofs() << " DoFs (Q2)";
+    if (magnetics->n_interpolated_dofs() > 0)
+      pcout << ", " << magnetics->n_interpolated_dofs()
+            << " of them on the wall-refined cells, constrained to the "
+               "unrefined mesh's space";
+    pcout << std::endl;
   }
 
 

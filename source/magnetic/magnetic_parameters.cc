@@ -10,6 +10,16 @@
 
 namespace ferroslosh
 {
+  namespace
+  {
+    /** The range of the relative tolerances: from round-off to just below
+     * 1 (a tolerance of 1 stops before the first iteration). */
+    const double minimum_tolerance = 1e-15;
+    const double maximum_tolerance = 0.99;
+  } // namespace
+
+
+
   void
   MagneticParameters::declare_parameters(ParameterHandler &prm)
   {
@@ -30,19 +40,20 @@ namespace ferroslosh
                       "(2.27).");
     prm.declare_entry("Solver tolerance",
                       "1e-10",
-                      Patterns::Double(),
+                      Patterns::Double(minimum_tolerance, maximum_tolerance),
                       "CG stops when the residual falls below this times the "
-                      "norm of the right-hand side; in (0, 1).");
-    prm.declare_entry("Correction tolerance",
-                      number_to_string(defaults.correction_tolerance),
-                      Patterns::Double(),
-                      "A re-solve after the fluid moved starts from the last "
-                      "solution and also stops when its residual has fallen by "
-                      "this factor below the one it starts from (what the "
-                      "fluid's move left), in (0, 1): the change of the field "
-                      "per step, what the EMF is made of, is then solved to "
-                      "about this fraction (benchmarks/magnetics; the EMF "
-                      "RMS against the factor in doc/harvester.md).");
+                      "norm of the right-hand side; in [1e-15, 0.99].");
+    prm.declare_entry(
+      "Correction tolerance",
+      number_to_string(defaults.correction_tolerance),
+      Patterns::Double(minimum_tolerance, maximum_tolerance),
+      "A re-solve after the fluid moved starts from the last "
+      "solution and also stops when its residual has fallen by "
+      "this factor below the one it starts from (what the "
+      "fluid's move left), in [1e-15, 0.99]: the change of the field "
+      "per step, what the EMF is made of, is then solved to "
+      "about this fraction (benchmarks/magnetics; the EMF "
+      "RMS against the factor in doc/harvester.md).");
     prm.declare_entry("Adjoint refresh interval",
                       "0",
                       Patterns::Integer(0),
@@ -130,11 +141,12 @@ namespace ferroslosh
                       "table>. The last two make the magnetic solve "
                       "nonlinear (Picard iterations on chi(H) in every "
                       "solve and re-solve).");
-    prm.declare_entry("Saturation magnetization",
-                      number_to_string(defaults.saturation_magnetization),
-                      Patterns::Double(),
-                      "M_sat = phi M_d (A/m), > 0, of the langevin and table "
-                      "laws.");
+    prm.declare_entry(
+      "Saturation magnetization",
+      number_to_string(defaults.saturation_magnetization),
+      Patterns::Double(1e-3),
+      "M_sat = phi M_d (A/m), >= 1e-3, of the langevin and table "
+      "laws.");
     prm.declare_entry("Magnetization table",
                       defaults.magnetization_table,
                       Patterns::Anything(),
@@ -145,10 +157,10 @@ namespace ferroslosh
                       "held beyond the last alpha.");
     prm.declare_entry("Picard tolerance",
                       number_to_string(defaults.picard_tolerance),
-                      Patterns::Double(),
+                      Patterns::Double(minimum_tolerance, maximum_tolerance),
                       "The nonlinear solve stops when no tank cell's "
                       "susceptibility changes by more than this fraction, in "
-                      "(0, 1).");
+                      "[1e-15, 0.99].");
     prm.declare_entry("Picard iterations",
                       std::to_string(defaults.picard_iterations),
                       Patterns::Integer(1),
@@ -190,15 +202,6 @@ namespace ferroslosh
     picard_tolerance         = prm.get_double("Picard tolerance");
     picard_iterations        = prm.get_integer("Picard iterations");
     prm.leave_subsection();
-    require_above("Magnetics/Saturation magnetization",
-                  saturation_magnetization,
-                  0,
-                  true,
-                  "A/m");
-    if (!(picard_tolerance > 0 && picard_tolerance < 1))
-      throw_out_of_range("Magnetics/Picard tolerance",
-                         number_to_string(picard_tolerance),
-                         "(0, 1)");
     table_alpha.clear();
     table_magnetization.clear();
     if (magnetization_law == MagnetizationLaw::table)
@@ -236,14 +239,6 @@ namespace ferroslosh
                            "> of the entry <" + entry +
                            "> needs at least two points.");
       }
-    if (!(solver_tolerance > 0 && solver_tolerance < 1))
-      throw_out_of_range("Magnetics/Solver tolerance",
-                         number_to_string(solver_tolerance),
-                         "(0, 1)");
-    if (!(correction_tolerance > 0 && correction_tolerance < 1))
-      throw_out_of_range("Magnetics/Correction tolerance",
-                         number_to_string(correction_tolerance),
-                         "(0, 1)");
   }
 
 

@@ -141,6 +141,7 @@ namespace ferroslosh
     constraints.clear();
     constraints.reinit(locally_relevant_dofs);
     DoFTools::make_hanging_node_constraints(dof_handler, constraints);
+    make_unrefined_space_constraints();
     if (locally_relevant_dofs.is_element(pinned_dof))
       constraints.add_line(pinned_dof);
     constraints.close();
@@ -166,6 +167,45 @@ namespace ferroslosh
     multigrid.reset();
     have_solution = false;
     solution_history.clear();
+  }
+
+
+
+  template <int dim>
+  void
+  MagneticProblem<dim>::keep_space_of(std::vector<CellId> cells)
+  {
+    std::sort(cells.begin(), cells.end());
+    unrefined_cells = std::move(cells);
+  }
+
+
+
+  template <int dim>
+  void
+  MagneticProblem<dim>::make_unrefined_space_constraints()
+  {
+    n_interpolated = 0;
+    if (unrefined_cells.empty())
+      return;
+    n_interpolated = make_ancestor_interpolation_constraints(dof_handler,
+                                                             unrefined_cells,
+                                                             constraints,
+                                                             mpi_communicator);
+    // A family of cells split over the ranks below its ancestor (possible
+    // from two levels of wall refinement on): the field is then solved on
+    // the refined mesh.
+    if (n_interpolated == numbers::invalid_dof_index)
+      n_interpolated = 0;
+  }
+
+
+
+  template <int dim>
+  types::global_dof_index
+  MagneticProblem<dim>::n_interpolated_dofs() const
+  {
+    return n_interpolated;
   }
 
 

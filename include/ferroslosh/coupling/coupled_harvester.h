@@ -13,6 +13,8 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
 
+#include <deal.II/grid/cell_id.h>
+
 #include <deal.II/distributed/tria.h>
 
 #include <array>
@@ -326,8 +328,12 @@ namespace ferroslosh
     parallel::distributed::Triangulation<dim> triangulation;
     /** The tank alone: the flow and interface scenes without the field. */
     parallel::distributed::Triangulation<dim> tank_triangulation;
-    const HarvesterLayout<dim>                layout;
-    const TankBlock<dim>                      tank;
+    /** The domain mesh's active cells before Mesh/Wall refinement (all
+     * ranks' cells, sorted; empty without wall refinement): the field
+     * keeps their space (MagneticProblem::keep_space_of()). */
+    std::vector<CellId>        unrefined_cells;
+    const HarvesterLayout<dim> layout;
+    const TankBlock<dim>       tank;
     /** The tank cell of each active cell of flow_mesh(). */
     TankCellMap<dim>                       tank_cells;
     std::vector<double>                    volume_fraction;

@@ -51,9 +51,11 @@ namespace ferroslosh
    * Only 2-D is implemented; the 3-D instantiation refuses to construct.
    * The data are replicated on every rank (the tank is small in 2-D).
    *
-   * Implemented over two files: source/interface/interface_tracker.cc
-   * (advection, normals, redistribution, H(f), bodies) and
-   * interface_surface_tension.cc (the curvature and the force (2.80)).
+   * Implemented over three files: source/interface/interface_tracker.cc
+   * (set-up, face velocities, normals, H(f), bodies),
+   * interface_advection.cc (the divergence-free face velocities, the split
+   * advection and the redistribution) and interface_surface_tension.cc
+   * (the curvature and the force (2.80)).
    */
   template <int dim>
   class InterfaceTracker

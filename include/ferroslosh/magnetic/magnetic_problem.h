@@ -19,6 +19,8 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <deal.II/grid/cell_id.h>
+
 #include <deal.II/dofs/dof_handler.h>
 
 #include <deal.II/fe/fe_q.h>
@@ -319,6 +321,25 @@ namespace ferroslosh
     types::global_dof_index
     n_dofs() const;
 
+    /**
+     * Solve the field in the space of the mesh whose active cells were
+     * `cells` before it was refined further (Mesh/Wall refinement and its
+     * 2:1 balance): the DoFs of the finer cells are constrained to their
+     * ancestor's interpolant, so that a refinement for the flow changes
+     * neither the field nor its cost beyond those constrained DoFs. Call
+     * before setup_dofs(); an empty list (the default) keeps the mesh's own
+     * space.
+     */
+    void
+    keep_space_of(std::vector<CellId> cells);
+
+    /**
+     * How many of the n_dofs() are constrained to their ancestor's
+     * interpolant (keep_space_of()).
+     */
+    types::global_dof_index
+    n_interpolated_dofs() const;
+
     const DoFHandler<dim> &
     get_dof_handler() const;
 
@@ -368,6 +389,11 @@ namespace ferroslosh
     set_state(const State &state, const std::vector<double> &volume_fraction);
 
   private:
+    /** The constraints of n_interpolated_dofs(), added to `constraints`
+     * after the hanging nodes. */
+    void
+    make_unrefined_space_constraints();
+
     /** The Picard iterations of solve_nonlinear() (a full assembly each)
      * and of resolve() (`incremental`: an update of the matrix each). */
     PicardReport
@@ -437,7 +463,10 @@ namespace ferroslosh
     const HarvesterLayout<dim> layout;
     const TankBlock<dim>      &tank;
     /** The tank cell of each of this mesh's active cells. */
-    TankCellMap<dim>                            tank_cells;
+    TankCellMap<dim> tank_cells;
+    /** See keep_space_of() and n_interpolated_dofs(). */
+    std::vector<CellId>                         unrefined_cells;
+    types::global_dof_index                     n_interpolated = 0;
     const std::vector<MagnetParameters::Magnet> magnets;
     const double                                fluid_susceptibility;
     const MagneticParameters                    parameters;

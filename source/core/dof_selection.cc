@@ -4,6 +4,8 @@
 
 #include <deal.II/lac/full_matrix.h>
 
+#include <deal.II/dofs/dof_tools.h>
+
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/mapping_q1.h>
 
@@ -127,6 +129,9 @@ namespace ferroslosh
                                 cell->id());
     };
 
+    IndexSet active;
+    DoFTools::extract_locally_active_dofs(dof_handler, active);
+
     using Line = std::vector<std::pair<types::global_dof_index, double>>;
     std::map<types::global_dof_index, Line> lines;
     bool                                    masters_seen = true;
@@ -151,19 +156,8 @@ namespace ferroslosh
               path.push_back(c);
               ancestor = parent;
             }
-          bool complete = true;
           for (unsigned int j = 0; j < n; ++j)
-            {
-              masters[j] = ancestor_dof<dim>(ancestor, fe, j);
-              complete   = complete && masters[j] != numbers::invalid_dof_index;
-            }
-          if (!complete)
-            {
-              // A ghost cell's DoFs that matter here are also an owned
-              // cell's; an owned cell needs its masters.
-              masters_seen = masters_seen && !cell->is_locally_owned();
-              continue;
-            }
+            masters[j] = ancestor_dof<dim>(ancestor, fe, j);
 
           // The cell's DoF values of the ancestor's interpolant: the
           // prolongation matrices multiplied down the path.
@@ -173,18 +167,31 @@ namespace ferroslosh
               fe.get_prolongation_matrix(*c).mmult(product, weights);
               weights = product;
             }
+          // Lines for this rank's locally active DoFs (a ghost cell's too:
+          // a DoF of an own unrefined cell may lie on the edge of a refined
+          // ghost). Their masters must lie on this rank's own cells, where
+          // the masters' hanging-node lines, which these chain to, are
+          // known; a family of cells split over the ranks below its
+          // ancestor (from two levels of refinement on) can break this.
           cell->get_dof_indices(dof_indices);
           for (unsigned int i = 0; i < n; ++i)
             {
               const auto dof = dof_indices[i];
-              if (constraints.is_constrained(dof) || lines.count(dof) > 0 ||
+              if (!active.is_element(dof) || constraints.is_constrained(dof) ||
+                  lines.count(dof) > 0 ||
                   std::find(masters.begin(), masters.end(), dof) !=
                     masters.end())
                 continue;
-              Line &line = lines[dof];
+              Line line;
               for (unsigned int j = 0; j < n; ++j)
                 if (std::abs(weights(i, j)) > 1e-12)
-                  line.emplace_back(masters[j], weights(i, j));
+                  {
+                    if (masters[j] == numbers::invalid_dof_index ||
+                        !active.is_element(masters[j]))
+                      masters_seen = false;
+                    line.emplace_back(masters[j], weights(i, j));
+                  }
+              lines.emplace(dof, std::move(line));
             }
         }
 

@@ -471,9 +471,10 @@ namespace ferroslosh
 
   template <int dim>
   void
-  create_harvester_mesh(Triangulation<dim>         &triangulation,
-                        const HarvesterLayout<dim> &layout,
-                        const MeshParameters       &mesh)
+  create_harvester_mesh(Triangulation<dim>          &triangulation,
+                        const HarvesterLayout<dim>  &layout,
+                        const MeshParameters        &mesh,
+                        const std::function<void()> &before_bending)
   {
     // The tank is a block of coarse cells 2^k times the tank cell, refined k
     // times; k is as large as every direction's cell count allows, at most 3
@@ -576,6 +577,9 @@ namespace ferroslosh
         triangulation.execute_coarsening_and_refinement();
       }
 
+    if (before_bending)
+      before_bending();
+
     // Bend the lines nearest to magnet faces inside the tank's range onto
     // them, outside the coil region only (the tank's block stays uniform).
     const auto snaps = make_face_snaps(layout, mesh, fine_box);
@@ -662,9 +666,11 @@ namespace ferroslosh
   template void
   create_harvester_mesh(Triangulation<2> &,
                         const HarvesterLayout<2> &,
-                        const MeshParameters &);
+                        const MeshParameters &,
+                        const std::function<void()> &);
   template void
   create_harvester_mesh(Triangulation<3> &,
                         const HarvesterLayout<3> &,
-                        const MeshParameters &);
+                        const MeshParameters &,
+                        const std::function<void()> &);
 } // namespace ferroslosh

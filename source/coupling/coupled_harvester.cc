@@ -86,38 +86,49 @@ namespace ferroslosh
   CoupledHarvester<dim>::make_mesh()
   {
     TimerOutput::Scope scope(timer, "mesh");
-    create_harvester_mesh(triangulation, layout, parameters.mesh);
-    if (parameters.scene.has("flow"))
-      {
-        // The flow shares this mesh on its tank cells. p4est balances the
-        // ranks by the cells' cost: a tank cell carries the flow besides
-        // the field, about ten times a field cell's work per step (the
-        // 20^2 and 80^2 profiles of doc/cost.md). Mesh/Wall refinement
-        // refines the tank's cells near the walls (doc/mesh.md, section 4).
-        triangulation.signals.weight.connect(
-          [](const typename Triangulation<dim>::cell_iterator &cell,
-             const typename Triangulation<dim>::CellStatus) -> unsigned int {
-            return cell->material_id() == MaterialId::tank ? 11 : 1;
-          });
-        unrefined_cells.clear();
-        if (parameters.mesh.wall_refinement > 0)
-          {
-            std::vector<CellId> owned;
-            for (const auto &cell : triangulation.active_cell_iterators())
-              if (cell->is_locally_owned())
-                owned.push_back(cell->id());
-            for (const auto &part :
-                 Utilities::MPI::all_gather(mpi_communicator, owned))
-              unrefined_cells.insert(unrefined_cells.end(),
-                                     part.begin(),
-                                     part.end());
-          }
-        refine_tank_walls(triangulation,
-                          tank,
-                          parameters.mesh.wall_refinement,
-                          false);
-        triangulation.repartition();
-      }
+    // The flow shares this mesh on its tank cells. p4est balances the ranks
+    // by the cells' cost: a tank cell carries the flow besides the field,
+    // about ten times a field cell's work per step (the 20^2 and 80^2
+    // profiles of doc/cost.md). Mesh/Wall refinement refines the tank's
+    // cells near the walls (doc/mesh.md, section 4). Both before the mesh's
+    // lines are bent onto the magnet faces (create_harvester_mesh()).
+    unrefined_cells.clear();
+    const auto refine_for_flow = [this]() {
+      if (!parameters.scene.has("flow"))
+        return;
+      triangulation.signals.weight.connect(
+        [this](const typename Triangulation<dim>::cell_iterator &cell,
+               const typename Triangulation<dim>::CellStatus) -> unsigned int {
+          return tank.contains(cell->center()) ? 11 : 1;
+        });
+      // With one level the refined cells are families of four (eight)
+      // children, which p4est keeps on one rank, so that every rank sees
+      // the masters of its lines (make_ancestor_interpolation_constraints());
+      // with more levels a family below the ancestor may be split, and on 3
+      // ranks the lines then disagreed between ranks: the field is solved
+      // on the refined mesh from L = 2 on.
+      if (parameters.mesh.wall_refinement == 1)
+        {
+          std::vector<CellId> owned;
+          for (const auto &cell : triangulation.active_cell_iterators())
+            if (cell->is_locally_owned())
+              owned.push_back(cell->id());
+          for (const auto &part :
+               Utilities::MPI::all_gather(mpi_communicator, owned))
+            unrefined_cells.insert(unrefined_cells.end(),
+                                   part.begin(),
+                                   part.end());
+        }
+      refine_tank_walls(triangulation,
+                        tank,
+                        parameters.mesh.wall_refinement,
+                        false);
+      triangulation.repartition();
+    };
+    create_harvester_mesh(triangulation,
+                          layout,
+                          parameters.mesh,
+                          refine_for_flow);
 
     std::vector<unsigned int> count(4, 0);
     for (const auto &cell : triangulation.active_cell_iterators())

@@ -192,9 +192,8 @@ namespace ferroslosh
                                                              unrefined_cells,
                                                              constraints,
                                                              mpi_communicator);
-    // A family of cells split over the ranks below its ancestor (possible
-    // from two levels of wall refinement on): the field is then solved on
-    // the refined mesh.
+    // A family of cells split over the ranks below its ancestor: the field
+    // is then solved on the refined mesh.
     if (n_interpolated == numbers::invalid_dof_index)
       n_interpolated = 0;
   }

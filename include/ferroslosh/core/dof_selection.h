@@ -42,10 +42,12 @@ namespace ferroslosh
    * constrains already (hanging nodes) keep their lines; the lines added
    * here are consistent with them.
    *
-   * Returns the number of DoFs constrained over all ranks. If some rank
-   * cannot see a master (a family of cells split over ranks below its
-   * ancestor), nothing is added on any rank and the return value is
-   * numbers::invalid_dof_index.
+   * Returns the number of DoFs constrained over all ranks. The lines are
+   * made on each rank's own cells, whose masters must lie on its own cells
+   * too (where their hanging-node lines are known). If that fails on some
+   * rank (a family of cells split over ranks below its ancestor, possible
+   * from two levels of refinement on), nothing is added on any rank and the
+   * return value is numbers::invalid_dof_index.
    */
   template <int dim>
   types::global_dof_index

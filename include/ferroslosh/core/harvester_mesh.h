@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 namespace ferroslosh
@@ -195,12 +196,19 @@ namespace ferroslosh
    * uniform block of `mesh.tank_cells`, the tank walls, coil edges and magnet
    * faces on cell faces, cells of the tank's size inside the box around tank
    * and magnets, growing by `mesh.growth_ratio` towards the outer boundary.
+   *
+   * `before_bending`, if given, runs after the refinement and before the
+   * lines next to magnet faces are bent onto them: any further refinement
+   * or repartitioning of a parallel::distributed mesh belongs there, since
+   * a cell that moves to another rank afterwards is rebuilt from the coarse
+   * mesh without the bent vertices (which changed a 3-rank field by 0.6 %).
    */
   template <int dim>
   void
-  create_harvester_mesh(Triangulation<dim>         &triangulation,
-                        const HarvesterLayout<dim> &layout,
-                        const MeshParameters       &mesh);
+  create_harvester_mesh(Triangulation<dim>          &triangulation,
+                        const HarvesterLayout<dim>  &layout,
+                        const MeshParameters        &mesh,
+                        const std::function<void()> &before_bending = {});
 
   /**
    * Cell sizes along one direction (exposed for tests): the sorted `lines`

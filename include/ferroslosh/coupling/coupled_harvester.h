@@ -328,9 +328,9 @@ namespace ferroslosh
     parallel::distributed::Triangulation<dim> triangulation;
     /** The tank alone: the flow and interface scenes without the field. */
     parallel::distributed::Triangulation<dim> tank_triangulation;
-    /** The domain mesh's active cells before Mesh/Wall refinement (all
-     * ranks' cells, sorted; empty without wall refinement): the field
-     * keeps their space (MagneticProblem::keep_space_of()). */
+    /** The domain mesh's active cells before Mesh/Wall refinement = 1 (all
+     * ranks' cells, sorted; empty for any other level): the field keeps
+     * their space (MagneticProblem::keep_space_of()). */
     std::vector<CellId>        unrefined_cells;
     const HarvesterLayout<dim> layout;
     const TankBlock<dim>       tank;

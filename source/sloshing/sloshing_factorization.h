@@ -7,6 +7,7 @@
 #ifndef ferroslosh_sloshing_factorization_h
 #define ferroslosh_sloshing_factorization_h
 
+#include <ferroslosh/sloshing/ilu_refactorization.h>
 #include <ferroslosh/sloshing/sloshing_problem.h>
 
 #include <deal.II/lac/trilinos_precondition.h>
@@ -54,6 +55,9 @@ namespace ferroslosh
      * only the numerical factorisation is redone for each correction. */
     TrilinosWrappers::PreconditionILU ilu;
     bool                              ilu_pattern_valid = false;
+    /** The refactorisation of `ilu` in place (the same factors as
+     * Ifpack's Compute(), without its searches for every column). */
+    IluRefactorization ilu_values;
     /** Corrections solved with the current ILU factors, and the GMRES
      * iterations of the first of them (Flow/Preconditioner refresh). */
     unsigned int ilu_uses = 0, ilu_first_iterations = 0;
@@ -85,6 +89,14 @@ namespace ferroslosh
                          TrilinosWrappers::PreconditionILU::AdditionalData(
                            fill_level));
           ilu_pattern_valid = true;
+          ilu_values.initialize(
+            jacobian.trilinos_matrix(),
+            dynamic_cast<Ifpack_Preconditioner &>(ilu.trilinos_operator()));
+          return;
+        }
+      if (ilu_values.is_initialized())
+        {
+          ilu_values.refactorize();
           return;
         }
       auto &ifpack =

@@ -21,7 +21,9 @@ namespace ferroslosh
                       number_to_string(defaults.end_time),
                       Patterns::Double(0),
                       "Simulated time (s), >= 0; 0 evaluates the initial "
-                      "state only.");
+                      "state only. Not used by time-dependent scenes with "
+                      "magnetics: they end at the last cycle of "
+                      "<Excitation/RMS cycles>.");
     prm.declare_entry("Courant number",
                       number_to_string(defaults.courant_number),
                       Patterns::Double(1e-3, 1),

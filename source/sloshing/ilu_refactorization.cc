@@ -136,9 +136,8 @@ namespace ferroslosh
             action(rows[i].upper_values[k]);
         }
     };
-    for_all_factors([&](const double value) {
-      ifpack_factors.push_back(value);
-    });
+    for_all_factors(
+      [&](const double value) { ifpack_factors.push_back(value); });
     initialized = true;
     refactorize();
     std::size_t index     = 0;
@@ -150,7 +149,8 @@ namespace ferroslosh
     if (!identical)
       {
         index = 0;
-        for_all_factors([&](double &value) { value = ifpack_factors[index++]; });
+        for_all_factors(
+          [&](double &value) { value = ifpack_factors[index++]; });
         *this = IluRefactorization();
       }
     return identical;
@@ -205,8 +205,8 @@ namespace ferroslosh
         double *const      buffer  = row_buffer.data();
         for (unsigned int k = 0; k < n_lower; ++k)
           {
-            buffer[k]                                = row.lower_values[k];
-            column_position[row.lower_columns[k]]    = k;
+            buffer[k]                             = row.lower_values[k];
+            column_position[row.lower_columns[k]] = k;
           }
         buffer[n_lower]    = diagonal[i];
         column_position[i] = n_lower;

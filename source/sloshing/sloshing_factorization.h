@@ -89,9 +89,9 @@ namespace ferroslosh
                          TrilinosWrappers::PreconditionILU::AdditionalData(
                            fill_level));
           ilu_pattern_valid = true;
-          ilu_values.initialize(
-            jacobian.trilinos_matrix(),
-            dynamic_cast<Ifpack_Preconditioner &>(ilu.trilinos_operator()));
+          ilu_values.initialize(jacobian.trilinos_matrix(),
+                                dynamic_cast<Ifpack_Preconditioner &>(
+                                  ilu.trilinos_operator()));
           return;
         }
       if (ilu_values.is_initialized())

@@ -68,7 +68,7 @@ namespace
       if (cell->is_locally_owned())
         {
           fe_values.reinit(cell);
-          cell_matrix = 0;
+          cell_matrix         = 0;
           const double weight = 1 + cell->active_cell_index() % 3;
           for (const unsigned int q : fe_values.quadrature_point_indices())
             {
@@ -117,7 +117,7 @@ main(int argc, char *argv[])
   parallel::distributed::Triangulation<2> triangulation(communicator);
   GridGenerator::hyper_cube(triangulation);
   triangulation.refine_global(4);
-  const FE_Q<2>  fe(1);
+  const FE_Q<2> fe(1);
   DoFHandler<2> dof_handler(triangulation);
   dof_handler.distribute_dofs(fe);
   DoFRenumbering::Cuthill_McKee(dof_handler);
@@ -155,9 +155,10 @@ main(int argc, char *argv[])
       ilu.initialize(matrix,
                      TrilinosWrappers::PreconditionILU::AdditionalData(fill));
       IluRefactorization refactorization;
-      const bool         bound = refactorization.initialize(
-        matrix.trilinos_matrix(),
-        dynamic_cast<Ifpack_Preconditioner &>(ilu.trilinos_operator()));
+      const bool         bound =
+        refactorization.initialize(matrix.trilinos_matrix(),
+                                   dynamic_cast<Ifpack_Preconditioner &>(
+                                     ilu.trilinos_operator()));
       ilu.vmult(stale, x);
 
       assemble(dof_handler, constraints, 0.05, 2., matrix);
@@ -165,8 +166,9 @@ main(int argc, char *argv[])
       ilu.vmult(fast, x);
 
       TrilinosWrappers::PreconditionILU reference;
-      reference.initialize(
-        matrix, TrilinosWrappers::PreconditionILU::AdditionalData(fill));
+      reference.initialize(matrix,
+                           TrilinosWrappers::PreconditionILU::AdditionalData(
+                             fill));
       reference.vmult(fresh, x);
 
       TrilinosWrappers::MPI::Vector solution(owned, communicator);

@@ -58,7 +58,7 @@ namespace ferroslosh
     /** One row of the local factors: views into L's and U's storage. */
     struct Row
     {
-      double      *lower_values = nullptr;
+      double      *lower_values  = nullptr;
       const int   *lower_columns = nullptr;
       unsigned int n_lower       = 0;
       double      *upper_values  = nullptr;

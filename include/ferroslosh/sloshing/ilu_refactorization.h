@@ -4,7 +4,6 @@
 #include <vector>
 
 class Epetra_CrsMatrix;
-class Ifpack_ILU;
 class Ifpack_Preconditioner;
 
 namespace ferroslosh
@@ -27,8 +26,11 @@ namespace ferroslosh
    * It handles Ifpack_ILU (serial) and Ifpack_AdditiveSchwarz<Ifpack_ILU>
    * without overlap (under MPI: each rank's diagonal block), with relax
    * value 0, absolute threshold 0 and relative threshold 1, the settings of
-   * deal.II's PreconditionILU by default; initialize() returns false for
-   * anything else, and the caller keeps Ifpack's Compute().
+   * deal.II's PreconditionILU by default. initialize() refactorises the
+   * values Ifpack has just factorised and compares: for any other
+   * preconditioner or setting, or factors that differ in a bit, it restores
+   * Ifpack's factors and returns false, and the caller keeps Ifpack's
+   * Compute().
    */
   class IluRefactorization
   {
@@ -75,10 +77,7 @@ namespace ferroslosh
     std::vector<double *> targets;
     std::vector<Row>      rows;
     /** D, the inverted pivots, of the factorisation. */
-    double *diagonal = nullptr;
-    /** Per row: the matrix has a diagonal entry (else Ifpack sets the
-     * pivot to its absolute threshold, 0). */
-    std::vector<bool>   has_diagonal;
+    double             *diagonal = nullptr;
     std::vector<double> row_buffer;
     std::vector<int>    column_position;
     bool                initialized = false;

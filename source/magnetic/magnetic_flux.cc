@@ -11,41 +11,89 @@
 
 #include <deal.II/fe/fe_values.h>
 
+#include <Epetra_BlockMap.h>
+#include <Epetra_MultiVector.h>
+
 namespace ferroslosh
 {
   template <int dim>
-  typename MagneticProblem<dim>::FluxIntegrals
-  MagneticProblem<dim>::flux_integrals(const BoundingBox<dim> &region) const
+  const typename MagneticProblem<dim>::RegionIntegrals &
+  MagneticProblem<dim>::region_integrals(const BoundingBox<dim> &region) const
   {
-    const QGauss<dim>           quadrature(fe.degree + 1);
-    FEValues<dim>               fe_values(fe,
+    RegionIntegrals &cache = region_cache;
+    if (cache.valid &&
+        cache.region.get_boundary_points() == region.get_boundary_points())
+      return cache;
+
+    cache        = RegionIntegrals();
+    cache.region = region;
+    const QGauss<dim>                    quadrature(fe.degree + 1);
+    FEValues<dim>                        fe_values(fe,
                             quadrature,
                             update_gradients | update_JxW_values);
-    std::vector<Tensor<1, dim>> gradients(quadrature.size());
-
-    Tensor<1, dim> field_part, magnetization_part, remanence_part;
+    const unsigned int                   dofs_per_cell = fe.n_dofs_per_cell();
+    std::vector<types::global_dof_index> local_dof_indices(dofs_per_cell);
+    const Epetra_BlockMap               &map =
+      locally_relevant_solution.trilinos_vector().Map();
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned() && region.point_inside(cell->center()))
         {
           fe_values.reinit(cell);
-          fe_values.get_function_gradients(locally_relevant_solution,
-                                           gradients);
-          const double chi = cell_susceptibility(cell);
-          for (const unsigned int q : fe_values.quadrature_point_indices())
+          cell->get_dof_indices(local_dof_indices);
+          for (const unsigned int i : fe_values.dof_indices())
             {
-              const Tensor<1, dim> H = -gradients[q];
-              field_part += vacuum_permeability * H * fe_values.JxW(q);
-              magnetization_part +=
-                vacuum_permeability * chi * H * fe_values.JxW(q);
+              Tensor<1, dim> integral;
+              for (const unsigned int q : fe_values.quadrature_point_indices())
+                integral += fe_values.shape_grad(i, q) * fe_values.JxW(q);
+              cache.gradient_integrals.push_back(integral);
+              cache.dof_indices.push_back(local_dof_indices[i]);
+              const int local =
+                map.LID(static_cast<TrilinosWrappers::types::int_type>(
+                  local_dof_indices[i]));
+              Assert(local >= 0, ExcInternalError());
+              cache.local_indices.push_back(local);
             }
-          remanence_part += cell_remanence(cell) * cell->measure();
+          cache.tank_cell.push_back(cell->material_id() == MaterialId::tank ?
+                                      static_cast<int>(tank_cells(cell)) :
+                                      -1);
+          cache.remanence += cell_remanence(cell) * cell->measure();
         }
+    cache.valid = true;
+    return cache;
+  }
+
+
+
+  template <int dim>
+  typename MagneticProblem<dim>::FluxIntegrals
+  MagneticProblem<dim>::flux_integrals(const BoundingBox<dim> &region) const
+  {
+    const RegionIntegrals &cells         = region_integrals(region);
+    const unsigned int     dofs_per_cell = fe.n_dofs_per_cell();
+    const double          *psi = locally_relevant_solution.trilinos_vector()[0];
+
+    Tensor<1, dim> field_part, magnetization_part;
+    for (unsigned int c = 0; c < cells.tank_cell.size(); ++c)
+      {
+        // int_K mu0 H = -mu0 sum_i psi_i int_K grad phi_i.
+        Tensor<1, dim> cell_field;
+        for (unsigned int i = c * dofs_per_cell; i < (c + 1) * dofs_per_cell;
+             ++i)
+          cell_field -=
+            psi[cells.local_indices[i]] * cells.gradient_integrals[i];
+        cell_field *= vacuum_permeability;
+        field_part += cell_field;
+        if (cells.tank_cell[c] >= 0)
+          magnetization_part +=
+            tank_susceptibility[cells.tank_cell[c]] * cell_field;
+      }
     FluxIntegrals result;
     result.field_part = Utilities::MPI::sum(field_part, mpi_communicator);
     result.magnetization_part =
       Utilities::MPI::sum(magnetization_part, mpi_communicator);
-    result.flux_density = result.field_part + result.magnetization_part +
-                          Utilities::MPI::sum(remanence_part, mpi_communicator);
+    result.flux_density =
+      result.field_part + result.magnetization_part +
+      Utilities::MPI::sum(cells.remanence, mpi_communicator);
     return result;
   }
 
@@ -55,10 +103,7 @@ namespace ferroslosh
   void
   MagneticProblem<dim>::compute_flux_adjoints(const BoundingBox<dim> &region)
   {
-    const QGauss<dim>                    quadrature(fe.degree + 1);
-    FEValues<dim>                        fe_values(fe,
-                            quadrature,
-                            update_gradients | update_JxW_values);
+    const RegionIntegrals               &cells = region_integrals(region);
     const unsigned int                   dofs_per_cell = fe.n_dofs_per_cell();
     Vector<double>                       cell_vector(dofs_per_cell);
     std::vector<types::global_dof_index> local_dof_indices(dofs_per_cell);
@@ -69,22 +114,23 @@ namespace ferroslosh
       {
         TrilinosWrappers::MPI::Vector functional(locally_owned_dofs,
                                                  mpi_communicator);
-        for (const auto &cell : dof_handler.active_cell_iterators())
-          if (cell->is_locally_owned() && region.point_inside(cell->center()))
-            {
-              fe_values.reinit(cell);
-              cell_vector = 0;
-              const double factor =
-                -vacuum_permeability * (1. + cell_susceptibility(cell));
-              for (const unsigned int q : fe_values.quadrature_point_indices())
-                for (const unsigned int i : fe_values.dof_indices())
-                  cell_vector(i) +=
-                    factor * fe_values.shape_grad(i, q)[d] * fe_values.JxW(q);
-              cell->get_dof_indices(local_dof_indices);
-              constraints.distribute_local_to_global(cell_vector,
-                                                     local_dof_indices,
-                                                     functional);
-            }
+        for (unsigned int c = 0; c < cells.tank_cell.size(); ++c)
+          {
+            const double factor =
+              -vacuum_permeability *
+              (1. + (cells.tank_cell[c] >= 0 ?
+                       tank_susceptibility[cells.tank_cell[c]] :
+                       0.));
+            for (unsigned int i = 0; i < dofs_per_cell; ++i)
+              {
+                cell_vector(i) =
+                  factor * cells.gradient_integrals[c * dofs_per_cell + i][d];
+                local_dof_indices[i] = cells.dof_indices[c * dofs_per_cell + i];
+              }
+            constraints.distribute_local_to_global(cell_vector,
+                                                   local_dof_indices,
+                                                   functional);
+          }
         functional.compress(VectorOperation::add);
 
         if (!(preconditioner || multigrid))

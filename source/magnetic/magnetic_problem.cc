@@ -124,6 +124,7 @@ namespace ferroslosh
   MagneticProblem<dim>::setup_dofs()
   {
     tank_cells.reinit(triangulation, tank);
+    region_cache.valid = false;
     dof_handler.distribute_dofs(fe);
     if (parameters.preconditioner ==
         MagneticParameters::Preconditioner::geometric_multigrid)

@@ -521,6 +521,36 @@ namespace ferroslosh
     void
     record_solution();
 
+    /**
+     * What flux_integrals() and compute_flux_adjoints() need of the cells of
+     * one region, computed once for the fixed mesh: for each locally owned
+     * cell whose centre lies inside the region, its DoFs and the integrals
+     * of its shape functions' gradients over it, cell after cell. With them
+     * the integral of H over a cell is a sum over its DoFs, with no
+     * FEValues per step.
+     */
+    struct RegionIntegrals
+    {
+      BoundingBox<dim> region;
+      bool             valid = false;
+      /** The cells' DoFs, and their positions in the storage of
+       * locally_relevant_solution. */
+      std::vector<types::global_dof_index> dof_indices;
+      std::vector<int>                     local_indices;
+      /** The integral of the gradient of each of those shape functions over
+       * its cell (m in 2-D). */
+      std::vector<Tensor<1, dim>> gradient_integrals;
+      /** Each cell's tank cell (TankBlock order), -1 outside the tank. */
+      std::vector<int> tank_cell;
+      /** The integral of B0 over this rank's cells of the region. */
+      Tensor<1, dim> remanence;
+    };
+    /** The RegionIntegrals of `region`, computed at the first call for it
+     * (one region is kept: the coil's). */
+    const RegionIntegrals &
+    region_integrals(const BoundingBox<dim> &region) const;
+    mutable RegionIntegrals region_cache;
+
     /** Adjoint solutions of the flux functionals (compute_flux_adjoints). */
     std::vector<TrilinosWrappers::MPI::Vector> flux_adjoints;
     unsigned int                               adjoint_iterations = 0;

@@ -39,12 +39,37 @@ namespace ferroslosh
 
 
 
+  namespace
+  {
+    /** `parameters`, or an InputError for settings this run's ranks cannot
+     * take (before any output is written). */
+    const HarvesterParameters &
+    checked_for_ranks(const HarvesterParameters &parameters,
+                      const MPI_Comm             mpi_communicator)
+    {
+      const unsigned int ranks =
+        Utilities::MPI::n_mpi_processes(mpi_communicator);
+      if (parameters.magnetics.preconditioner ==
+            MagneticParameters::Preconditioner::condensed_exterior &&
+          ranks > 1)
+        throw InputError(
+          "<Magnetics/Preconditioner> = condensed exterior solves the field "
+          "on one MPI rank; this run has " +
+          std::to_string(ranks) +
+          ". Run it on one rank (a sweep or a design study runs each point on "
+          "one rank), or choose algebraic multigrid.");
+      return parameters;
+    }
+  } // namespace
+
+
+
   template <int dim>
   CoupledHarvester<dim>::CoupledHarvester(const MPI_Comm mpi_communicator,
                                           const HarvesterParameters &parameters,
                                           std::ostream              &screen)
     : mpi_communicator(mpi_communicator)
-    , parameters(parameters)
+    , parameters(checked_for_ranks(parameters, mpi_communicator))
     , pcout(screen, Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
     , timer(mpi_communicator,
             pcout,

@@ -65,6 +65,46 @@ namespace ferroslosh
 
 
   template <int dim>
+  void
+  MagneticProblem<dim>::reduce_exterior_functional(RegionIntegrals &cells) const
+  {
+    // int mu0 H over the region's exterior cells as the functional l_d of
+    // psi (constraints condensed into it, as for the adjoints), reduced to
+    // the tank's DoFs for the extended potential.
+    const unsigned int                   dofs_per_cell = fe.n_dofs_per_cell();
+    Vector<double>                       cell_vector(dofs_per_cell);
+    std::vector<types::global_dof_index> local_dof_indices(dofs_per_cell);
+    cells.exterior_functional.resize(dim);
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        TrilinosWrappers::MPI::Vector functional(locally_owned_dofs,
+                                                 mpi_communicator);
+        for (unsigned int c = 0; c < cells.tank_cell.size(); ++c)
+          if (cells.tank_cell[c] < 0)
+            {
+              for (unsigned int i = 0; i < dofs_per_cell; ++i)
+                {
+                  cell_vector(i) =
+                    -vacuum_permeability *
+                    cells.gradient_integrals[c * dofs_per_cell + i][d];
+                  local_dof_indices[i] =
+                    cells.dof_indices[c * dofs_per_cell + i];
+                }
+              constraints.distribute_local_to_global(cell_vector,
+                                                     local_dof_indices,
+                                                     functional);
+            }
+        functional.compress(VectorOperation::add);
+        cells.exterior_constant[d] =
+          condensation->reduce_functional(functional,
+                                          system_rhs,
+                                          cells.exterior_functional[d]);
+      }
+  }
+
+
+
+  template <int dim>
   typename MagneticProblem<dim>::FluxIntegrals
   MagneticProblem<dim>::flux_integrals(const BoundingBox<dim> &region) const
   {
@@ -73,8 +113,20 @@ namespace ferroslosh
     const double          *psi = locally_relevant_solution.trilinos_vector()[0];
 
     Tensor<1, dim> field_part, magnetization_part;
+    // With the condensed exterior the exterior cells' potential lags: their
+    // part comes from the reduced functional of the tank's potential.
+    if (condensation)
+      {
+        if (cells.exterior_functional.size() != dim)
+          reduce_exterior_functional(region_cache);
+        for (unsigned int d = 0; d < dim; ++d)
+          field_part[d] = cells.exterior_functional[d] * solution +
+                          cells.exterior_constant[d];
+      }
     for (unsigned int c = 0; c < cells.tank_cell.size(); ++c)
       {
+        if (condensation && cells.tank_cell[c] < 0)
+          continue;
         // int_K mu0 H = -mu0 sum_i psi_i int_K grad phi_i.
         Tensor<1, dim> cell_field;
         for (unsigned int i = c * dofs_per_cell; i < (c + 1) * dofs_per_cell;
@@ -133,7 +185,7 @@ namespace ferroslosh
           }
         functional.compress(VectorOperation::add);
 
-        if (!(preconditioner || multigrid))
+        if (!(preconditioner || multigrid || condensation))
           build_preconditioner();
         // The first solve is cold, to Solver tolerance * |l_d|; a refresh
         // starts from the last adjoint and, like a re-solve of the field,
@@ -144,7 +196,10 @@ namespace ferroslosh
         if (warm)
           {
             TrilinosWrappers::MPI::Vector residual(functional);
-            system_matrix.residual(residual, flux_adjoints[d], functional);
+            if (condensation)
+              condensation->residual(flux_adjoints[d], functional, residual);
+            else
+              system_matrix.residual(residual, flux_adjoints[d], functional);
             constraints.set_zero(residual);
             tolerance =
               std::max(tolerance,
@@ -191,7 +246,10 @@ namespace ferroslosh
            ExcMessage("Call compute_flux_adjoints() first."));
     // Called every step: the residual's storage is kept (set up with the
     // system).
-    system_matrix.residual(residual_scratch, solution, system_rhs);
+    if (condensation)
+      condensation->residual(solution, system_rhs, residual_scratch);
+    else
+      system_matrix.residual(residual_scratch, solution, system_rhs);
     constraints.set_zero(residual_scratch);
     Tensor<1, dim> correction;
     for (unsigned int d = 0; d < dim; ++d)

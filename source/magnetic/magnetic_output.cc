@@ -95,6 +95,7 @@ namespace ferroslosh
   void
   MagneticProblem<dim>::attach_output(DataOut<dim> &data_out) const
   {
+    make_exterior_current();
     output_susceptibility.reinit(triangulation.n_active_cells());
     output_material_id.reinit(triangulation.n_active_cells());
     for (const auto &cell : triangulation.active_cell_iterators())

@@ -117,7 +117,13 @@ namespace ferroslosh
       "V-cycle over the refinement levels of the mesh with matrix-free "
       "level operators (<Multigrid smoother degree>): fewer CG iterations, "
       "growing less with the mesh, each costing more; a rebuild only "
-      "refreshes the cell coefficients.");
+      "refreshes the cell coefficients. condensed exterior (one MPI rank, "
+      "<Projection basis> = 0): the fixed exterior (air, magnets, far "
+      "field) factorised once and condensed onto the tank's DoFs, CG on "
+      "the tank alone preconditioned by a sparse direct factorisation of "
+      "the condensed matrix; the exterior's potential is computed only for "
+      "output, probes and checkpoints; a rebuild refactorises the tank's "
+      "matrix (doc/magnetics.md, \"The condensed exterior\").");
     prm.declare_entry("Multigrid smoother degree",
                       std::to_string(defaults.multigrid_smoother_degree),
                       Patterns::Integer(1, 10),
@@ -195,6 +201,13 @@ namespace ferroslosh
     preconditioner =
       get_option<Preconditioner>(prm, "Magnetics", "Preconditioner");
     multigrid_smoother_degree = prm.get_integer("Multigrid smoother degree");
+    if (preconditioner == Preconditioner::condensed_exterior &&
+        projection_basis > 0)
+      throw InputError(
+        "<Magnetics/Preconditioner> = condensed exterior solves on the "
+        "tank's DoFs and keeps no field history: set <Magnetics/Projection "
+        "basis> = 0 (it is " +
+        std::to_string(projection_basis) + ").");
     magnetization_law =
       get_option<MagnetizationLaw>(prm, "Magnetics", "Magnetization law");
     saturation_magnetization = prm.get_double("Saturation magnetization");
@@ -284,7 +297,8 @@ namespace ferroslosh
   option_names(MagneticParameters::Preconditioner)
   {
     static const std::vector<std::string> names = {"algebraic multigrid",
-                                                   "geometric multigrid"};
+                                                   "geometric multigrid",
+                                                   "condensed exterior"};
     return names;
   }
 

@@ -166,7 +166,9 @@ namespace ferroslosh
     multigrid_scratch.reinit(locally_owned_dofs, mpi_communicator);
     preconditioner.reset();
     multigrid.reset();
-    have_solution = false;
+    condensation.reset();
+    exterior_is_stale = false;
+    have_solution     = false;
     solution_history.clear();
   }
 
@@ -296,6 +298,8 @@ namespace ferroslosh
         }
     system_matrix.compress(VectorOperation::add);
     system_rhs.compress(VectorOperation::add);
+    if (condensation)
+      condensation->update(system_matrix);
   }
 
 
@@ -349,6 +353,8 @@ namespace ferroslosh
           ++n_changed;
         }
     system_matrix.compress(VectorOperation::add);
+    if (condensation)
+      condensation->update(system_matrix);
 
     tank_volume_fraction = volume_fraction;
     for (unsigned int i = 0; i < volume_fraction.size(); ++i)
@@ -364,6 +370,26 @@ namespace ferroslosh
   void
   MagneticProblem<dim>::build_preconditioner()
   {
+    if (parameters.preconditioner ==
+        MagneticParameters::Preconditioner::condensed_exterior)
+      {
+        // The exterior is factorised and condensed once; a rebuild
+        // factorises the tank's condensed matrix as it is now.
+        if (!condensation)
+          condensation =
+            std::make_unique<FieldCondensation<dim>>(dof_handler,
+                                                     tank_cells,
+                                                     constraints,
+                                                     system_matrix);
+        else
+          condensation->update(system_matrix);
+        condensation->refactorize();
+        ++preconditioner_builds;
+        convergence_rate_after_build = std::numeric_limits<double>::quiet_NaN();
+        preconditioner_volume_fraction      = tank_volume_fraction;
+        preconditioner_fluid_susceptibility = tank_fluid_susceptibility;
+        return;
+      }
     if (parameters.preconditioner ==
         MagneticParameters::Preconditioner::geometric_multigrid)
       {
@@ -418,7 +444,7 @@ namespace ferroslosh
   MagneticProblem<dim>::prepare_preconditioner()
   {
     const bool rebuild =
-      !(preconditioner || multigrid) || preconditioner_is_stale;
+      !(preconditioner || multigrid || condensation) || preconditioner_is_stale;
     if (rebuild)
       build_preconditioner();
     preconditioner_is_stale = false;
@@ -456,8 +482,7 @@ namespace ferroslosh
     double       tolerance = parameters.solver_tolerance * rhs_norm;
     if (have_solution)
       {
-        const double initial =
-          system_matrix.residual(residual_scratch, solution, system_rhs);
+        const double initial = residual_norm(solution, system_rhs);
         tolerance =
           std::max(tolerance, parameters.correction_tolerance * initial);
         if (parameters.projection_basis > 0 && !solution_history.empty())
@@ -504,6 +529,7 @@ namespace ferroslosh
     constraints.distribute(solution);
     locally_relevant_solution = solution;
     have_solution             = true;
+    exterior_is_stale         = static_cast<bool>(condensation);
 
     // Rebuild the AMG before the next solve once CG converges at less than
     // half the rate (residual reduction per iteration, in log) it had in the
@@ -595,6 +621,11 @@ namespace ferroslosh
     TrilinosWrappers::MPI::Vector       &x,
     const TrilinosWrappers::MPI::Vector &b) const
   {
+    if (condensation)
+      {
+        condensation->solve(control, x, b);
+        return;
+      }
     if (!multigrid)
       {
         TrilinosWrappers::SolverCG cg(control);
@@ -695,6 +726,7 @@ namespace ferroslosh
   MagneticProblem<dim>::field_at_points(
     const std::vector<Point<dim>> &points) const
   {
+    make_exterior_current();
     const MappingQ1<dim> mapping;
     // Per point: H (dim), B (dim), psi and the number of cells containing it.
     constexpr unsigned int n = 2 * dim + 2;
@@ -774,7 +806,35 @@ namespace ferroslosh
   const TrilinosWrappers::MPI::Vector &
   MagneticProblem<dim>::get_solution() const
   {
+    make_exterior_current();
     return locally_relevant_solution;
+  }
+
+
+
+  template <int dim>
+  void
+  MagneticProblem<dim>::make_exterior_current() const
+  {
+    if (!exterior_is_stale)
+      return;
+    condensation->extend(solution, system_rhs);
+    constraints.distribute(solution);
+    locally_relevant_solution = solution;
+    exterior_is_stale         = false;
+  }
+
+
+
+  template <int dim>
+  double
+  MagneticProblem<dim>::residual_norm(
+    const TrilinosWrappers::MPI::Vector &x,
+    const TrilinosWrappers::MPI::Vector &b) const
+  {
+    if (condensation)
+      return condensation->residual_norm(x, b);
+    return system_matrix.residual(residual_scratch, x, b);
   }
 
 

@@ -9,6 +9,7 @@ namespace ferroslosh
   typename MagneticProblem<dim>::State
   MagneticProblem<dim>::get_state() const
   {
+    make_exterior_current();
     State state;
     for (const auto i : locally_owned_dofs)
       state.solution.push_back(solution[i]);
@@ -82,6 +83,8 @@ namespace ferroslosh
                     ExcMessage("The checkpoint's field matrix does not fit "
                                "this mesh."));
         system_matrix.compress(VectorOperation::insert);
+        if (condensation)
+          condensation->update(system_matrix);
         k = 0;
       }
     for (const auto i : locally_owned_dofs)
@@ -89,6 +92,7 @@ namespace ferroslosh
     solution.compress(VectorOperation::insert);
     locally_relevant_solution = solution;
     have_solution             = true;
+    exterior_is_stale         = false;
 
     have_previous_solution = !state.previous_solution.empty();
     if (have_previous_solution)

@@ -42,6 +42,11 @@
 # re-solve than variant 1's. (A resume that loses those fields, tried by
 # removing their restore, was off by 6e-7 of the EMF at step 81 and 1.4e-5
 # over its history at Correction tolerance 1e-3.)
+# Variant 1c: 1 rank with <Magnetics/Preconditioner> = condensed exterior,
+# stopped after step 80: the resumed run must rebuild the tank's
+# factorisation from the checkpointed fractions of its last build and
+# extend the tank's potential into the exterior as the uninterrupted run
+# does (the checkpoint's field is extended first).
 # Variant 1e: another end time. The run to the end of cycle 1 (<RMS cycles>
 # = 0, 1) stopped after step 80 (t = 0.32 s) and resumed as the scene
 # (cycles 1 to 2: its window starts after the checkpoint) must continue to
@@ -101,7 +106,10 @@ end"
 projection="subsection Magnetics
   set Projection basis = 4
 end"
-for variant in 1 2 1r 1n 1a 1f 1g 1u 1p; do
+condensed="subsection Magnetics
+  set Preconditioner = condensed exterior
+end"
+for variant in 1 2 1r 1n 1a 1f 1g 1u 1p 1c; do
   ranks=${variant%%[a-z]*}
   extra=""
   stop=80
@@ -112,6 +120,7 @@ for variant in 1 2 1r 1n 1a 1f 1g 1u 1p; do
     *f) extra=$interval; stop=40 ;;
     *u) extra=$reuse ;;
     *p) extra=$projection ;;
+    *c) extra=$condensed ;;
     *g) extra="$rejection
 $interval"; stop=200 ;;
   esac

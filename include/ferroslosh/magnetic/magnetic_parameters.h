@@ -57,7 +57,11 @@ namespace ferroslosh
       /** Trilinos ML on the assembled matrix. */
       algebraic_multigrid,
       /** FieldMultigrid: matrix-free levels of the mesh. */
-      geometric_multigrid
+      geometric_multigrid,
+      /** FieldCondensation: CG on the tank, the exterior condensed onto
+       * it, preconditioned by a factorisation of the condensed matrix
+       * (one MPI rank). */
+      condensed_exterior
     };
     Preconditioner preconditioner = Preconditioner::algebraic_multigrid;
     /** The degree of the geometric multigrid's level Chebyshev smoothers,

@@ -3,6 +3,7 @@
 
 #include <ferroslosh/core/harvester_mesh.h>
 #include <ferroslosh/core/parameters.h>
+#include <ferroslosh/magnetic/field_condensation.h>
 #include <ferroslosh/magnetic/field_multigrid.h>
 #include <ferroslosh/magnetic/fluid_magnetization.h>
 #include <ferroslosh/magnetic/magnetic_parameters.h>
@@ -481,13 +482,30 @@ namespace ferroslosh
 
     TrilinosWrappers::SparseMatrix system_matrix;
     TrilinosWrappers::MPI::Vector  system_rhs;
-    TrilinosWrappers::MPI::Vector  solution;
-    TrilinosWrappers::MPI::Vector  locally_relevant_solution;
+    /** The potential; mutable because with <Preconditioner> = condensed
+     * exterior the solves update the tank's entries only and the exterior's
+     * are computed when first read (make_exterior_current()). */
+    mutable TrilinosWrappers::MPI::Vector solution;
+    mutable TrilinosWrappers::MPI::Vector locally_relevant_solution;
     /** The matrix the AMG was built from (a snapshot, see solve()). */
     TrilinosWrappers::SparseMatrix                     preconditioner_matrix;
     std::unique_ptr<TrilinosWrappers::PreconditionAMG> preconditioner;
     /** The geometric multigrid, instead of `preconditioner`. */
     std::unique_ptr<FieldMultigrid<dim>> multigrid;
+    /** The condensed exterior, instead of `preconditioner`. */
+    std::unique_ptr<FieldCondensation<dim>> condensation;
+    /** Whether the exterior entries of `solution` lag its tank entries
+     * (condensed exterior). */
+    mutable bool exterior_is_stale = false;
+    /** With the condensed exterior: extend the tank's potential into the
+     * exterior, if it lags (one solve with the exterior block). */
+    void
+    make_exterior_current() const;
+    /** |b - A x| over the unconstrained rows (with the condensed exterior:
+     * of the tank's part of x and its extension). */
+    double
+    residual_norm(const TrilinosWrappers::MPI::Vector &x,
+                  const TrilinosWrappers::MPI::Vector &b) const;
     /** Scratch of the multigrid's vmult (constrained entries zeroed). */
     mutable TrilinosWrappers::MPI::Vector multigrid_scratch;
     bool                                  preconditioner_is_stale = false;
@@ -544,11 +562,19 @@ namespace ferroslosh
       std::vector<int> tank_cell;
       /** The integral of B0 over this rank's cells of the region. */
       Tensor<1, dim> remanence;
+      /** With the condensed exterior: int mu0 H over the region's exterior
+       * cells is exterior_functional[d] . psi_T + exterior_constant[d] for
+       * the extended potential (FieldCondensation::reduce_functional). */
+      std::vector<TrilinosWrappers::MPI::Vector> exterior_functional;
+      Tensor<1, dim>                             exterior_constant;
     };
     /** The RegionIntegrals of `region`, computed at the first call for it
      * (one region is kept: the coil's). */
     const RegionIntegrals &
     region_integrals(const BoundingBox<dim> &region) const;
+    /** Fill `cells`' exterior_functional and exterior_constant. */
+    void
+    reduce_exterior_functional(RegionIntegrals &cells) const;
     mutable RegionIntegrals region_cache;
 
     /** Adjoint solutions of the flux functionals (compute_flux_adjoints). */

@@ -57,6 +57,12 @@ if(FERROSLOSH_WITH_LAMMPS)
     PRIVATE LAMMPS_LIB_MPI)
   target_link_libraries(ferroslosh-lib LAMMPS::lammps)
 endif()
+# CHOLMOD (SuiteSparse, a dependency of Debian's deal.II): the supernodal
+# Cholesky factorisations of the condensed field (FieldCondensation).
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+target_include_directories(ferroslosh-lib PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(ferroslosh-lib ${CHOLMOD_LIBRARY})
 deal_ii_setup_target(ferroslosh-lib)
 
 add_executable(harvester ${CMAKE_SOURCE_DIR}/source/main.cc)

@@ -7,7 +7,6 @@
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/solver_cg.h>
-#include <deal.II/lac/sparse_direct.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
 #include <deal.II/lac/trilinos_index_access.h>
@@ -15,12 +14,139 @@
 
 #include <Epetra_CrsMatrix.h>
 #include <algorithm>
+#include <cholmod.h>
 #include <limits>
 #include <list>
 #include <vector>
 
 namespace ferroslosh
 {
+  namespace
+  {
+    /**
+     * CHOLMOD's supernodal Cholesky factorisation of a symmetric positive
+     * definite deal.II SparseMatrix (its upper triangle read row by row,
+     * which is the lower triangle column by column), the ordering and
+     * symbolic analysis done once for the fixed pattern. Its solves are two
+     * triangular solves (no iterative refinement), with BLAS-3 for many
+     * right-hand sides at once.
+     */
+    class SparseCholesky
+    {
+    public:
+      SparseCholesky()
+      {
+        cholmod_start(&common);
+        common.supernodal = CHOLMOD_SUPERNODAL;
+      }
+
+      ~SparseCholesky()
+      {
+        if (factor != nullptr)
+          cholmod_free_factor(&factor, &common);
+        if (matrix != nullptr)
+          cholmod_free_sparse(&matrix, &common);
+        cholmod_finish(&common);
+      }
+
+      SparseCholesky(const SparseCholesky &) = delete;
+      SparseCholesky &
+      operator=(const SparseCholesky &) = delete;
+
+      /** Factorise `a` (the pattern analysed at the first call). */
+      void
+      factorize(const SparseMatrix<double> &a)
+      {
+        const auto n = a.m();
+        if (matrix == nullptr)
+          {
+            std::size_t nnz = 0;
+            for (unsigned int i = 0; i < n; ++i)
+              for (auto entry = a.begin(i); entry != a.end(i); ++entry)
+                if (entry->column() >= i)
+                  ++nnz;
+            matrix = cholmod_allocate_sparse(n,
+                                             n,
+                                             nnz,
+                                             /*sorted=*/false,
+                                             /*packed=*/true,
+                                             /*stype=*/-1,
+                                             CHOLMOD_REAL,
+                                             &common);
+            AssertThrow(matrix != nullptr,
+                        ExcMessage("CHOLMOD could not allocate the matrix."));
+            auto       *columns = static_cast<int *>(matrix->p);
+            auto       *rows    = static_cast<int *>(matrix->i);
+            std::size_t k       = 0;
+            for (unsigned int i = 0; i < n; ++i)
+              {
+                columns[i] = static_cast<int>(k);
+                for (auto entry = a.begin(i); entry != a.end(i); ++entry)
+                  if (entry->column() >= i)
+                    rows[k++] = static_cast<int>(entry->column());
+              }
+            columns[n] = static_cast<int>(k);
+          }
+        auto       *values = static_cast<double *>(matrix->x);
+        std::size_t k      = 0;
+        for (unsigned int i = 0; i < n; ++i)
+          for (auto entry = a.begin(i); entry != a.end(i); ++entry)
+            if (entry->column() >= i)
+              values[k++] = entry->value();
+        if (factor == nullptr)
+          factor = cholmod_analyze(matrix, &common);
+        AssertThrow(factor != nullptr && common.status == CHOLMOD_OK,
+                    ExcMessage("CHOLMOD's analysis failed."));
+        cholmod_factorize(matrix, factor, &common);
+        AssertThrow(common.status == CHOLMOD_OK,
+                    ExcMessage("CHOLMOD's factorisation failed (status " +
+                               std::to_string(common.status) +
+                               "): the field matrix is not positive "
+                               "definite."));
+      }
+
+      /** x <- A^{-1} x for `n_columns` columns stored one after the other. */
+      void
+      solve(double *x, const unsigned int n_columns) const
+      {
+        cholmod_dense b;
+        b.nrow                = factor->n;
+        b.ncol                = n_columns;
+        b.nzmax               = b.nrow * b.ncol;
+        b.d                   = b.nrow;
+        b.x                   = x;
+        b.z                   = nullptr;
+        b.xtype               = CHOLMOD_REAL;
+        b.dtype               = CHOLMOD_DOUBLE;
+        cholmod_dense *result = cholmod_solve(CHOLMOD_A, factor, &b, &common);
+        AssertThrow(result != nullptr, ExcMessage("CHOLMOD's solve failed."));
+        std::copy_n(static_cast<const double *>(result->x), b.nzmax, x);
+        cholmod_free_dense(&result, &common);
+      }
+
+      void
+      solve(Vector<double> &x) const
+      {
+        solve(x.begin(), 1);
+      }
+
+      /** dst = A^{-1} src: the preconditioner of CG. */
+      void
+      vmult(Vector<double> &dst, const Vector<double> &src) const
+      {
+        dst = src;
+        solve(dst);
+      }
+
+    private:
+      mutable cholmod_common common;
+      cholmod_sparse        *matrix = nullptr;
+      cholmod_factor        *factor = nullptr;
+    };
+  } // namespace
+
+
+
   template <int dim>
   struct FieldCondensation<dim>::Implementation
   {
@@ -32,7 +158,7 @@ namespace ferroslosh
 
     SparsityPattern      exterior_pattern, coupling_pattern, schur_pattern;
     SparseMatrix<double> exterior_matrix, coupling_matrix, schur_matrix;
-    SparseDirectUMFPACK  exterior_solver, schur_solver;
+    SparseCholesky       exterior_solver, schur_solver;
     bool                 factorized = false;
     /** A_TE A_EE^{-1} A_ET on the boundary DoFs. */
     FullMatrix<double> boundary_block;
@@ -253,24 +379,38 @@ namespace ferroslosh
     data.exterior_solver.factorize(data.exterior_matrix);
 
     // A_TE A_EE^{-1} A_ET: column k from A_EE^{-1} times column boundary[k]
-    // of A_ET, which is row boundary[k] of A_TE (A is symmetric).
+    // of A_ET, which is row boundary[k] of A_TE (A is symmetric), in
+    // blocks of columns solved together.
     data.exterior_vector.reinit(n_e);
     data.exterior_scratch.reinit(n_e);
     data.tank_vector.reinit(n_t);
     data.tank_scratch.reinit(n_t);
     data.tank_solution.reinit(n_t);
     data.boundary_block.reinit(n_b, n_b);
-    for (unsigned int k = 0; k < n_b; ++k)
+    constexpr unsigned int block = 32;
+    std::vector<double>    columns(static_cast<std::size_t>(n_e) * block);
+    for (unsigned int first = 0; first < n_b; first += block)
       {
-        data.exterior_vector = 0;
-        for (auto entry = data.coupling_matrix.begin(data.boundary[k]);
-             entry != data.coupling_matrix.end(data.boundary[k]);
-             ++entry)
-          data.exterior_vector(entry->column()) = entry->value();
-        data.exterior_solver.solve(data.exterior_vector);
-        data.coupling_matrix.vmult(data.tank_vector, data.exterior_vector);
-        for (unsigned int i = 0; i < n_b; ++i)
-          data.boundary_block(i, k) = data.tank_vector(data.boundary[i]);
+        const unsigned int n_columns = std::min(block, n_b - first);
+        std::fill(columns.begin(), columns.end(), 0.);
+        for (unsigned int c = 0; c < n_columns; ++c)
+          for (auto entry =
+                 data.coupling_matrix.begin(data.boundary[first + c]);
+               entry != data.coupling_matrix.end(data.boundary[first + c]);
+               ++entry)
+            columns[static_cast<std::size_t>(c) * n_e + entry->column()] =
+              entry->value();
+        data.exterior_solver.solve(columns.data(), n_columns);
+        for (unsigned int c = 0; c < n_columns; ++c)
+          {
+            std::copy_n(columns.begin() + static_cast<std::size_t>(c) * n_e,
+                        n_e,
+                        data.exterior_vector.begin());
+            data.coupling_matrix.vmult(data.tank_vector, data.exterior_vector);
+            for (unsigned int i = 0; i < n_b; ++i)
+              data.boundary_block(i, first + c) =
+                data.tank_vector(data.boundary[i]);
+          }
       }
     for (const unsigned int i : data.boundary)
       for (const unsigned int j : data.boundary)

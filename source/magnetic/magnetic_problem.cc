@@ -353,7 +353,8 @@ namespace ferroslosh
           ++n_changed;
         }
     system_matrix.compress(VectorOperation::add);
-    if (condensation)
+    // Unchanged cells leave S as it is.
+    if (condensation && Utilities::MPI::max(n_changed, mpi_communicator) > 0)
       condensation->update(system_matrix);
 
     tank_volume_fraction = volume_fraction;
@@ -374,15 +375,15 @@ namespace ferroslosh
         MagneticParameters::Preconditioner::condensed_exterior)
       {
         // The exterior is factorised and condensed once; a rebuild
-        // factorises the tank's condensed matrix as it is now.
+        // factorises the tank's condensed matrix as it is now (S follows
+        // every change of the matrix: assemble_system(),
+        // update_volume_fraction(), set_state()).
         if (!condensation)
           condensation =
             std::make_unique<FieldCondensation<dim>>(dof_handler,
                                                      tank_cells,
                                                      constraints,
                                                      system_matrix);
-        else
-          condensation->update(system_matrix);
         condensation->refactorize();
         ++preconditioner_builds;
         convergence_rate_after_build = std::numeric_limits<double>::quiet_NaN();

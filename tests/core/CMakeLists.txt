@@ -1,1 +1,2 @@
 deal_ii_pickup_tests()
+ferroslosh_lock_variants()
